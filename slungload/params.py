@@ -13,6 +13,8 @@ from dataclasses import dataclass, fields, replace
 
 import numpy as np
 
+from slungload import validation as check
+
 __all__ = ["Params", "ParamError", "P_INDEX", "N_PARAM_ARRAY", "require_params"]
 
 #: Standard gravity (m/s^2), the default of ``Params.g``.
@@ -33,28 +35,12 @@ class ParamError(ValueError):
     """A parameter is out of its allowed range; the message names it and what is allowed."""
 
 
-def _check_finite(name: str, value: float) -> float:
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise ParamError(f"{name} = {value!r}: must be a real number") from None
-    if not math.isfinite(v):
-        raise ParamError(f"{name} = {value!r}: must be a finite number")
-    return v
-
-
-def _check_positive(name: str, value: float) -> float:
-    v = _check_finite(name, value)
-    if v <= 0.0:
-        raise ParamError(f"{name} = {value!r}: must be > 0")
-    return v
-
-
-def _check_nonnegative(name: str, value: float) -> float:
-    v = _check_finite(name, value)
-    if v < 0.0:
-        raise ParamError(f"{name} = {value!r}: must be >= 0")
-    return v
+#: Unit of each scalar field, for messages and documentation.
+UNITS = {
+    "m": "kg", "m_load": "kg", "arm_length": "m", "cable_length": "m", "g": "m/s^2",
+    "k_l": "N s/m", "k_r": "N m s/rad", "C_T": "", "C_Q": "", "rho": "kg/m^3",
+    "prop_radius": "m", "rotor_speed_min": "rad/s", "rotor_speed_max": "rad/s",
+}
 
 
 @dataclass(frozen=True)
@@ -107,26 +93,21 @@ class Params:
 
     def __post_init__(self) -> None:
         for name in ("m", "m_load", "arm_length", "cable_length", "g", "C_T", "C_Q", "rho",
-                     "prop_radius"):
-            object.__setattr__(self, name, _check_positive(name, getattr(self, name)))
+                     "prop_radius", "rotor_speed_max"):
+            object.__setattr__(self, name, check.positive(name, getattr(self, name),
+                                                          UNITS[name], error=ParamError))
         for name in ("k_l", "k_r", "rotor_speed_min"):
-            object.__setattr__(self, name, _check_nonnegative(name, getattr(self, name)))
-        object.__setattr__(
-            self, "rotor_speed_max", _check_positive("rotor_speed_max", self.rotor_speed_max)
-        )
+            object.__setattr__(self, name, check.nonnegative(name, getattr(self, name),
+                                                             UNITS[name], error=ParamError))
         if self.rotor_speed_min >= self.rotor_speed_max:
             raise ParamError(
                 f"rotor_speed_min = {self.rotor_speed_min!r}: must be < rotor_speed_max "
                 f"= {self.rotor_speed_max!r}"
             )
-        inertia = np.asarray(self.inertia, dtype=float) if not isinstance(self.inertia, str) \
-            else None
-        if inertia is None or inertia.shape != (3,):
-            raise ParamError(
-                f"inertia = {self.inertia!r}: must be three numbers [Jx, Jy, Jz] in kg m^2"
-            )
+        inertia = check.array("inertia", self.inertia, (3,),
+                              "three numbers [Jx, Jy, Jz] (kg m^2)", error=ParamError)
         for i, axis in enumerate("xyz"):
-            _check_positive(f"inertia[{i}] (J{axis})", inertia[i])
+            check.positive(f"inertia[{i}] (J{axis})", inertia[i], "kg m^2", error=ParamError)
         jx, jy, jz = (float(v) for v in inertia)
         # A rigid body's principal moments obey the triangle inequality.
         if jx + jy < jz or jy + jz < jx or jz + jx < jy:

@@ -1,17 +1,250 @@
-"""Validation of numeric inputs at the public boundary of the models.
+"""Checks of user input: numbers, vectors, arrays and names, in one place.
 
-Errors are ``ValueError`` with one line that names the argument, what was received and what
-is allowed, e.g. ``q: expected shape (8,), got (7,)``.
+Every checker of the package calls these. Each raises the error class its caller names
+(``ValueError`` by default; :class:`~slungload.params.ParamError`,
+``TrajectoryError``, ``GainError``, ... are subclasses of it) with one line that names the
+field, what was received and what is allowed, for example
+``cable_length = 0.0: must be > 0 (m)`` or ``q: expected shape (8,), got (7,)``.
+
+A number is a real number: an ``int``, a ``float`` or a numpy integer or floating scalar
+(or a 0-d array of one). Booleans, strings and ``None`` are not numbers.
 """
 
 from __future__ import annotations
 
+import math
+import numbers
+from collections.abc import Iterable
+from typing import Any
+
 import numpy as np
 
-__all__ = ["as_vector"]
+__all__ = [
+    "show",
+    "is_number",
+    "real",
+    "positive",
+    "nonnegative",
+    "in_range",
+    "integer",
+    "as_vector",
+    "array",
+    "choice",
+]
 
 
-def as_vector(name: str, value: object, size: int) -> np.ndarray:
+def show(value: Any, limit: int = 80) -> str:
+    """A one-line repr of a value for an error message, at most ``limit`` characters.
+
+    Parameters
+    ----------
+    value : object
+        Anything; numpy arrays are shown as lists.
+    limit : int
+        Largest length of the text.
+
+    Returns
+    -------
+    str
+        The repr, whitespace collapsed, cut with ``...`` if longer than ``limit``.
+    """
+    text = repr(value.tolist()) if isinstance(value, np.ndarray) else repr(value)
+    text = " ".join(text.split())
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+def is_number(value: Any) -> bool:
+    """True for a real number (not a boolean, a string or None).
+
+    Parameters
+    ----------
+    value : object
+        What to test.
+
+    Returns
+    -------
+    bool
+        Whether ``value`` is an int, a float, a numpy real scalar or a 0-d real array.
+    """
+    if isinstance(value, bool | np.bool_):
+        return False
+    if isinstance(value, numbers.Real):
+        return True
+    return isinstance(value, np.ndarray) and value.ndim == 0 and value.dtype.kind in "iuf"
+
+
+def _unit(unit: str) -> str:
+    return f" ({unit})" if unit else ""
+
+
+def real(name: str, value: Any, unit: str = "", *, error: type[ValueError] = ValueError
+         ) -> float:
+    """A finite real number, as a float.
+
+    Parameters
+    ----------
+    name : str
+        The field's name, for the message.
+    value : object
+        The value to check.
+    unit : str
+        Its unit, for the message (e.g. ``"m"``); empty for none.
+    error : type
+        The ``ValueError`` subclass to raise.
+
+    Returns
+    -------
+    float
+        ``float(value)``.
+
+    Raises
+    ------
+    ValueError
+        (of class ``error``) if ``value`` is not a number or not finite.
+    """
+    if not is_number(value):
+        raise error(f"{name} = {show(value)}: must be a real number{_unit(unit)}")
+    v = float(value)
+    if not math.isfinite(v):
+        raise error(f"{name} = {show(value)}: must be a finite number{_unit(unit)}")
+    return v
+
+
+def positive(name: str, value: Any, unit: str = "", *, error: type[ValueError] = ValueError
+             ) -> float:
+    """A finite number > 0, as a float.
+
+    Parameters
+    ----------
+    name : str
+        The field's name, for the message.
+    value : object
+        The value to check.
+    unit : str
+        Its unit, for the message; empty for none.
+    error : type
+        The ``ValueError`` subclass to raise.
+
+    Returns
+    -------
+    float
+        ``float(value)``.
+
+    Raises
+    ------
+    ValueError
+        (of class ``error``) if ``value`` is not a finite number > 0.
+    """
+    v = real(name, value, unit, error=error)
+    if v <= 0.0:
+        raise error(f"{name} = {show(value)}: must be > 0{_unit(unit)}")
+    return v
+
+
+def nonnegative(name: str, value: Any, unit: str = "", *,
+                error: type[ValueError] = ValueError) -> float:
+    """A finite number >= 0, as a float.
+
+    Parameters
+    ----------
+    name : str
+        The field's name, for the message.
+    value : object
+        The value to check.
+    unit : str
+        Its unit, for the message; empty for none.
+    error : type
+        The ``ValueError`` subclass to raise.
+
+    Returns
+    -------
+    float
+        ``float(value)``.
+
+    Raises
+    ------
+    ValueError
+        (of class ``error``) if ``value`` is not a finite number >= 0.
+    """
+    v = real(name, value, unit, error=error)
+    if v < 0.0:
+        raise error(f"{name} = {show(value)}: must be >= 0{_unit(unit)}")
+    return v
+
+
+def in_range(name: str, value: Any, low: float, high: float, unit: str = "", *,
+             low_open: bool = False, high_open: bool = False,
+             error: type[ValueError] = ValueError) -> float:
+    """A finite number in an interval, as a float.
+
+    Parameters
+    ----------
+    name : str
+        The field's name, for the message.
+    value : object
+        The value to check.
+    low, high : float
+        The interval's ends (same unit as ``value``).
+    unit : str
+        Its unit, for the message; empty for none.
+    low_open, high_open : bool
+        Whether each end is excluded.
+    error : type
+        The ``ValueError`` subclass to raise.
+
+    Returns
+    -------
+    float
+        ``float(value)``.
+
+    Raises
+    ------
+    ValueError
+        (of class ``error``) if ``value`` is not a number in the interval.
+    """
+    v = real(name, value, unit, error=error)
+    ok_low = v > low if low_open else v >= low
+    ok_high = v < high if high_open else v <= high
+    if not (ok_low and ok_high):
+        interval = f"{'(' if low_open else '['}{low:g}, {high:g}{')' if high_open else ']'}"
+        raise error(f"{name} = {show(value)}: must be in {interval}{_unit(unit)}")
+    return v
+
+
+def integer(name: str, value: Any, minimum: int | None = None, *,
+            error: type[ValueError] = ValueError) -> int:
+    """An integer (not a boolean), optionally at least ``minimum``.
+
+    Parameters
+    ----------
+    name : str
+        The field's name, for the message.
+    value : object
+        The value to check: an int or a numpy integer.
+    minimum : int, optional
+        Smallest value allowed.
+    error : type
+        The ``ValueError`` subclass to raise.
+
+    Returns
+    -------
+    int
+        ``int(value)``.
+
+    Raises
+    ------
+    ValueError
+        (of class ``error``) if ``value`` is not an integer or is below ``minimum``.
+    """
+    ok = isinstance(value, int | np.integer) and not isinstance(value, bool | np.bool_)
+    if not ok or (minimum is not None and value < minimum):
+        bound = "" if minimum is None else f" >= {minimum}"
+        raise error(f"{name} = {show(value)}: must be an integer{bound}")
+    return int(value)
+
+
+def as_vector(name: str, value: object, size: int, *,
+              error: type[ValueError] = ValueError) -> np.ndarray:
     """Convert ``value`` to a finite float64 vector of length ``size``, or raise.
 
     Parameters
@@ -22,6 +255,8 @@ def as_vector(name: str, value: object, size: int) -> np.ndarray:
         Real numbers: a numpy array, a list or a tuple (integers and booleans are converted).
     size : int
         Required length.
+    error : type
+        The ``ValueError`` subclass to raise.
 
     Returns
     -------
@@ -36,18 +271,92 @@ def as_vector(name: str, value: object, size: int) -> np.ndarray:
     try:
         arr = np.asarray(value)
     except (TypeError, ValueError) as exc:  # ragged nested sequences, odd objects
-        raise ValueError(f"{name}: expected {size} real numbers, got {value!r} ({exc})") from None
+        raise error(f"{name}: expected {size} real numbers, got {value!r} ({exc})") from None
     if arr.dtype.kind not in "biuf":
-        raise ValueError(
+        raise error(
             f"{name}: expected real numbers, got an array of dtype {arr.dtype} ({value!r:.60})"
         )
     if arr.shape != (size,):
-        raise ValueError(f"{name}: expected shape ({size},), got {arr.shape}")
+        raise error(f"{name}: expected shape ({size},), got {arr.shape}")
     arr = np.ascontiguousarray(arr, dtype=np.float64)
     bad = np.flatnonzero(~np.isfinite(arr))
     if bad.size:
-        raise ValueError(
+        raise error(
             f"{name}: contains NaN or inf at index {int(bad[0])} (value {arr[bad[0]]}); "
             "all entries must be finite"
         )
     return arr
+
+
+def array(name: str, value: Any, shape: tuple[int | None, ...], what: str, *,
+          error: type[ValueError] = ValueError) -> np.ndarray:
+    """A finite float array of a given shape.
+
+    Parameters
+    ----------
+    name : str
+        The field's name, for the message.
+    value : array_like
+        Numbers, nested as ``shape`` says.
+    shape : tuple of int or None
+        Required shape; None on an axis allows any length >= 1 there.
+    what : str
+        What is allowed, in words, for the message (e.g. ``"three numbers [x, y, z] (m)"``).
+    error : type
+        The ``ValueError`` subclass to raise.
+
+    Returns
+    -------
+    ndarray
+        A new float64 array.
+
+    Raises
+    ------
+    ValueError
+        (of class ``error``) if ``value`` is not numbers of that shape, all finite.
+    """
+    if isinstance(value, str) or value is None:
+        raise error(f"{name} = {show(value)}: must be {what}")
+    try:
+        a = np.array(value, dtype=float)
+    except (TypeError, ValueError):
+        raise error(f"{name} = {show(value)}: must be {what}") from None
+    ok = a.ndim == len(shape) and all(
+        (n is None and m >= 1) or m == n for m, n in zip(a.shape, shape, strict=False)
+    )
+    if not ok:
+        raise error(f"{name} = {show(value)}: must be {what}, got shape {a.shape}")
+    if not np.all(np.isfinite(a)):
+        raise error(f"{name} = {show(value)}: must contain only finite numbers")
+    return a
+
+
+def choice(name: str, value: Any, allowed: Iterable[str], *,
+           error: type[ValueError] = ValueError) -> str:
+    """One of a set of names.
+
+    Parameters
+    ----------
+    name : str
+        The field's name, for the message.
+    value : object
+        The value to check.
+    allowed : iterable of str
+        The names accepted, in the order the message lists them.
+    error : type
+        The ``ValueError`` subclass to raise.
+
+    Returns
+    -------
+    str
+        ``value``.
+
+    Raises
+    ------
+    ValueError
+        (of class ``error``) if ``value`` is not one of ``allowed``.
+    """
+    names = tuple(allowed)
+    if not isinstance(value, str) or value not in names:
+        raise error(f"{name} = {show(value)}: allowed are " + ", ".join(names))
+    return value
