@@ -35,8 +35,10 @@ sys.path.insert(0, os.path.dirname(__file__))
 from _common import machine, median_time  # noqa: E402
 
 import slungload as sl  # noqa: E402
+from slungload.environment.base import zero_rows  # noqa: E402
+from slungload.models.registry import model_code  # noqa: E402
 from slungload.scenario import load_scenario  # noqa: E402
-from slungload.sim import MODEL_NE, run_compiled  # noqa: E402
+from slungload.sim.loop import run_compiled  # noqa: E402
 
 DURATION = 40.0
 REPEATS = 9
@@ -99,14 +101,14 @@ def _in_process() -> None:
     out_y, out_Uc, out_Ua = np.empty((n + 1, 16)), np.empty((n + 1, 4)), np.empty((n + 1, 4))
     out_T = np.empty(n + 1)
     out_k = np.empty(n + 1, dtype=np.int64)
-    sched = np.zeros((1, 4))
+    d = zero_rows(n + 1)
+    mcode = model_code(plant)
 
     def loop() -> None:
         comp.state[:] = state0
-        n_rec, ev, _ = run_compiled(MODEL_NE, x0, plant.p, sc.dt, n, sc.substeps, comp.kind,
-                                    comp.gains, comp.state, comp.model_params, sched,
-                                    ref_packed, lim, lim, 1, out_k, out_y, out_Uc, out_Ua,
-                                    out_T)
+        n_rec, ev, _ = run_compiled(mcode, x0, plant.p, sc.dt, n, sc.substeps, comp.kind,
+                                    comp.gains, comp.state, comp.model_params, ref_packed, d,
+                                    lim, lim, 1, out_k, out_y, out_Uc, out_Ua, out_T)
         assert ev == 0 and n_rec == n + 1
 
     loop()

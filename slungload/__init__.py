@@ -15,22 +15,17 @@ from slungload._compile_cache import configure as _configure_cache  # noqa: E402
 _configure_cache()  # before any compiled function is defined
 
 from slungload import shaping, trajectories  # noqa: E402
-from slungload.control.base import (  # noqa: E402
-    ConstantCommand,
-    Controller,
-    OpenLoopSchedule,
-    ReferenceSample,
-)
-from slungload.control.gains import MBAGains, PIDGains  # noqa: E402
-from slungload.control.model_based import ModelBasedController  # noqa: E402
-from slungload.control.pid import PIDController  # noqa: E402
-from slungload.dynamics.lagrange import LagrangeModel  # noqa: E402
-from slungload.dynamics.newton_euler import NewtonEulerModel  # noqa: E402
+from slungload.control.base import Controller, ReferenceSample  # noqa: E402
+from slungload.control.model_based import MBAGains, ModelBasedController  # noqa: E402
+from slungload.control.open_loop import ConstantCommand, OpenLoopSchedule  # noqa: E402
+from slungload.control.pid import PIDController, PIDGains  # noqa: E402
+from slungload.events import Event  # noqa: E402
+from slungload.models import LagrangeModel, Model, NewtonEulerModel  # noqa: E402
 from slungload.params import ParamError, Params  # noqa: E402
-from slungload.reference import Reference, Trajectory  # noqa: E402
-from slungload.results import Event, SimResult  # noqa: E402
+from slungload.results import SimResult  # noqa: E402
 from slungload.scenario import load_scenario, run_scenario  # noqa: E402
 from slungload.sim import initial_state, simulate  # noqa: E402
+from slungload.trajectories.base import Reference, Trajectory  # noqa: E402
 
 __all__ = [
     "ConstantCommand",
@@ -38,6 +33,7 @@ __all__ = [
     "Event",
     "LagrangeModel",
     "MBAGains",
+    "Model",
     "ModelBasedController",
     "NewtonEulerModel",
     "OpenLoopSchedule",

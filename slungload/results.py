@@ -15,56 +15,36 @@ from pathlib import Path
 
 import numpy as np
 
+from slungload.events import EVENT_NONE, Event, event_from_code
+from slungload.models.state import ALPHA, BETA, PHI, TAUT_CABLE, THETA, StateLayout
 from slungload.params import Params
 
-__all__ = ["SimResult", "Event", "event_from_code", "write_atomic", "EVENT_NONE"]
+__all__ = ["SimResult", "Event", "event_from_code", "write_atomic", "EVENT_NONE", "CSV_COLUMNS",
+           "csv_columns"]
 
-EVENT_NONE = 0
-_EVENTS = {
-    1: ("slack_cable", "the cable tension would go negative (the cable would go slack)"),
-    2: ("non_finite_state", "the state or the command became NaN or infinite (divergence)"),
-    3: ("pitch_singularity", "the pitch came near +-90 deg, where the Euler angles are singular"),
-    4: ("cable_angle_singularity",
-        "the cable angle alpha came near +-90 deg (cable horizontal), where the swing "
-        "coordinates are singular"),
-}
-
-#: Column names of trajectory.csv, in order.
-CSV_COLUMNS = (
-    "t", "x", "y", "z", "phi", "theta", "psi", "alpha", "beta",
-    "x_dot", "y_dot", "z_dot", "phi_dot", "theta_dot", "psi_dot", "alpha_dot", "beta_dot",
-    "x_ref", "y_ref", "z_ref", "yaw_ref", "swing_deg", "tension_N",
-    "U1_N", "U2_Nm", "U3_Nm", "U4_Nm",
-)
+#: Columns of trajectory.csv after the state's: reference, swing, tension, commands.
+_CSV_TAIL = ("x_ref", "y_ref", "z_ref", "yaw_ref", "swing_deg", "tension_N",
+             "U1_N", "U2_Nm", "U3_Nm", "U4_Nm")
 
 
-@dataclass(frozen=True)
-class Event:
-    """Why a run stopped early.
+def csv_columns(layout: StateLayout = TAUT_CABLE) -> tuple[str, ...]:
+    """Column names of trajectory.csv for a model's state layout, in order.
 
-    Attributes
+    Parameters
     ----------
-    name : str
-        ``slack_cable``, ``non_finite_state``, ``pitch_singularity`` or
-        ``cable_angle_singularity``.
-    time : float
-        Time (s) of the control instant at which it was detected.
-    message : str
-        A sentence saying what happened.
+    layout : StateLayout
+        The model's state layout.
+
+    Returns
+    -------
+    tuple of str
+        ``t``, the state's names, then the reference, swing, tension and command columns.
     """
-
-    name: str
-    time: float
-    message: str
-
-    def to_dict(self) -> dict:
-        return {"name": self.name, "time_s": self.time, "message": self.message}
+    return ("t", *layout.names, *_CSV_TAIL)
 
 
-def event_from_code(code: int, time: float) -> Event:
-    """The :class:`Event` for a code of the compiled loop."""
-    name, msg = _EVENTS[code]
-    return Event(name=name, time=time, message=f"stopped at t = {time:.4g} s: {msg}")
+#: Column names of trajectory.csv for the taut-cable models.
+CSV_COLUMNS = csv_columns(TAUT_CABLE)
 
 
 def write_atomic(path: str | os.PathLike, text: str) -> None:
@@ -96,8 +76,8 @@ class SimResult:
     ----------
     t : ndarray, shape (N,)
         Control instants (s).
-    state : ndarray, shape (N, 16)
-        ``[q, q_dot]`` at each instant.
+    state : ndarray, shape (N, n)
+        ``[q, q_dot]`` at each instant, laid out as ``layout`` says.
     U_cmd : ndarray, shape (N, 4)
         Command from the controller (N, N m).
     U : ndarray, shape (N, 4)
@@ -117,6 +97,10 @@ class SimResult:
         Time (s) from which the reference is at rest (inf if never).
     event : Event or None
         Why the run stopped early, if it did.
+    info : dict
+        What produced the run (scenario, shaper, gains, ...), for files.
+    layout : StateLayout
+        Names and units of the state (the model's).
     """
 
     t: np.ndarray
@@ -132,17 +116,18 @@ class SimResult:
     rest_time: float = math.inf
     event: Event | None = None
     info: dict = field(default_factory=dict)
+    layout: StateLayout = TAUT_CABLE
 
     # ------------------------------------------------------------------ views
     @property
     def q(self) -> np.ndarray:
-        """Generalized coordinates (N, 8): x, y, z (m), phi, theta, psi, alpha, beta (rad)."""
-        return self.state[:, :8]
+        """Generalized coordinates (N, n_q): x, y, z (m), phi, theta, psi, alpha, beta (rad)."""
+        return self.state[:, :self.layout.n_q]
 
     @property
     def qd(self) -> np.ndarray:
-        """Generalized velocities (N, 8) (m/s, rad/s)."""
-        return self.state[:, 8:]
+        """Generalized velocities (N, n_q) (m/s, rad/s)."""
+        return self.state[:, self.layout.n_q:]
 
     @property
     def position(self) -> np.ndarray:
@@ -162,7 +147,7 @@ class SimResult:
     @property
     def swing(self) -> np.ndarray:
         """Cable angle from the downward vertical (N,) (rad)."""
-        c = np.clip(np.cos(self.state[:, 6]) * np.cos(self.state[:, 7]), -1.0, 1.0)
+        c = np.clip(np.cos(self.state[:, ALPHA]) * np.cos(self.state[:, BETA]), -1.0, 1.0)
         return np.arccos(c)
 
     @property
@@ -173,7 +158,7 @@ class SimResult:
     @property
     def load_position(self) -> np.ndarray:
         """Load position ``p - r n`` (N, 3) (m)."""
-        a, b = self.state[:, 6], self.state[:, 7]
+        a, b = self.state[:, ALPHA], self.state[:, BETA]
         n = np.column_stack([np.cos(a) * np.sin(b), -np.sin(a), np.cos(a) * np.cos(b)])
         return self.position - self.params.cable_length * n
 
@@ -217,7 +202,7 @@ class SimResult:
         """
         err = np.linalg.norm(self.position_error, axis=1)
         sw = self.swing_deg
-        phi, theta = self.state[:, 3], self.state[:, 4]
+        phi, theta = self.state[:, PHI], self.state[:, THETA]
         tilt = np.degrees(np.arccos(np.clip(np.cos(phi) * np.cos(theta), -1.0, 1.0)))
         rest = self.t >= self.rest_time - 1e-12
         settled = self.t >= self.rest_time + settle_time - 1e-12
@@ -251,7 +236,7 @@ class SimResult:
 
     # ------------------------------------------------------------------ files
     def table(self) -> np.ndarray:
-        """The rows of trajectory.csv, shape (N, len(CSV_COLUMNS))."""
+        """The rows of trajectory.csv, shape (N, len(columns))."""
         return np.column_stack([
             self.t, self.state, self.ref_pos, self.reference[:, 9], self.swing_deg,
             self.tension, self.U,
@@ -260,9 +245,9 @@ class SimResult:
     def to_csv(self, path: str | os.PathLike, every: int = 1) -> None:
         """Write trajectory.csv: a header naming the columns, one row per sample.
 
-        Columns (``CSV_COLUMNS``): t (s); x, y, z (m); phi, theta, psi, alpha, beta (rad);
-        their rates; x_ref, y_ref, z_ref (m); yaw_ref (rad); swing_deg; tension_N;
-        U1_N, U2_Nm, U3_Nm, U4_Nm (delivered).
+        Columns (:func:`csv_columns` of the model's layout): t (s); x, y, z (m); phi,
+        theta, psi, alpha, beta (rad); their rates; x_ref, y_ref, z_ref (m); yaw_ref (rad);
+        swing_deg; tension_N; U1_N, U2_Nm, U3_Nm, U4_Nm (delivered).
 
         Parameters
         ----------
@@ -276,8 +261,8 @@ class SimResult:
         if not isinstance(every, int) or every < 1:
             raise ValueError(f"every = {every!r}: must be an integer >= 1")
         buf = io.StringIO()
-        np.savetxt(buf, self.table()[::every], delimiter=",", header=",".join(CSV_COLUMNS),
-                   comments="", fmt="%.10g")
+        np.savetxt(buf, self.table()[::every], delimiter=",",
+                   header=",".join(csv_columns(self.layout)), comments="", fmt="%.10g")
         write_atomic(path, buf.getvalue())
 
     def metrics_json(self, **kwargs: float) -> str:

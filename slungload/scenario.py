@@ -25,7 +25,6 @@ user's own TOML file works the same way. Sections and keys:
 
 from __future__ import annotations
 
-import dataclasses
 import math
 import tomllib
 from dataclasses import dataclass, field
@@ -35,17 +34,14 @@ from typing import Any
 
 import numpy as np
 
+from slungload.control import registry as controllers
 from slungload.control.base import Controller
-from slungload.control.gains import GainError, MBAGains, PIDGains
-from slungload.control.model_based import ModelBasedController
-from slungload.control.pid import PIDController
-from slungload.dynamics.lagrange import LagrangeModel
-from slungload.dynamics.newton_euler import NewtonEulerModel
+from slungload.control.gains import GainError, Gains
+from slungload.models import registry as models
 from slungload.params import ParamError, Params
-from slungload.reference import Trajectory
 from slungload.results import SimResult
 from slungload.sim import initial_state, simulate
-from slungload.trajectories import TRAJECTORIES, make_trajectory
+from slungload.trajectories import TRAJECTORIES, Trajectory, make_trajectory
 
 __all__ = [
     "Scenario",
@@ -56,8 +52,9 @@ __all__ = [
     "CONTROLLERS",
 ]
 
-CONTROLLERS = ("mba", "pid")
-MODELS = ("newton_euler", "lagrange")
+#: Controller and model names a scenario may give (the registries').
+CONTROLLERS = tuple(controllers.CONTROLLERS)
+MODELS = tuple(models.MODELS)
 SHAPER_TUNINGS = ("pendulum", "closed-loop")
 
 _SECTIONS: dict[str, dict[str, type | tuple]] = {
@@ -247,21 +244,9 @@ def _read(scenario: str | Path) -> tuple[str, str]:
     )
 
 
-def _make_gains(kind: str, gains: str | dict, src: str = "gains") -> MBAGains | PIDGains:
-    cls = MBAGains if kind == "mba" else PIDGains
+def _make_gains(kind: str, gains: str | dict | Gains, src: str = "gains") -> Gains:
     try:
-        if isinstance(gains, str):
-            return cls.preset(gains)
-        if isinstance(gains, MBAGains | PIDGains):
-            if not isinstance(gains, cls):
-                raise GainError(f"{type(gains).__name__} given for controller {kind!r}")
-            return gains
-        allowed = [f.name for f in dataclasses.fields(cls)]
-        for key in gains:
-            if key not in allowed:
-                raise GainError(f"unknown gain {key!r} for {kind}; allowed are "
-                                + ", ".join(allowed))
-        return cls(**gains)
+        return controllers.make_gains(kind, gains)
     except GainError as exc:
         raise _err(src, f"[controller] {exc}") from None
 
@@ -272,7 +257,7 @@ def run_scenario(
     shaper: Any = None,
     *,
     params: Params | None = None,
-    gains: str | dict | MBAGains | PIDGains | None = None,
+    gains: str | dict | Gains | None = None,
     duration: float | None = None,
     model: str | None = None,
     shaper_tuning: str = "pendulum",
@@ -283,8 +268,10 @@ def run_scenario(
     ----------
     scenario : str, Path or Scenario
         A built-in name (``"circle"``, ``"square"``, ...), a TOML path, or a loaded scenario.
-    controller : {"mba", "pid"} or Controller, optional
-        Overrides the scenario's controller; a Controller instance plugs in your own.
+    controller : str or Controller, optional
+        A registered name (``"mba"``, ``"pid"``, see
+        :data:`slungload.control.registry.CONTROLLERS`) or a Controller instance.
+        Overrides the scenario's controller; an instance plugs in your own.
     shaper : str, Shaper or None, optional
         Input shaper for the reference: a name with options (``"zvd"``,
         ``"ei(v_tol=0.02)"``, designed for sqrt(g / r) of the plant's cable length unless
@@ -292,7 +279,7 @@ def run_scenario(
         it is, e.g. deliberately mis-tuned), or ``"none"``. Default: the scenario's.
     params : Params, optional
         Overrides the scenario's plant parameters (the controller's model uses them too).
-    gains : str, dict, MBAGains or PIDGains, optional
+    gains : str, dict or Gains, optional
         Overrides the scenario's gains (preset name or gain values).
     duration : float, optional
         Simulated time (s); default the scenario's, else the (shaped) trajectory's.
@@ -317,7 +304,7 @@ def run_scenario(
     mname = model or sc.model
     if mname not in MODELS:
         raise ScenarioError(f"model = {mname!r}: allowed are " + ", ".join(MODELS))
-    plant = NewtonEulerModel(p) if mname == "newton_euler" else LagrangeModel(p)
+    plant = models.model_class(mname)(p)
 
     if isinstance(controller, Controller):
         ctrl = controller
@@ -332,8 +319,7 @@ def run_scenario(
             g = sc.gains if ckind == sc.controller else "tuned"
         gobj = _make_gains(ckind, g)
         gains_used = gobj.as_dict()
-        ctrl = (ModelBasedController(p, gobj) if ckind == "mba"
-                else PIDController(p, gobj, dt=sc.dt))
+        ctrl = controllers.controller_class(ckind)(p, gobj, dt=sc.dt)
 
     if shaper_tuning not in SHAPER_TUNINGS:
         raise ScenarioError(f"shaper_tuning = {shaper_tuning!r}: allowed are "
@@ -375,12 +361,12 @@ def _shaped(sc: Scenario, p: Params, shaper: Any,
     if spec is None or (isinstance(spec, str) and spec.strip().lower() == "none"):
         return sc.trajectory, None
     from slungload.shaping.apply import shape
-    from slungload.shaping.shapers import Shaper
+    from slungload.shaping.base import Shaper
 
     if isinstance(spec, Shaper):
         sh = spec
     elif isinstance(spec, str) and mode is not None:
-        from slungload.shaping.shapers import design_from_spec
+        from slungload.shaping.registry import design_from_spec
 
         w, zeta = mode
         sh = design_from_spec(spec, frequency=w, damping=min(max(zeta, 0.0), 0.5))
@@ -395,7 +381,7 @@ def _shaped(sc: Scenario, p: Params, shaper: Any,
 
 
 def _design(kind: str, p: Params, damping: float, frequency: float | None) -> Any:
-    from slungload.shaping.shapers import design_from_spec
+    from slungload.shaping.registry import design_from_spec
 
     if frequency is None:
         return design_from_spec(kind, cable_length=p.cable_length, damping=damping, g=p.g)

@@ -39,7 +39,8 @@ def show(value: Any, limit: int = 80) -> str:
     Parameters
     ----------
     value : object
-        Anything; numpy arrays are shown as lists.
+        Anything; numpy arrays are shown as lists and numpy scalars as Python numbers
+        (``-1.0``, not ``np.float64(-1.0)``).
     limit : int
         Largest length of the text.
 
@@ -48,7 +49,7 @@ def show(value: Any, limit: int = 80) -> str:
     str
         The repr, whitespace collapsed, cut with ``...`` if longer than ``limit``.
     """
-    text = repr(value.tolist()) if isinstance(value, np.ndarray) else repr(value)
+    text = repr(value.tolist()) if isinstance(value, np.ndarray | np.generic) else repr(value)
     text = " ".join(text.split())
     return text if len(text) <= limit else text[: limit - 3] + "..."
 

@@ -11,6 +11,7 @@ import pytest
 
 import slungload as sl
 from slungload import analysis as an
+from slungload.cli import modes as modes_cli
 
 HOVER = (0.0, 0.0, 3.0)
 
@@ -250,7 +251,7 @@ def test_report_and_cli(params):
     assert "| pid | tuned | yes |" in text
     assert "all modes" in text
     parser = argparse.ArgumentParser()
-    an.register(parser.add_subparsers())
+    modes_cli.register(parser.add_subparsers())
     args = parser.parse_args(["modes", "--controller", "pid", "--gains", "tuned", "--json"])
     buf = io.StringIO()
     with contextlib.redirect_stdout(buf):

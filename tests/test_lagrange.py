@@ -1,4 +1,4 @@
-"""Tests of the Lagrange model (slungload.dynamics.lagrange and its generated code).
+"""Tests of the Lagrange model (slungload.models.lagrange and its generated code).
 
 Expected values come from the physics (closed forms worked out by hand from
 T = 1/2 m |p_dot|^2 + 1/2 m_L |p_L_dot|^2 + 1/2 omega^T J omega, p_L = p - r n), from
@@ -13,19 +13,19 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from slungload.dynamics import _lagrange_generated as gen
-from slungload.dynamics import lagrange_derivation
-from slungload.dynamics.lagrange import (
-    LagrangeModel,
-    lagrange_accelerations,
-    lagrange_derivative,
-)
 from slungload.frames import (
     body_rate_matrix,
     cable_direction,
     cable_direction_dot,
     cable_jacobian,
     rotation,
+)
+from slungload.models import _lagrange_generated as gen
+from slungload.models import lagrange_derivation
+from slungload.models.lagrange import (
+    LagrangeModel,
+    lagrange_accelerations,
+    lagrange_derivative,
 )
 from slungload.params import Params
 from slungload.validation import as_vector
@@ -336,7 +336,7 @@ def test_derivative_for_simulator():
     q, qd = random_state(rng)
     U = np.array([9.0, 0.1, -0.2, 0.05])
     dy = np.empty(16)
-    T = lagrange_derivative(np.concatenate([q, qd]), *U, P0.to_array(), dy)
+    T = lagrange_derivative(0.0, np.concatenate([q, qd]), U, np.zeros(9), P0.to_array(), dy)
     model = LagrangeModel(P0)
     np.testing.assert_array_equal(dy[:8], qd)
     np.testing.assert_allclose(dy[8:], model.accelerations(q, qd, U), rtol=1e-15)

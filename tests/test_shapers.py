@@ -1,4 +1,5 @@
-"""Tests of slungload.shaping.shapers and the ``slungload shaper`` command.
+"""Tests of the shapers (slungload.shaping: base, zv_family, ei_family, registry, template,
+the shapers shim) and the ``slungload shaper`` command.
 
 Expected values come from theory: the paper's eqs. 37 to 39, closed forms of the residual
 vibration, the literature's insensitivity table (shared/REFERENCES.md) and independent
@@ -28,10 +29,13 @@ from slungload.shaping import (
     canonical_kind,
     design,
     design_from_spec,
+    ei_family,
     insensitivity,
     parse_spec,
+    registry,
     residual_vibration,
     sensitivity_curve,
+    template,
 )
 from slungload.shaping import shapers as shapers_module
 
@@ -535,4 +539,55 @@ def test_ei_cache_is_not_shared_state():
     a = design("ei3", frequency=1.0, damping=0.12)
     b = design("ei3", frequency=1.0, damping=0.12)
     assert a == b and a.times is not b.times
-    assert shapers_module._ei_damped.cache_info().hits >= 1
+    assert ei_family._ei_damped.cache_info().hits >= 1
+
+
+# --------------------------------------------------------------------------------------------
+# The module layout: the compatibility shim and the template of a new kind
+# --------------------------------------------------------------------------------------------
+
+
+def test_shapers_shim_reexports_the_public_names():
+    from slungload.shaping import base
+
+    homes = {name: getattr(module, name) for module in (base, registry)
+             for name in module.__all__}
+    for name in shapers_module.__all__:
+        assert getattr(shapers_module, name) is homes[name]
+    assert shapers_module.G_STANDARD == G
+
+
+@pytest.mark.parametrize("zeta", [0.0, 0.05, 0.3, 0.7])
+def test_template_design_meets_the_contract(zeta):
+    """The template's design function: first impulse at 0, increasing times, positive
+    amplitudes summing to 1, and no residual vibration at the design frequency (eq. 30)."""
+    assert template.TEMPLATE_KIND.name not in REGISTRY  # a template, not a registered kind
+    times, amps = template.TEMPLATE_KIND.make(zeta)
+    assert times[0] == 0.0 and np.all(np.diff(times) > 0.0)
+    assert np.all(amps > 0.0) and amps.sum() == pytest.approx(1.0, abs=1e-15)
+    w = 3.13  # rad/s; the design function works at 1 rad/s, times in units of 1 / omega_n
+    sh = Shaper(times / w, amps, kind="template_zv", frequency=w, damping=zeta)
+    assert residual_vibration(sh, w, zeta) < 1e-12
+    assert residual_vibration(sh, w, zeta) == pytest.approx(eq30(sh, w, zeta), abs=1e-13)
+    # half a damped period long; undamped, V(r omega) = |cos(pi r / 2)| (two equal impulses)
+    assert sh.duration == pytest.approx(math.pi / (w * math.sqrt(1 - zeta**2)), rel=1e-14)
+    if zeta == 0.0:
+        r = np.linspace(0.0, 3.0, 31)
+        np.testing.assert_allclose(residual_vibration(sh, r * w), np.abs(np.cos(np.pi * r / 2)),
+                                   atol=1e-14)
+
+
+def test_template_registers_with_one_line(monkeypatch):
+    """Registering the template kind (one REGISTRY entry) makes design() produce it."""
+    kind = template.TEMPLATE_KIND
+    monkeypatch.setitem(registry.REGISTRY, kind.name, kind)
+    monkeypatch.setitem(registry._ALIASES, kind.name, kind.name)
+    sh = design("Template_ZV", frequency=2.0, damping=0.1)
+    assert sh.kind == "template_zv" and sh.options == {}
+    assert sh.times[0] == 0.0 and sh.amplitudes.sum() == pytest.approx(1.0, abs=1e-15)
+    assert residual_vibration(sh, 2.0, 0.1) < 1e-12
+    zv = design("zv", frequency=2.0, damping=0.1)
+    np.testing.assert_allclose(sh.times, zv.times, rtol=1e-14)
+    np.testing.assert_allclose(sh.amplitudes, zv.amplitudes, rtol=1e-14)
+    with pytest.raises(ShaperError, match="damping"):
+        design("template_zv", frequency=2.0, damping=1.0)

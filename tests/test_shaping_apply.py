@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from slungload.reference import Reference, Trajectory
 from slungload.shaping import ShapedTrajectory, Shaper, design, shape
+from slungload.trajectories import Reference, Trajectory
 
 G = 9.80665
 

@@ -7,7 +7,7 @@ import pytest
 from scipy.integrate import solve_ivp
 
 import slungload as sl
-from slungload.dynamics.newton_euler import ne_accelerations
+from slungload.models.newton_euler import ne_accelerations
 
 
 def test_rk4_matches_a_tight_reference_solution(params):

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from slungload.reference import Reference, Trajectory
+import slungload.reference
 from slungload.trajectories import (
     TRAJECTORIES,
     ArcSegment,
@@ -17,11 +17,15 @@ from slungload.trajectories import (
     LineCurveLine,
     LineSegment,
     PiecewisePath,
+    Reference,
     Square,
     TakeOff,
+    Trajectory,
+    TrajectoryError,
     Waypoints,
     make_trajectory,
 )
+from slungload.trajectories.template import StraightMove
 
 WP_POINTS = [[0.0, 0.0, 2.0], [1.0, 0.5, 2.5], [2.0, 2.0, 3.0], [0.5, 3.0, 3.0]]
 WP_TIMES = [0.0, 3.0, 7.0, 12.0]
@@ -442,3 +446,78 @@ def test_bad_input_raises_one_line_value_error(build, name: str) -> None:
 def test_bad_times_to_evaluate() -> None:
     with pytest.raises(ValueError, match="t:"):
         Circle().evaluate([0.0, float("nan")])
+
+
+# ---------------------------------------------------------------------------- package layout
+def test_old_import_path_and_package_names() -> None:
+    # slungload.reference is a compatibility shim: the same classes, not copies.
+    assert slungload.reference.Trajectory is Trajectory
+    assert slungload.reference.Reference is Reference
+    assert slungload.reference.REF_WIDTH == 12
+    import slungload.trajectories as pkg
+
+    assert set(pkg.__all__) >= {"TrajectoryError", "Hover", "TakeOff", "Linear", "Circle",
+                                "LineSegment", "ArcSegment", "PiecewisePath", "LineCurveLine",
+                                "Square", "Waypoints", "TRAJECTORIES", "make_trajectory",
+                                "TAKEOFF_A3", "TAKEOFF_A2", "TAKEOFF_CLIMB_TIME"}
+    assert all(hasattr(pkg, name) for name in pkg.__all__)
+    assert issubclass(TrajectoryError, ValueError)
+
+
+# ---------------------------------------------------------------------------- the template
+def test_template_meets_the_contract() -> None:
+    """The template's class keeps the contract of slungload.trajectories.base.
+
+    Expected values from the definition: p = a + (b - a) s(t/T) with
+    s(u) = 10 u^3 - 15 u^4 + 6 u^5, so s(1/2) = 1/2, s'(1/2) = 15/8 and s''(1/2) = 0.
+    """
+    a, b, T = np.array([1.0, -2.0, 3.0]), np.array([4.0, 2.0, 3.0]), 5.0
+    tr = StraightMove(start=a, end=b, move_time=T, hold=2.0)
+    assert isinstance(tr, Trajectory)
+    assert tr.rest_time == T and tr.duration == T + 2.0
+    assert StraightMove not in TRAJECTORIES.values()  # a template, not registered
+    assert repr(tr).startswith("StraightMove(start=[1.0, -2.0, 3.0]")
+
+    # Arrays in, arrays of the right shapes out; a scalar gives one sample.
+    t = np.linspace(-3.0, T + 3.0, 20_001)
+    ref = tr.evaluate(t)
+    assert isinstance(ref, Reference)
+    assert ref.pos.shape == ref.vel.shape == ref.acc.shape == (t.size, 3)
+    assert ref.yaw.shape == ref.yaw_rate.shape == ref.yaw_acc.shape == (t.size,)
+    np.testing.assert_array_equal(ref.t, t)
+    assert np.all(np.isfinite(ref.packed()))
+    one = tr.evaluate(1.3)
+    assert one.pos.shape == (1, 3)
+    np.testing.assert_allclose(one.packed()[0], tr.evaluate([0.0, 1.3]).packed()[1])
+
+    # Values from calculus: midpoint, peak speed along b - a, no acceleration there.
+    mid = tr.evaluate(T / 2.0)
+    np.testing.assert_allclose(mid.pos[0], (a + b) / 2.0, atol=1e-12)
+    np.testing.assert_allclose(mid.vel[0], 15.0 / 8.0 * (b - a) / T, atol=1e-12)
+    np.testing.assert_allclose(mid.acc[0], 0.0, atol=1e-12)
+    # s''(u) = 60 u (1 - u)(1 - 2u): at u = 1/4 it is 45/8.
+    np.testing.assert_allclose(tr.evaluate(T / 4.0).acc[0], 45.0 / 8.0 * (b - a) / T**2,
+                               atol=1e-12)
+
+    # At rest outside [0, rest_time): start held before, end held after, exactly.
+    before = tr.evaluate([-100.0, -1.0, -1e-9])
+    after = tr.evaluate([T, T + 1e-6, T + 1000.0])
+    np.testing.assert_allclose(before.pos, np.tile(a, (3, 1)), atol=1e-12)
+    np.testing.assert_allclose(after.pos, np.tile(b, (3, 1)), atol=1e-12)
+    for r in (before, after):
+        for arr in (r.vel, r.acc, r.yaw, r.yaw_rate, r.yaw_acc):
+            np.testing.assert_array_equal(arr, 0.0)
+
+    # Velocity and acceleration are the derivatives, across both ends too (C2).
+    h = 1e-4
+    tt = np.arange(-1.0, T + 1.0, h)
+    r = tr.evaluate(tt)
+    np.testing.assert_allclose(fd(r.pos, h), r.vel[1:-1], atol=1e-6)
+    np.testing.assert_allclose(fd(r.vel, h), r.acc[1:-1], atol=5e-5)
+
+    # Bad arguments raise a one-line TrajectoryError naming them.
+    for kwargs, name in [({"move_time": 0.0}, "move_time"), ({"hold": -1.0}, "hold"),
+                         ({"start": (0, 0)}, "start"), ({"end": "here"}, "end")]:
+        with pytest.raises(TrajectoryError, match=name) as info:
+            StraightMove(**kwargs)
+        assert "\n" not in str(info.value)

@@ -1,4 +1,4 @@
-"""Tests of slungload.dynamics.verify (paper section 2.2.4) and the figures it draws."""
+"""Tests of slungload.paper.verification (paper section 2.2.4) and the figures it draws."""
 
 from __future__ import annotations
 
@@ -10,7 +10,7 @@ import pytest
 
 import slungload as sl
 from slungload.cli import main
-from slungload.dynamics.verify import (
+from slungload.paper.verification import (
     CASES,
     FIG3_NAME,
     FIG4_NAME,
@@ -205,7 +205,7 @@ def test_cli_out_must_be_a_directory(tmp_path, capsys):
 def test_save_figure_is_atomic_and_closes(tmp_path):
     import matplotlib.pyplot as plt
 
-    from slungload import plots
+    from slungload.report import figures as plots
 
     fig, (ax,) = plots.new_figure(title=plots.paper_title(0, "test"))
     ax.plot([0.0, 1.0], [0.0, 1.0], label="line")

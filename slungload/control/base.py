@@ -1,18 +1,41 @@
-"""The controller interface the simulator calls at the control rate.
+"""The controller contract: what the simulator calls at the control rate.
 
 A controller maps ``(t, state, reference sample)`` to the command ``U = [U1, U2, U3, U4]``
 (thrust in N along body z, body torques in N m). The simulator holds each command for one
-control period (zero-order hold) and applies the rotor limits to it.
+control period (zero-order hold) and applies the rotor limits to it. Three ways in:
 
-Two ways to plug a controller in:
+- **A function** ``f(t, state, ref) -> U``, or a :class:`Controller` subclass with
+  :meth:`Controller.update` (and :meth:`Controller.reset` if it keeps state). The simulator
+  calls it from Python once per control period; the plant is still integrated by
+  compiled code.
+- **A compiled controller** runs inside the compiled loop, with no Python per step. To
+  add one (copy :mod:`slungload.control.template`):
 
-- Python: subclass :class:`Controller` and implement :meth:`Controller.update` (and
-  :meth:`Controller.reset` if it keeps state), or pass any callable
-  ``f(t, state, ref) -> U``. The simulator then calls it once per control period from
-  Python; the plant is still integrated by compiled code.
-- Compiled: the built-in controllers also describe themselves by :meth:`Controller.compiled`
-  (a kind number, a gain array and a state array), so the simulator runs the whole loop in
-  compiled code with no Python work per step.
+  1. Write its gains as a dataclass deriving from :class:`~slungload.control.gains.Gains`
+     (fields, per-axis ``TRIPLES``, ``PRESETS`` with at least ``"tuned"``, and
+     ``to_array(params)`` laid out by module-level ``G_*`` indices).
+  2. Write its update as a numba function (``@njit(cache=True, error_model="numpy")``)
+     ``update(t, y, ref, gains, cstate, pm, dt, U) -> None``: ``t`` time (s); ``y`` the
+     measured state (read it by the named indices of :mod:`slungload.models.state`,
+     never by numbers); ``ref`` the packed reference row (indices ``R_*`` of
+     :mod:`slungload.trajectories.base`); ``gains`` the array of step 1; ``cstate`` its
+     memory (integrators, previous set-points), updated in place; ``pm`` the parameter
+     array of the controller's *own* model of the plant (``Params.to_array()``, which a
+     robustness study may make differ from the plant's); ``dt`` the control period (s);
+     ``U`` the output command (N, N m), written in place.
+  3. Subclass :class:`CompiledLoopController` with ``name``, ``gains_class``,
+     ``state_size`` (length of ``cstate``) and ``step = staticmethod(update)``; if its
+     memory affects the command, override :meth:`CompiledKind.memory` so that the
+     linearisation (:mod:`slungload.analysis`) carries it in the state.
+  4. Add one line to :mod:`slungload.control.registry` and regenerate the compiled
+     dispatch with ``python -m slungload.sim.dispatch`` (a test fails while it is out of
+     date). It is then reachable by name from TOML (``[controller] kind``), the command
+     line (``--controller``), :func:`slungload.run_scenario` and ``slungload modes``.
+
+What the simulator guarantees: :meth:`Controller.set_control_period` then
+:meth:`Controller.reset` before a run; then one call per control instant ``t_k = k dt``,
+in order, with the state measured exactly (no noise, no delay) and already checked to be
+finite and away from the coordinates' singularities.
 """
 
 from __future__ import annotations
@@ -22,26 +45,18 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from slungload.models.state import N_STATE
 from slungload.validation import as_vector
 
 __all__ = [
     "Controller",
-    "ConstantCommand",
-    "OpenLoopSchedule",
     "FunctionController",
     "ReferenceSample",
     "CompiledController",
+    "CompiledKind",
     "CompiledLoopController",
     "as_controller",
-    "KIND_SCHEDULE",
-    "KIND_MBA",
-    "KIND_PID",
 ]
-
-# Kinds the compiled simulator loop knows.
-KIND_SCHEDULE = 0  # a precomputed command per control step (constant or open loop)
-KIND_MBA = 1  # model-based (computed-torque) controller
-KIND_PID = 2  # cascaded PID
 
 
 @dataclass(frozen=True)
@@ -51,7 +66,8 @@ class CompiledController:
     Attributes
     ----------
     kind : int
-        One of the ``KIND_*`` constants.
+        The controller's code in the compiled dispatch (its position in
+        :data:`slungload.control.registry.COMPILED`).
     gains : ndarray
         Gains and settings, layout owned by the controller's module.
     state : ndarray
@@ -78,7 +94,7 @@ class ReferenceSample:
     yaw, yaw_rate, yaw_acc : float
         Desired yaw (rad) and its rates (rad/s, rad/s^2).
     row : ndarray, shape (12,)
-        The packed form (see :class:`slungload.reference.Reference`).
+        The packed form (see :class:`slungload.trajectories.base.Reference`).
     """
 
     __slots__ = ("t", "row")
@@ -151,62 +167,6 @@ class Controller:
         return None
 
 
-class ConstantCommand(Controller):
-    """A constant command U (open loop).
-
-    Parameters
-    ----------
-    U : array_like, shape (4,)
-        Thrust (N) and body torques (N m).
-    """
-
-    name = "constant"
-
-    def __init__(self, U: np.ndarray) -> None:
-        self.U = as_vector("U", U, 4)
-
-    def update(self, t: float, state: np.ndarray, ref: ReferenceSample) -> np.ndarray:
-        return self.U.copy()
-
-    def schedule(self, n_steps: int) -> np.ndarray:
-        """The command as a schedule: one row, held for all ``n_steps`` periods, (1, 4)."""
-        return self.U[None, :].copy()
-
-    def compiled(self) -> CompiledController:
-        return CompiledController(KIND_SCHEDULE, np.zeros(1), np.zeros(1), np.zeros(1))
-
-
-class OpenLoopSchedule(Controller):
-    """A precomputed command per control period (open loop), e.g. from inverse dynamics.
-
-    Parameters
-    ----------
-    U : array_like, shape (N, 4)
-        Command for control periods 0..N-1 (N, N m); the last row is held after the end.
-    """
-
-    name = "open_loop"
-
-    def __init__(self, U: np.ndarray) -> None:
-        U = np.asarray(U, dtype=float)
-        if U.ndim != 2 or U.shape[1] != 4 or U.shape[0] < 1:
-            raise ValueError(f"U: expected shape (N, 4) with N >= 1, got {U.shape}")
-        if not np.all(np.isfinite(U)):
-            raise ValueError("U: contains NaN or inf")
-        self.U = U
-
-    def update(self, t: float, state: np.ndarray, ref: ReferenceSample) -> np.ndarray:
-        raise RuntimeError("OpenLoopSchedule runs only through simulate() (it needs the step)")
-
-    def schedule(self, n_steps: int) -> np.ndarray:
-        """The command for each of ``n_steps`` control periods, shape (n_steps, 4)."""
-        idx = np.minimum(np.arange(n_steps), self.U.shape[0] - 1)
-        return self.U[idx]
-
-    def compiled(self) -> CompiledController:
-        return CompiledController(KIND_SCHEDULE, np.zeros(1), np.zeros(1), np.zeros(1))
-
-
 class FunctionController(Controller):
     """Wrap a plain function ``f(t, state, ref) -> U`` as a controller.
 
@@ -228,13 +188,102 @@ class FunctionController(Controller):
         return self.fn(t, state, ref)
 
 
-class CompiledLoopController(Controller):
-    """Shared body of the built-in controllers that also run inside the compiled loop.
+class CompiledKind(Controller):
+    """A controller whose update is compiled, so that it runs inside the compiled loop.
 
-    Subclasses set the class attributes ``gains_class`` (the gains dataclass, with a
-    ``preset(name)`` class method and ``to_array(params)``), ``kind`` (a ``KIND_*``
-    constant), ``state_size`` and ``step`` (the compiled update function
-    ``step(t, y, ref_row, gains, cstate, model_params, dt, U_out)``).
+    Subclasses set ``step`` (the compiled update, see the module contract) and
+    ``state_size``, and fill ``_gains``, ``_state`` and ``_pm`` in their constructor.
+    """
+
+    #: The compiled update ``step(t, y, ref, gains, cstate, pm, dt, U)``.
+    step: Callable
+    #: Length of the controller's memory ``cstate``.
+    state_size: int = 1
+    dt: float = 1e-3
+    _gains: np.ndarray
+    _state: np.ndarray
+    _pm: np.ndarray
+
+    def reset(self) -> None:
+        """Clear the memory (integrators, previous set-points)."""
+        self._state[:] = 0.0
+
+    def set_control_period(self, dt: float) -> None:
+        """Set the control period.
+
+        Parameters
+        ----------
+        dt : float
+            Control period (s).
+        """
+        self.dt = float(dt)
+
+    def update(self, t: float, state: np.ndarray, ref: ReferenceSample) -> np.ndarray:
+        """The command for the next control period, from Python (same code as compiled).
+
+        Parameters
+        ----------
+        t : float
+            Time (s).
+        state : ndarray, shape (16,)
+            ``[q, q_dot]`` measured (SI, rad).
+        ref : ReferenceSample
+            The reference at t.
+
+        Returns
+        -------
+        ndarray, shape (4,)
+            ``[U1 (N), U2, U3, U4 (N m)]``.
+        """
+        U = np.empty(4)
+        type(self).step(float(t), as_vector("state", state, N_STATE),
+                        np.asarray(ref.row, dtype=float), self._gains, self._state, self._pm,
+                        self.dt, U)
+        return U
+
+    def compiled(self) -> CompiledController | None:
+        """The controller's description for the compiled loop.
+
+        Returns
+        -------
+        CompiledController or None
+            Its dispatch code, gains, memory (shared, mutated by the loop) and model; None
+            if its update is not registered (then the simulator calls :meth:`update`).
+        """
+        from slungload.control.registry import compiled_code
+
+        code = compiled_code(type(self))
+        if code is None:
+            return None
+        return CompiledController(code, self._gains, self._state, self._pm)
+
+    @classmethod
+    def memory(cls, gains: np.ndarray) -> tuple[np.ndarray, np.ndarray, tuple[str, ...]]:
+        """The memory at steady operation and the entries a linearisation must carry.
+
+        Parameters
+        ----------
+        gains : ndarray
+            The gains array (``to_array``), which may switch parts of the memory off.
+
+        Returns
+        -------
+        c0 : ndarray, shape (state_size,)
+            The memory's fixed value at a hover (flags set as in steady operation).
+        index : ndarray of int64
+            The entries of the memory that affect the command (carried in the state of the
+            linearised closed loop).
+        names : tuple of str
+            Their names.
+        """
+        return np.zeros(max(cls.state_size, 1)), np.zeros(0, dtype=np.int64), ()
+
+
+class CompiledLoopController(CompiledKind):
+    """Shared body of the compiled feedback controllers (see the module contract).
+
+    Subclasses set the class attributes ``name``, ``gains_class`` (a
+    :class:`~slungload.control.gains.Gains` dataclass), ``state_size`` and ``step``.
 
     Parameters
     ----------
@@ -248,9 +297,6 @@ class CompiledLoopController(Controller):
     """
 
     gains_class: type
-    kind: int
-    state_size: int
-    step: Callable
 
     def __init__(self, params: object, gains: object = "tuned", dt: float = 1e-3) -> None:
         from slungload.params import require_params
@@ -267,22 +313,6 @@ class CompiledLoopController(Controller):
         self._gains = gains.to_array(params)
         self._pm = params.to_array()
         self._state = np.zeros(self.state_size)
-
-    def reset(self) -> None:
-        self._state[:] = 0.0
-
-    def set_control_period(self, dt: float) -> None:
-        self.dt = float(dt)
-
-    def update(self, t: float, state: np.ndarray, ref: ReferenceSample) -> np.ndarray:
-        U = np.empty(4)
-        type(self).step(float(t), as_vector("state", state, 16),
-                        np.asarray(ref.row, dtype=float), self._gains, self._state, self._pm,
-                        self.dt, U)
-        return U
-
-    def compiled(self) -> CompiledController:
-        return CompiledController(self.kind, self._gains, self._state, self._pm)
 
     def __repr__(self) -> str:
         return f"{type(self).__name__}(gains={self.gains!r}, dt={self.dt!r})"
@@ -306,4 +336,6 @@ def as_controller(obj: object) -> Controller:
         return FunctionController(obj)
     if obj is None:
         raise ValueError("controller: required (a Controller, a function or a constant U)")
+    from slungload.control.open_loop import ConstantCommand
+
     return ConstantCommand(obj)

@@ -30,21 +30,48 @@ period (bounded, so that a reference's velocity step cannot demand an impulse); 
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 from numba import njit
 
-from slungload.control.base import KIND_MBA, CompiledLoopController
-from slungload.control.gains import MBAGains
+from slungload.control.base import CompiledLoopController
+from slungload.control.gains import Gains
 from slungload.frames import (
     body_rate_matrix_dot_sc,
     body_rates_sc,
     cable_direction_sc,
     cable_jacobian_sc,
 )
-from slungload.params import I_G, I_JX, I_JY, I_JZ, I_KL, I_KR, I_M, I_ML, I_R
+from slungload.models.state import (
+    ALPHA,
+    ALPHA_DOT,
+    BETA,
+    BETA_DOT,
+    PHI,
+    PHI_DOT,
+    PSI,
+    PSI_DOT,
+    THETA,
+    THETA_DOT,
+    VX,
+    VY,
+    VZ,
+    X,
+    Y,
+    Z,
+)
+from slungload.params import I_G, I_JX, I_JY, I_JZ, I_KL, I_KR, I_M, I_ML, I_R, Params
+from slungload.rotors import max_thrust
+from slungload.trajectories.base import R_ACC, R_POS, R_VEL, R_YAW, R_YAW_ACC, R_YAW_RATE
 
-__all__ = ["ModelBasedController", "mba_update", "attitude_setpoint", "wrap_angle"]
+# Layout of MBAGains.to_array (three entries for the per-axis gains).
+G_KP_POS, G_KD_POS, G_KP_ATT, G_KD_ATT = 0, 3, 6, 9
+G_MAX_TILT, G_FZ_MIN, G_U1_MAX, G_RATE_LIMIT, G_ACCEL_LIMIT = 12, 13, 14, 15, 16
+# Layout of the memory cstate.
+C_PHI_D, C_THETA_D, C_PRIMED, C_PHI_D_RATE, C_THETA_D_RATE, C_RATES_PRIMED = range(6)
+
+__all__ = ["ModelBasedController", "MBAGains", "mba_update", "attitude_setpoint", "wrap_angle"]
 
 
 @njit(cache=True, error_model="numpy")
@@ -107,7 +134,7 @@ def mba_update(t: float, y: np.ndarray, ref: np.ndarray, gains: np.ndarray,
     ref : ndarray, shape (12,)
         Packed reference sample.
     gains : ndarray
-        Layout of :meth:`MBAGains.to_array`.
+        Layout of :meth:`MBAGains.to_array` (indices ``G_*``).
     cstate : ndarray
         Memory: previous roll and pitch set-points, a flag, their previous rates, a flag.
     pm : ndarray
@@ -120,13 +147,17 @@ def mba_update(t: float, y: np.ndarray, ref: np.ndarray, gains: np.ndarray,
     m, mL, r, g = pm[I_M], pm[I_ML], pm[I_R], pm[I_G]
     kl, kr = pm[I_KL], pm[I_KR]
     Jx, Jy, Jz = pm[I_JX], pm[I_JY], pm[I_JZ]
-    phi, theta, alpha, beta = y[3], y[4], y[6], y[7]
-    phid, thetad, psid, alphad, betad = y[11], y[12], y[13], y[14], y[15]
+    phi, theta, alpha, beta = y[PHI], y[THETA], y[ALPHA], y[BETA]
+    phid, thetad, psid = y[PHI_DOT], y[THETA_DOT], y[PSI_DOT]
+    alphad, betad = y[ALPHA_DOT], y[BETA_DOT]
 
     # ---- position loop: commanded acceleration of the quadrotor
-    acx = ref[6] + gains[0] * (ref[0] - y[0]) + gains[3] * (ref[3] - y[8])
-    acy = ref[7] + gains[1] * (ref[1] - y[1]) + gains[4] * (ref[4] - y[9])
-    acz = ref[8] + gains[2] * (ref[2] - y[2]) + gains[5] * (ref[5] - y[10])
+    acx = (ref[R_ACC] + gains[G_KP_POS] * (ref[R_POS] - y[X])
+           + gains[G_KD_POS] * (ref[R_VEL] - y[VX]))
+    acy = (ref[R_ACC + 1] + gains[G_KP_POS + 1] * (ref[R_POS + 1] - y[Y])
+           + gains[G_KD_POS + 1] * (ref[R_VEL + 1] - y[VY]))
+    acz = (ref[R_ACC + 2] + gains[G_KP_POS + 2] * (ref[R_POS + 2] - y[Z])
+           + gains[G_KD_POS + 2] * (ref[R_VEL + 2] - y[VZ]))
 
     # ---- translational model: the force that gives a_c, the cable's pull included
     ca, sa, cb, sb = math.cos(alpha), math.sin(alpha), math.cos(beta), math.sin(beta)
@@ -138,40 +169,43 @@ def mba_update(t: float, y: np.ndarray, ref: np.ndarray, gains: np.ndarray,
     Tc = mL * (nx * acx + ny * acy + nz * (acz + g) + r * (ndx * ndx + ndy * ndy + ndz * ndz))
     if Tc < 0.0:
         Tc = 0.0  # a cable only pulls
-    Fx = m * acx + kl * y[8] + Tc * nx
-    Fy = m * acy + kl * y[9] + Tc * ny
-    Fz = m * (acz + g) + kl * y[10] + Tc * nz
+    Fx = m * acx + kl * y[VX] + Tc * nx
+    Fy = m * acy + kl * y[VY] + Tc * ny
+    Fz = m * (acz + g) + kl * y[VZ] + Tc * nz
 
-    psi_d = ref[9]
-    Fx, Fy, Fz, phi_d, theta_d = attitude_setpoint(Fx, Fy, Fz, psi_d, gains[12], gains[13])
+    psi_d = ref[R_YAW]
+    Fx, Fy, Fz, phi_d, theta_d = attitude_setpoint(Fx, Fy, Fz, psi_d, gains[G_MAX_TILT],
+                                                   gains[G_FZ_MIN])
     cf, sf, ct, st = math.cos(phi), math.sin(phi), math.cos(theta), math.sin(theta)
     U1 = Fz / (ct * cf)
-    U1 = min(max(U1, 0.0), gains[14])
+    U1 = min(max(U1, 0.0), gains[G_U1_MAX])
 
     # ---- set-point rates by differencing over the control period (feed-forward)
     rphi = 0.0
     rtheta = 0.0
     aphi = 0.0
     atheta = 0.0
-    if gains[15] > 0.0 and cstate[2] > 0.5 and dt > 0.0:
-        lim = gains[15]
-        rphi = min(max(wrap_angle(phi_d - cstate[0]) / dt, -lim), lim)
-        rtheta = min(max(wrap_angle(theta_d - cstate[1]) / dt, -lim), lim)
-        if gains[16] > 0.0 and cstate[5] > 0.5:
-            alim = gains[16]
-            aphi = min(max((rphi - cstate[3]) / dt, -alim), alim)
-            atheta = min(max((rtheta - cstate[4]) / dt, -alim), alim)
-        cstate[5] = 1.0
-    cstate[0] = phi_d
-    cstate[1] = theta_d
-    cstate[2] = 1.0
-    cstate[3] = rphi
-    cstate[4] = rtheta
+    if gains[G_RATE_LIMIT] > 0.0 and cstate[C_PRIMED] > 0.5 and dt > 0.0:
+        lim = gains[G_RATE_LIMIT]
+        rphi = min(max(wrap_angle(phi_d - cstate[C_PHI_D]) / dt, -lim), lim)
+        rtheta = min(max(wrap_angle(theta_d - cstate[C_THETA_D]) / dt, -lim), lim)
+        if gains[G_ACCEL_LIMIT] > 0.0 and cstate[C_RATES_PRIMED] > 0.5:
+            alim = gains[G_ACCEL_LIMIT]
+            aphi = min(max((rphi - cstate[C_PHI_D_RATE]) / dt, -alim), alim)
+            atheta = min(max((rtheta - cstate[C_THETA_D_RATE]) / dt, -alim), alim)
+        cstate[C_RATES_PRIMED] = 1.0
+    cstate[C_PHI_D] = phi_d
+    cstate[C_THETA_D] = theta_d
+    cstate[C_PRIMED] = 1.0
+    cstate[C_PHI_D_RATE] = rphi
+    cstate[C_THETA_D_RATE] = rtheta
 
     # ---- attitude loop: computed torque through the rotational model
-    vphi = aphi + gains[6] * wrap_angle(phi_d - phi) + gains[9] * (rphi - phid)
-    vtheta = atheta + gains[7] * wrap_angle(theta_d - theta) + gains[10] * (rtheta - thetad)
-    vpsi = ref[11] + gains[8] * wrap_angle(psi_d - y[5]) + gains[11] * (ref[10] - psid)
+    vphi = aphi + gains[G_KP_ATT] * wrap_angle(phi_d - phi) + gains[G_KD_ATT] * (rphi - phid)
+    vtheta = (atheta + gains[G_KP_ATT + 1] * wrap_angle(theta_d - theta)
+              + gains[G_KD_ATT + 1] * (rtheta - thetad))
+    vpsi = (ref[R_YAW_ACC] + gains[G_KP_ATT + 2] * wrap_angle(psi_d - y[PSI])
+            + gains[G_KD_ATT + 2] * (ref[R_YAW_RATE] - psid))
     wx, wy, wz = body_rates_sc(cf, sf, ct, st, phid, thetad, psid)
     ax, ay, az = body_rates_sc(cf, sf, ct, st, vphi, vtheta, vpsi)  # W v
     Wd = body_rate_matrix_dot_sc(cf, sf, ct, st, phid, thetad)
@@ -182,6 +216,67 @@ def mba_update(t: float, y: np.ndarray, ref: np.ndarray, gains: np.ndarray,
     U[1] = Jx * ax + (Jz - Jy) * wy * wz + kr * wx
     U[2] = Jy * ay + (Jx - Jz) * wz * wx + kr * wy
     U[3] = Jz * az + (Jy - Jx) * wx * wy + kr * wz
+
+
+@dataclass
+class MBAGains(Gains):
+    """Gains of the model-based controller (eqs. 26 and 28).
+
+    Parameters
+    ----------
+    kp_pos, kd_pos : float or 3 floats
+        Position gains Kpt (1/s^2) and Kdt (1/s) for x, y, z.
+    kp_att, kd_att : float or 3 floats
+        Attitude gains Kpr (1/s^2) and Kdr (1/s) for roll, pitch, yaw.
+    max_tilt_deg : float
+        Largest commanded tilt (deg), in (0, 90).
+    setpoint_rate_limit : float
+        Bound (rad/s) on the roll and pitch set-point rates that the attitude loop takes
+        as feed-forward (differenced over one control period); 0 turns the feed-forward
+        off, as in the paper, whose eq. 28 has no attitude set-point rates.
+    setpoint_accel_limit : float
+        Bound (rad/s^2) on the set-point accelerations fed forward (the rates differenced
+        once more); 0 turns it off. Needs the rate feed-forward.
+    """
+
+    kp_pos: tuple[float, float, float] | float = 4.0
+    kd_pos: tuple[float, float, float] | float = 4.0
+    kp_att: tuple[float, float, float] | float = 900.0
+    kd_att: tuple[float, float, float] | float = 60.0
+    max_tilt_deg: float = 35.0
+    setpoint_rate_limit: float = 10.0
+    setpoint_accel_limit: float = 50.0
+
+    TRIPLES = ("kp_pos", "kd_pos", "kp_att", "kd_att")
+    PRESETS = {
+        "tuned": {},
+        # Table 1: Kpt = Kpr = 100, Kdt = Kdr = 80; eq. 28 has no set-point rates
+        "paper": dict(kp_pos=100.0, kd_pos=80.0, kp_att=100.0, kd_att=80.0,
+                      setpoint_rate_limit=0.0, setpoint_accel_limit=0.0),
+    }
+
+    def to_array(self, params: Params) -> np.ndarray:
+        """The array :func:`mba_update` reads (indices ``G_*`` of this module).
+
+        Parameters
+        ----------
+        params : Params
+            The controller's model of the plant (for the thrust limits).
+
+        Returns
+        -------
+        ndarray, shape (17,)
+            Gains, the tilt limit (rad), the smallest vertical force and the largest
+            thrust (N), the set-point rate (rad/s) and acceleration (rad/s^2) bounds.
+        """
+        return np.array([
+            *self.kp_pos, *self.kd_pos, *self.kp_att, *self.kd_att,
+            math.radians(self.max_tilt_deg),
+            0.1 * params.hover_thrust,  # smallest vertical force (N)
+            max_thrust(params),  # largest thrust (N)
+            self.setpoint_rate_limit,
+            self.setpoint_accel_limit,
+        ])
 
 
 class ModelBasedController(CompiledLoopController):
@@ -200,6 +295,40 @@ class ModelBasedController(CompiledLoopController):
 
     name = "mba"
     gains_class = MBAGains
-    kind = KIND_MBA
     state_size = 6  # previous roll/pitch set-points, flag, previous rates, flag
     step = staticmethod(mba_update)
+
+    @classmethod
+    def memory(cls, gains: np.ndarray) -> tuple[np.ndarray, np.ndarray, tuple[str, ...]]:
+        """The previous set-points (and their rates), when the feed-forward uses them.
+
+        At hover the set-points are 0, so the memory's fixed point is 0 with the "primed"
+        flags held set (steady operation, not the first step). With the feed-forward off
+        (``setpoint_rate_limit = 0``, the paper's preset) the memory does not affect the
+        command and is left out.
+
+        Parameters
+        ----------
+        gains : ndarray
+            The gains array (:meth:`MBAGains.to_array`).
+
+        Returns
+        -------
+        c0 : ndarray, shape (6,)
+            The memory at hover.
+        index : ndarray of int64
+            The entries the linearisation carries.
+        names : tuple of str
+            Their names.
+        """
+        c0 = np.zeros(cls.state_size)
+        c0[C_PRIMED] = 1.0
+        c0[C_RATES_PRIMED] = 1.0
+        if gains[G_RATE_LIMIT] > 0.0 and gains[G_ACCEL_LIMIT] > 0.0:
+            return c0, np.array([C_PHI_D, C_THETA_D, C_PHI_D_RATE, C_THETA_D_RATE],
+                                dtype=np.int64), (
+                "phi_d_prev", "theta_d_prev", "phi_d_rate_prev", "theta_d_rate_prev")
+        if gains[G_RATE_LIMIT] > 0.0:
+            return c0, np.array([C_PHI_D, C_THETA_D], dtype=np.int64), (
+                "phi_d_prev", "theta_d_prev")
+        return c0, np.zeros(0, dtype=np.int64), ()

@@ -15,8 +15,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from slungload.reference import Reference, Trajectory
-from slungload.shaping.shapers import Shaper
+from slungload.shaping.base import Shaper
+from slungload.trajectories import Reference, Trajectory
 
 __all__ = ["ShapedTrajectory", "shape"]
 
@@ -28,7 +28,7 @@ class ShapedTrajectory(Trajectory):
     ----------
     base : Trajectory
         The unshaped reference. Before its start it must hold its initial point (the
-        :class:`~slungload.reference.Trajectory` contract), since the shaped reference samples
+        contract of :mod:`slungload.trajectories.base`), since the shaped reference samples
         it up to ``shaper.duration`` seconds in the past. Its yaw must be continuous
         (unwrapped): the weighted sum of angles either side of a +-pi wrap would be wrong.
     shaper : Shaper

@@ -14,66 +14,27 @@ Sections (each a function returning its part of the summary):
 
 from __future__ import annotations
 
-import argparse
-import importlib
-import json
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, field
 from pathlib import Path
 
+from slungload.paper.antiswing import section_antiswing
+from slungload.paper.study import CSV_EVERY, Report, fmt
 from slungload.results import SimResult, write_atomic
 
-__all__ = ["reproduce", "register", "Report"]
+__all__ = ["reproduce", "Report", "CSV_EVERY"]
 
 #: The flight case studies of section 3.2 and the closed-loop checks of section 2.2.4.
 FLIGHT_SCENARIOS = ("hover", "takeoff", "linear", "circle")
+#: The paper's two controllers and its two gain sets.
 CONTROLLERS = ("mba", "pid")
 PRESETS = ("tuned", "paper")
-CSV_EVERY = 10  # trajectory.csv at 100 Hz (the control rate is 1 kHz)
-
-
-@dataclass
-class Report:
-    """What a reproduction has written so far: files, table rows, paragraphs."""
-
-    out: Path
-    rows: list[dict] = field(default_factory=list)
-    paragraphs: list[tuple[str, str]] = field(default_factory=list)
-    files: list[Path] = field(default_factory=list)
-    log: Callable[[str], None] = print
-
-    def save_run(self, key: str, res: SimResult, extra: dict | None = None) -> dict:
-        """Write one run's files under ``runs/KEY`` and add its row to the table."""
-        folder = self.out / "runs" / key
-        folder.mkdir(parents=True, exist_ok=True)
-        m = res.metrics()
-        m.update(extra or {})
-        m["info"] = {k: v for k, v in res.info.items() if k != "params"}
-        res.to_csv(folder / "trajectory.csv", every=CSV_EVERY)
-        write_atomic(folder / "metrics.json", json.dumps(m, indent=2) + "\n")
-        self.files += [folder / "trajectory.csv", folder / "metrics.json"]
-        row = {"run": key, **m}
-        self.rows.append(row)
-        return row
-
-    def figure(self, name: str) -> Path:
-        path = self.out / name
-        self.files.append(path)
-        return path
-
-    def say(self, title: str, text: str) -> None:
-        self.paragraphs.append((title, text))
-
-
-def _fmt(x: float | None, spec: str = ".3g") -> str:
-    return "n/a" if x is None else format(x, spec)
 
 
 # ------------------------------------------------------------------ section 2.2.4
 def section_verification(rep: Report) -> None:
     """Figures 3 and 4: Lagrange inverse dynamics flown open loop on Newton-Euler."""
-    from slungload.dynamics.verify import run_verification, write_outputs
+    from slungload.paper.verification import run_verification, write_outputs
 
     results = run_verification()
     written = write_outputs(results, rep.out)
@@ -99,7 +60,7 @@ def section_verification(rep: Report) -> None:
 # ------------------------------------------------------------------ section 3.2
 def section_flight(rep: Report) -> dict[str, SimResult]:
     """Figures 7 to 12 and S1: linear path and circle, MBA against PID."""
-    from slungload import plots
+    from slungload.report import figures as plots
     from slungload.scenario import run_scenario
 
     runs: dict[str, SimResult] = {}
@@ -142,8 +103,8 @@ def section_flight(rep: Report) -> dict[str, SimResult]:
         "The paper: the MBA controller 'finds the desired path earlier than the PID' and "
         "has the smaller x and y errors. Measured (default presets, starting at rest at "
         "(0, 0, 2) m, 1.7 m from the path's start): the MBA stays within 5 cm of the path "
-        f"from t = {_fmt(lm['reach_time_s'])} s, the PID from "
-        f"t = {_fmt(lp['reach_time_s'])} s; largest error {lm['max_position_error_m']:.3f} m "
+        f"from t = {fmt(lm['reach_time_s'])} s, the PID from "
+        f"t = {fmt(lp['reach_time_s'])} s; largest error {lm['max_position_error_m']:.3f} m "
         f"(MBA) and {lp['max_position_error_m']:.3f} m (PID). Claim holds. The large initial "
         "error makes both swing the load hard (largest swing "
         f"{lm['max_swing_deg']:.1f} deg with MBA, {lp['max_swing_deg']:.1f} deg with PID); "
@@ -265,32 +226,6 @@ def reproduce(out_dir: str | Path, *, log: Callable[[str], None] = print) -> Pat
     section_verification(rep)
     log("flight case studies (figures 7 to 12, S1)")
     section_flight(rep)
-    try:
-        antiswing = importlib.import_module("slungload.antiswing")
-    except ModuleNotFoundError as exc:  # pragma: no cover - during development only
-        if exc.name != "slungload.antiswing":
-            raise
-    else:
-        log("anti-swing case studies (figures 13 to 20)")
-        antiswing.section_antiswing(rep)
+    log("anti-swing case studies (figures 13 to 20)")
+    section_antiswing(rep)
     return write_summary(rep, time.perf_counter() - t0)
-
-
-def register(sub: argparse._SubParsersAction) -> None:
-    """Add the ``reproduce`` subcommand."""
-    p = sub.add_parser(
-        "reproduce",
-        help="regenerate every figure of the paper with summary.md and the numbers",
-        description="Fly every case study of the paper with both controllers and both gain "
-                    "presets; write the paper's figures (PNG), each run's metrics.json and "
-                    "trajectory.csv, and summary.md into DIR.",
-    )
-    p.add_argument("--out", default="reproduction", metavar="DIR",
-                   help="output folder (default: reproduction)")
-    p.set_defaults(func=_cmd)
-
-
-def _cmd(args: argparse.Namespace) -> int:
-    path = reproduce(args.out)
-    print(f"wrote {path}")
-    return 0

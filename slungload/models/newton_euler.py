@@ -24,6 +24,7 @@ import math
 import numpy as np
 from numba import njit
 
+from slungload.environment.base import N_D
 from slungload.frames import (
     body_rate_matrix_dot_sc,
     body_rates_sc,
@@ -33,35 +34,45 @@ from slungload.frames import (
     euler_rates_sc,
     rotation_sc,
 )
-from slungload.params import (
-    I_G,
-    I_JX,
-    I_JY,
-    I_JZ,
-    I_KL,
-    I_KR,
-    I_M,
-    I_ML,
-    I_R,
-    Params,
-    require_params,
+from slungload.models.base import Model
+from slungload.models.state import (
+    ALPHA,
+    ALPHA_DOT,
+    BETA,
+    BETA_DOT,
+    N_Q,
+    N_STATE,
+    PHI,
+    PHI_DOT,
+    PSI,
+    PSI_DOT,
+    TAUT_CABLE,
+    THETA,
+    THETA_DOT,
+    VX,
+    VY,
+    VZ,
 )
-from slungload.validation import as_vector
+from slungload.params import I_G, I_JX, I_JY, I_JZ, I_KL, I_KR, I_M, I_ML, I_R
 
 __all__ = ["NewtonEulerModel", "ne_derivative", "ne_accelerations"]
 
 
 @njit(cache=True, error_model="numpy")
-def ne_derivative(y: np.ndarray, U1: float, U2: float, U3: float, U4: float,
-                  p: np.ndarray, dy: np.ndarray) -> float:
-    """State derivative of the Newton-Euler model, allocation-free.
+def ne_derivative(t: float, y: np.ndarray, u: np.ndarray, d: np.ndarray, p: np.ndarray,
+                  dy: np.ndarray) -> float:
+    """State derivative of the Newton-Euler model, allocation-free (the model kernel).
 
     Parameters
     ----------
+    t : float
+        Time (s); the model is autonomous.
     y : ndarray, shape (16,)
         State ``[q, q_dot]`` (SI units, rad).
-    U1, U2, U3, U4 : float
+    u : ndarray, shape (4,)
         Thrust (N) and body torques (N m) actually applied.
+    d : ndarray, shape (N_D,)
+        External-input row (:mod:`slungload.environment.base`); not modelled here.
     p : ndarray
         Parameter array (``Params.to_array()``).
     dy : ndarray, shape (16,)
@@ -75,9 +86,11 @@ def ne_derivative(y: np.ndarray, U1: float, U2: float, U3: float, U4: float,
     m, mL, r, g = p[I_M], p[I_ML], p[I_R], p[I_G]
     kl, kr = p[I_KL], p[I_KR]
     Jx, Jy, Jz = p[I_JX], p[I_JY], p[I_JZ]
-    phi, theta, psi, alpha, beta = y[3], y[4], y[5], y[6], y[7]
-    vx, vy, vz = y[8], y[9], y[10]
-    phid, thetad, psid, alphad, betad = y[11], y[12], y[13], y[14], y[15]
+    phi, theta, psi, alpha, beta = y[PHI], y[THETA], y[PSI], y[ALPHA], y[BETA]
+    vx, vy, vz = y[VX], y[VY], y[VZ]
+    phid, thetad, psid = y[PHI_DOT], y[THETA_DOT], y[PSI_DOT]
+    alphad, betad = y[ALPHA_DOT], y[BETA_DOT]
+    U1, U2, U3, U4 = u[0], u[1], u[2], u[3]
 
     cf, sf, ct, st = math.cos(phi), math.sin(phi), math.cos(theta), math.sin(theta)
     ca, sa, cb, sb = math.cos(alpha), math.sin(alpha), math.cos(beta), math.sin(beta)
@@ -125,16 +138,16 @@ def ne_derivative(y: np.ndarray, U1: float, U2: float, U3: float, U4: float,
     cz = Wd[6] * phid + Wd[7] * thetad + Wd[8] * psid
     phidd, thetadd, psidd = euler_rates_sc(cf, sf, ct, st, wdx - cx, wdy - cy, wdz - cz)
 
-    for i in range(8):
-        dy[i] = y[8 + i]
-    dy[8] = ax
-    dy[9] = ay
-    dy[10] = az
-    dy[11] = phidd
-    dy[12] = thetadd
-    dy[13] = psidd
-    dy[14] = alphadd
-    dy[15] = betadd
+    for i in range(N_Q):
+        dy[i] = y[N_Q + i]
+    dy[VX] = ax
+    dy[VY] = ay
+    dy[VZ] = az
+    dy[PHI_DOT] = phidd
+    dy[THETA_DOT] = thetadd
+    dy[PSI_DOT] = psidd
+    dy[ALPHA_DOT] = alphadd
+    dy[BETA_DOT] = betadd
     return T
 
 
@@ -159,15 +172,15 @@ def ne_accelerations(q: np.ndarray, qd: np.ndarray, U: np.ndarray,
     T : float
         Cable tension (N).
     """
-    y = np.empty(16)
-    y[:8] = q
-    y[8:] = qd
-    dy = np.empty(16)
-    T = ne_derivative(y, U[0], U[1], U[2], U[3], p, dy)
-    return dy[8:].copy(), T
+    y = np.empty(N_STATE)
+    y[:N_Q] = q
+    y[N_Q:] = qd
+    dy = np.empty(N_STATE)
+    T = ne_derivative(0.0, y, U, np.zeros(N_D), p, dy)
+    return dy[N_Q:].copy(), T
 
 
-class NewtonEulerModel:
+class NewtonEulerModel(Model):
     """The Newton-Euler model of the 8-DOF system (see the module docstring).
 
     Parameters
@@ -178,62 +191,11 @@ class NewtonEulerModel:
     Attributes
     ----------
     params : Params
+        The parameter set.
     p : ndarray
         The parameter array the compiled code reads.
-    name : str
-        ``"newton_euler"``.
     """
 
     name = "newton_euler"
-
-    def __init__(self, params: Params) -> None:
-        self.params = require_params(params)
-        self.p = params.to_array()
-
-    def accelerations(self, q: np.ndarray, qd: np.ndarray, U: np.ndarray) -> np.ndarray:
-        """Generalized accelerations for a state and inputs.
-
-        Parameters
-        ----------
-        q : array_like, shape (8,)
-            ``[x, y, z (m), phi, theta, psi, alpha, beta (rad)]``.
-        qd : array_like, shape (8,)
-            Rates (m/s, rad/s).
-        U : array_like, shape (4,)
-            Thrust (N) and body torques (N m), applied as given (no rotor limits).
-
-        Returns
-        -------
-        ndarray, shape (8,)
-            ``q_ddot`` (m/s^2, rad/s^2).
-        """
-        q, qd, U = as_vector("q", q, 8), as_vector("qd", qd, 8), as_vector("U", U, 4)
-        return ne_accelerations(q, qd, U, self.p)[0]
-
-    def cable_tension(self, q: np.ndarray, qd: np.ndarray, U: np.ndarray) -> float:
-        """Cable tension (N) for a state and inputs; >= 0 while the cable is taut.
-
-        Parameters
-        ----------
-        q, qd : array_like, shape (8,)
-            State (m, rad; m/s, rad/s).
-        U : array_like, shape (4,)
-            Thrust (N) and body torques (N m).
-
-        Returns
-        -------
-        float
-            Tension (N).
-        """
-        q, qd, U = as_vector("q", q, 8), as_vector("qd", qd, 8), as_vector("U", U, 4)
-        return float(ne_accelerations(q, qd, U, self.p)[1])
-
-    def load_position(self, q: np.ndarray) -> np.ndarray:
-        """Load position ``p - r n`` (m)."""
-        from slungload.frames import cable_direction
-
-        q = as_vector("q", q, 8)
-        return q[:3] - self.params.cable_length * cable_direction(q[6], q[7])
-
-    def __repr__(self) -> str:
-        return f"NewtonEulerModel({self.params!r})"
+    layout = TAUT_CABLE
+    derivative = staticmethod(ne_derivative)

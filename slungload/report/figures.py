@@ -24,7 +24,7 @@ import os
 import tempfile
 from collections.abc import Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import matplotlib
 
@@ -33,9 +33,6 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.axes import Axes  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
-
-if TYPE_CHECKING:  # pragma: no cover
-    from slungload.dynamics.verify import VerifyResult
 
 __all__ = [
     "PAPER",
@@ -211,7 +208,7 @@ def _plot_components(axes: Sequence[Axes], t: Any, values: Any, labels: Sequence
 
 
 # ---------------------------------------------------------------------------- section 2.2.4
-def plot_hover_position(result: VerifyResult, path: str | os.PathLike) -> Path:
+def plot_hover_position(result: Any, path: str | os.PathLike) -> Path:
     """Paper figure 3: the quadrotor's position in hover flight.
 
     x, y and z (m) against time (s): the Newton-Euler response to the Lagrange
@@ -220,7 +217,8 @@ def plot_hover_position(result: VerifyResult, path: str | os.PathLike) -> Path:
     Parameters
     ----------
     result : VerifyResult
-        The ``"hover"`` case of :func:`slungload.dynamics.verify.verify_case`.
+        The ``"hover"`` case of :func:`slungload.paper.verification.verify_case`
+        (any object with the arrays ``t``, ``ne`` and ``desired``).
     path : path
         Image file to write (atomically).
 
@@ -241,7 +239,7 @@ def plot_hover_position(result: VerifyResult, path: str | os.PathLike) -> Path:
     return save_figure(fig, path)
 
 
-def plot_takeoff_error(result: VerifyResult, path: str | os.PathLike) -> Path:
+def plot_takeoff_error(result: Any, path: str | os.PathLike) -> Path:
     """Paper figure 4: error of the responses in the vertical take-off (eq. 18).
 
     ``z_NE - z_desired`` (m) against time (s), where z_NE is the Newton-Euler response to
@@ -250,7 +248,8 @@ def plot_takeoff_error(result: VerifyResult, path: str | os.PathLike) -> Path:
     Parameters
     ----------
     result : VerifyResult
-        The ``"takeoff"`` case of :func:`slungload.dynamics.verify.verify_case`.
+        The ``"takeoff"`` case of :func:`slungload.paper.verification.verify_case`
+        (any object with the arrays ``t``, ``ne`` and ``desired``).
     path : path
         Image file to write (atomically).
 

@@ -1,8 +1,9 @@
 """The ``slungload`` command.
 
-Each subcommand lives beside the code it drives, in a module with two functions:
+Each subcommand is one module of :mod:`slungload.cli` with two functions:
 ``register(subparsers)`` adds its parser (setting ``func`` to a callable taking the parsed
-arguments and returning an exit status) and the module is listed in ``_COMMANDS`` below.
+arguments and returning an exit status), and ``run(args)``; the module is listed in
+``COMMANDS`` below. Argument parsing and exit codes live here, the work below.
 
 Bad input anywhere (a ``ValueError`` with a message naming the field, a missing file) ends
 the process with one line on stderr and exit status 2, never a traceback.
@@ -14,15 +15,15 @@ import argparse
 import importlib
 import sys
 
-__all__ = ["main", "UsageError"]
+__all__ = ["main", "build_parser", "UsageError", "COMMANDS"]
 
-# Subcommand modules, in the order ``--help`` lists them.
-_COMMANDS = (
-    "slungload.dynamics.verify",
-    "slungload.scenario_cli",
-    "slungload.reproduce",
-    "slungload.shaping.cli",
-    "slungload.analysis",
+#: Subcommand modules, in the order ``--help`` lists them.
+COMMANDS = (
+    "slungload.cli.verify",
+    "slungload.cli.run",
+    "slungload.cli.reproduce",
+    "slungload.cli.shaper",
+    "slungload.cli.modes",
 )
 
 EXIT_BAD_INPUT = 2
@@ -38,7 +39,13 @@ class _Parser(argparse.ArgumentParser):
 
 
 def build_parser() -> argparse.ArgumentParser:
-    """The full argument parser with every available subcommand."""
+    """The full argument parser with every subcommand.
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        The ``slungload`` parser.
+    """
     parser = _Parser(
         prog="slungload",
         description="Model, simulate and control a quadrotor carrying a cable-suspended load.",
@@ -48,19 +55,24 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"slungload {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     sub.required = True
-    for name in _COMMANDS:
-        try:
-            module = importlib.import_module(name)
-        except ModuleNotFoundError as exc:
-            if exc.name == name:  # not built yet
-                continue
-            raise
-        module.register(sub)
+    for name in COMMANDS:
+        importlib.import_module(name).register(sub)
     return parser
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Run the command line; returns the exit status."""
+    """Run the command line.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The arguments (default ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        The exit status: 0 success, 1 a flight event or a failed check, 2 bad input.
+    """
     parser = build_parser()
     args = parser.parse_args(argv)
     try:

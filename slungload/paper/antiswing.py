@@ -19,7 +19,7 @@ import numpy as np
 from slungload.params import Params
 
 if TYPE_CHECKING:  # pragma: no cover
-    from slungload.reproduce import Report
+    from slungload.paper.study import Report
     from slungload.results import SimResult
 
 __all__ = ["section_antiswing", "ANTISWING_SCENARIOS", "COMPARED_SHAPERS", "shaper_study"]
@@ -65,7 +65,7 @@ def shaper_study(scenario: str, controller: str = "mba",
 
 def section_antiswing(rep: Report) -> None:
     """Figures 13 to 20 and S2, S3, with the metrics table rows and the paragraphs."""
-    from slungload import plots
+    from slungload.report import figures as plots
     from slungload.scenario import run_scenario
     from slungload.shaping import design
 
@@ -106,7 +106,7 @@ def section_antiswing(rep: Report) -> None:
                          rep.figure(f"figS2_{sc}_swing.png"), number="S2",
                          text=f"load swing, {sc.replace('_', '-')}",
                          rest_time=runs["none"].rest_time)
-    from slungload.shaping.cli import write_sensitivity_plot
+    from slungload.report.shaper_figures import write_sensitivity_plot
 
     sens = [(k, design(k, cable_length=p.cable_length)) for k in ("zv", "mzv", "zvd", "zvdd",
                                                                   "ei", "ei2", "ei3")]
@@ -209,7 +209,7 @@ def _extras(res: SimResult, base: SimResult) -> dict:
 
 def _figure13(path, zv, w: float) -> None:  # noqa: ANN001
     """Paper figure 13: the response to two impulses, the second cancelling the first."""
-    from slungload import plots
+    from slungload.report import figures as plots
 
     t = np.linspace(0.0, 4.0 * 2 * np.pi / w, 2000)
     fig, (ax,) = plots.new_figure(1, 1, title=plots.paper_title(
@@ -227,7 +227,7 @@ def _figure13(path, zv, w: float) -> None:  # noqa: ANN001
 
 def _figure14(path, zv) -> None:  # noqa: ANN001
     """Paper figure 14: a step command convolved with the ZV shaper's impulses."""
-    from slungload import plots
+    from slungload.report import figures as plots
 
     t = np.linspace(-0.5, 3.0, 1400)
     fig, axes = plots.new_figure(3, 1, title=plots.paper_title(

@@ -5,8 +5,8 @@ The equations of motion
 ``M(q) qdd + V(q, qd) + G(q) = B(q) U + D(q, qd)``
 
 were derived symbolically from the Lagrangian by
-:mod:`slungload.dynamics.lagrange_derivation`; the numba code that evaluates them lives in
-:mod:`slungload.dynamics._lagrange_generated` (generated, shipped with the package, so SymPy
+:mod:`slungload.models.lagrange_derivation`; the numba code that evaluates them lives in
+:mod:`slungload.models._lagrange_generated` (generated, shipped with the package, so SymPy
 is not needed here). ``q = [x, y, z, phi, theta, psi, alpha, beta]`` (m, rad) follows
 CONVENTIONS.md; ``U = [U1, U2, U3, U4]`` is the thrust (N) and the body torques (N m).
 
@@ -20,7 +20,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from slungload.dynamics._lagrange_generated import (
+from slungload.frames import cable_direction, cable_direction_dot
+from slungload.models._lagrange_generated import (
     friction_terms,
     gravity_terms,
     input_matrix,
@@ -29,8 +30,9 @@ from slungload.dynamics._lagrange_generated import (
     potential_energy,
     velocity_terms,
 )
-from slungload.frames import cable_direction, cable_direction_dot
-from slungload.params import I_G, I_ML, I_R, Params, require_params
+from slungload.models.base import Model
+from slungload.models.state import N_Q, N_STATE, TAUT_CABLE
+from slungload.params import I_G, I_ML, I_R
 from slungload.validation import as_vector
 
 __all__ = [
@@ -44,8 +46,7 @@ __all__ = [
     "N_U",
 ]
 
-#: Number of generalized coordinates and of inputs.
-N_Q = 8
+#: Number of inputs.
 N_U = 4
 
 
@@ -106,19 +107,22 @@ def lagrange_cable_tension(q: np.ndarray, qd: np.ndarray, qdd: np.ndarray,
 
 
 @njit(cache=True, error_model="numpy")
-def lagrange_derivative(y: np.ndarray, U1: float, U2: float, U3: float, U4: float,
+def lagrange_derivative(t: float, y: np.ndarray, u: np.ndarray, d: np.ndarray,
                         p: np.ndarray, dy: np.ndarray) -> float:
-    """State derivative ``[qd, qdd]`` of the Lagrange model, written into ``dy``.
+    """State derivative ``[qd, qdd]`` of the Lagrange model, written into ``dy`` (the kernel).
 
-    Same calling convention as the Newton-Euler model's ``ne_derivative``, for the
-    simulator's compiled loop.
+    The calling convention of every model kernel (:mod:`slungload.models.base`).
 
     Parameters
     ----------
+    t : float
+        Time (s); the model is autonomous.
     y : ndarray, shape (16,)
         State ``[q, qd]`` (m, rad; m/s, rad/s).
-    U1, U2, U3, U4 : float
+    u : ndarray, shape (4,)
         Thrust (N) and body torques (N m).
+    d : ndarray, shape (N_D,)
+        External-input row (:mod:`slungload.environment.base`); not modelled here.
     p : ndarray
         Parameter array, ``Params.to_array()``.
     dy : ndarray, shape (16,)
@@ -129,14 +133,12 @@ def lagrange_derivative(y: np.ndarray, U1: float, U2: float, U3: float, U4: floa
     float
         Cable tension (N), see :func:`lagrange_cable_tension`.
     """
-    q = y[:8]
-    qd = y[8:16]
-    U = np.empty(4)
-    U[0], U[1], U[2], U[3] = U1, U2, U3, U4
-    qdd = lagrange_accelerations(q, qd, U, p)
-    for i in range(8):
+    q = y[:N_Q]
+    qd = y[N_Q:N_STATE]
+    qdd = lagrange_accelerations(q, qd, u, p)
+    for i in range(N_Q):
         dy[i] = qd[i]
-        dy[8 + i] = qdd[i]
+        dy[N_Q + i] = qdd[i]
     return lagrange_cable_tension(q, qd, qdd, p)
 
 
@@ -192,12 +194,12 @@ def lagrange_energy(q: np.ndarray, qd: np.ndarray, p: np.ndarray) -> tuple[float
     return kinetic_energy(q, qd, p), potential_energy(q, p)
 
 
-class LagrangeModel:
+class LagrangeModel(Model):
     """The Lagrange model bound to a parameter set, with validated inputs.
 
     Every method takes numpy arrays (lists are converted): ``q``, ``qd``, ``qdd`` of shape
     (8,) and ``U`` of shape (4,), all finite; anything else raises ``ValueError`` naming the
-    argument.
+    argument. :meth:`accelerations` and :meth:`cable_tension` come from :class:`Model`.
 
     Parameters
     ----------
@@ -210,60 +212,11 @@ class LagrangeModel:
         The parameter set.
     p : ndarray
         ``params.to_array()``, read by the compiled functions.
-    name : str
-        ``"lagrange"``.
     """
 
     name = "lagrange"
-
-    def __init__(self, params: Params) -> None:
-        self.params = require_params(params)
-        self.p = params.to_array()
-
-    def __repr__(self) -> str:
-        return f"LagrangeModel({self.params!r})"
-
-    def accelerations(self, q: np.ndarray, qd: np.ndarray, U: np.ndarray) -> np.ndarray:
-        """Generalized accelerations under the inputs ``U``.
-
-        Parameters
-        ----------
-        q : array_like, shape (8,)
-            Coordinates (m, rad).
-        qd : array_like, shape (8,)
-            Rates (m/s, rad/s).
-        U : array_like, shape (4,)
-            Thrust (N) and body torques (N m).
-
-        Returns
-        -------
-        ndarray, shape (8,)
-            ``qdd`` (m/s^2, rad/s^2).
-        """
-        return lagrange_accelerations(as_vector("q", q, N_Q), as_vector("qd", qd, N_Q),
-                                      as_vector("U", U, N_U), self.p)
-
-    def cable_tension(self, q: np.ndarray, qd: np.ndarray, U: np.ndarray) -> float:
-        """Cable tension under the inputs ``U`` (see :func:`lagrange_cable_tension`).
-
-        Parameters
-        ----------
-        q : array_like, shape (8,)
-            Coordinates (m, rad).
-        qd : array_like, shape (8,)
-            Rates (m/s, rad/s).
-        U : array_like, shape (4,)
-            Thrust (N) and body torques (N m).
-
-        Returns
-        -------
-        float
-            Tension (N); >= 0 while the cable is taut.
-        """
-        q = as_vector("q", q, N_Q)
-        qd = as_vector("qd", qd, N_Q)
-        qdd = lagrange_accelerations(q, qd, as_vector("U", U, N_U), self.p)
-        return float(lagrange_cable_tension(q, qd, qdd, self.p))
+    layout = TAUT_CABLE
+    derivative = staticmethod(lagrange_derivative)
 
     def mass_matrix(self, q: np.ndarray) -> np.ndarray:
         """Mass matrix ``M(q)``.

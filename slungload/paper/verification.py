@@ -1,9 +1,10 @@
 """Model verification of the paper's section 2.2.4: Lagrange inverse, Newton-Euler forward.
 
-The two models of the system were written independently (:mod:`.lagrange` derived
-symbolically from the Lagrangian, :mod:`.newton_euler` by hand in vector form). The paper
-checks them against each other like this: take a desired path, solve the Lagrange model's
-inverse dynamics for the rotor inputs that fly it, apply those inputs open loop to the
+The two models of the system were written independently
+(:mod:`slungload.models.lagrange` derived symbolically from the Lagrangian,
+:mod:`slungload.models.newton_euler` by hand in vector form). The paper checks them
+against each other like this: take a desired path, solve the Lagrange model's inverse
+dynamics for the rotor inputs that fly it, apply those inputs open loop to the
 Newton-Euler model, and compare the path it flies with the desired one (figures 3 and 4).
 
 Cases (:data:`CASES`):
@@ -19,13 +20,12 @@ Cases (:data:`CASES`):
     initial state, and the two histories of all eight coordinates are compared. The paper's
     vertical paths leave attitude and swing at zero; this case exercises those terms.
 
-The ``slungload verify`` subcommand (:func:`register`) runs the cases, prints one line per
-case and, with ``--out``, writes figures 3 and 4 and ``verify.json``.
+The ``slungload verify`` subcommand (:mod:`slungload.cli.verify`) runs the cases, prints
+one line per case and, with ``--out``, writes figures 3 and 4 and ``verify.json``.
 """
 
 from __future__ import annotations
 
-import argparse
 import json
 import math
 import os
@@ -36,15 +36,15 @@ from typing import Any
 
 import numpy as np
 
-from slungload.control.base import OpenLoopSchedule
+from slungload import validation as check
 from slungload.control.model_based import ModelBasedController
-from slungload.dynamics.lagrange import LagrangeModel, lagrange_inverse_dynamics
-from slungload.dynamics.newton_euler import NewtonEulerModel
+from slungload.control.open_loop import OpenLoopSchedule
+from slungload.models.lagrange import LagrangeModel, lagrange_inverse_dynamics
+from slungload.models.newton_euler import NewtonEulerModel
 from slungload.params import Params, require_params
-from slungload.reference import Trajectory
 from slungload.results import SimResult, write_atomic
 from slungload.sim import simulate
-from slungload.trajectories import Circle, Hover, TakeOff
+from slungload.trajectories import Circle, Hover, TakeOff, Trajectory
 
 __all__ = [
     "CASES",
@@ -57,7 +57,12 @@ __all__ = [
     "verify_case",
     "run_verification",
     "write_outputs",
-    "register",
+    "check_case",
+    "check_number",
+    "check_out_dir",
+    "FIG3_NAME",
+    "FIG4_NAME",
+    "JSON_NAME",
 ]
 
 #: The verification cases, in the order they run by default.
@@ -210,24 +215,17 @@ def _json_float(x: float) -> float | None:
 
 
 # ---------------------------------------------------------------------------- checks
-def _check_number(name: str, value: object, *, allow_zero: bool, unit: str,
+def check_number(name: str, value: object, *, allow_zero: bool, unit: str,
                   upper: float | None = None) -> float:
     """A finite number > 0 (or >= 0), at most ``upper``; ValueError naming it otherwise."""
-    bound = ">= 0" if allow_zero else "> 0"
-    allowed = f"a finite number {bound}" + (f" and <= {upper:g}" if upper is not None else "")
-    if isinstance(value, bool | str) or value is None:
-        raise ValueError(f"{name} = {value!r}: must be {allowed} ({unit})")
-    try:
-        v = float(value)  # type: ignore[arg-type]
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} = {value!r}: must be {allowed} ({unit})") from None
-    ok = math.isfinite(v) and (v >= 0.0 if allow_zero else v > 0.0)
-    if not ok or (upper is not None and v > upper):
-        raise ValueError(f"{name} = {value!r}: must be {allowed} ({unit})")
-    return v
+    if upper is not None:
+        return check.in_range(name, value, 0.0, upper, unit, low_open=not allow_zero)
+    if allow_zero:
+        return check.nonnegative(name, value, unit)
+    return check.positive(name, value, unit)
 
 
-def _check_case(name: object) -> str:
+def check_case(name: object) -> str:
     if not isinstance(name, str) or name.strip().lower() not in CASES:
         raise ValueError(f"case = {name!r}: unknown verification case; allowed are "
                          f"{', '.join(CASES)}")
@@ -397,14 +395,14 @@ def verify_case(
     ValueError
         For an unknown case or an argument out of range (the message names it).
     """
-    case = _check_case(name)
+    case = check_case(name)
     p_ne = _check_params("params", params)
     p_lag = _check_params("inverse_params", inverse_params, default=p_ne)
-    duration = _check_number("duration", duration, allow_zero=False, unit="s",
+    duration = check_number("duration", duration, allow_zero=False, unit="s",
                              upper=MAX_DURATION)
-    dt = _check_number("dt", dt, allow_zero=False, unit="s", upper=duration)
-    tol = _check_number("tolerance", tolerance, allow_zero=True, unit="m")
-    atol = tol if angle_tolerance is None else _check_number(
+    dt = check_number("dt", dt, allow_zero=False, unit="s", upper=duration)
+    tol = check_number("tolerance", tolerance, allow_zero=True, unit="m")
+    atol = tol if angle_tolerance is None else check_number(
         "angle_tolerance", angle_tolerance, allow_zero=True, unit="rad")
     if case == "replay":
         return _verify_replay(p_ne, p_lag, duration, dt, tol, atol)
@@ -489,7 +487,7 @@ def run_verification(
     """
     if isinstance(cases, str):
         cases = (cases,)
-    names = list(dict.fromkeys(_check_case(c) for c in cases))
+    names = list(dict.fromkeys(check_case(c) for c in cases))
     if not names:
         raise ValueError(f"cases: at least one is needed; allowed are {', '.join(CASES)}")
     return [verify_case(c, params, duration, dt, tolerance=tolerance,
@@ -516,7 +514,7 @@ def write_outputs(results: Sequence[VerifyResult], out_dir: str | os.PathLike) -
     list of Path
         The files written.
     """
-    from slungload import plots
+    from slungload.report import figures as plots
 
     out = _prepare_out_dir(out_dir)
     by_name = {r.name: r for r in results}
@@ -537,7 +535,7 @@ def write_outputs(results: Sequence[VerifyResult], out_dir: str | os.PathLike) -
     return written
 
 
-def _check_out_dir(out_dir: str | os.PathLike) -> Path:
+def check_out_dir(out_dir: str | os.PathLike) -> Path:
     out = Path(out_dir)
     if out.exists() and not out.is_dir():
         raise ValueError(f"--out {str(out)!r}: exists and is not a directory")
@@ -545,82 +543,10 @@ def _check_out_dir(out_dir: str | os.PathLike) -> Path:
 
 
 def _prepare_out_dir(out_dir: str | os.PathLike) -> Path:
-    out = _check_out_dir(out_dir)
+    out = check_out_dir(out_dir)
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         raise ValueError(f"--out {str(out)!r}: cannot create the directory ({exc.strerror})") \
             from None
     return out
-
-
-# ---------------------------------------------------------------------------- command
-def register(subparsers: argparse._SubParsersAction) -> None:
-    """Add the ``verify`` subcommand to the ``slungload`` command line.
-
-    Parameters
-    ----------
-    subparsers : argparse._SubParsersAction
-        The main parser's subparsers.
-    """
-    sp = subparsers.add_parser(
-        "verify",
-        help="verify the Newton-Euler model against the Lagrange model (paper 2.2.4)",
-        description=(
-            "Model verification of the paper's section 2.2.4: the Lagrange model's inverse "
-            "dynamics gives the rotor command for a desired path, the command drives the "
-            "Newton-Euler model open loop, and the path it flies is compared with the "
-            "desired one. Cases: hover (z = 2 m, figure 3), takeoff (eq. 18 over 10 s, "
-            "figure 4), replay (a closed-loop circle flown on the Lagrange model, its "
-            "command replayed on the Newton-Euler model). Prints one line per case; exit "
-            "status 0 if every case passes, 1 if any exceeds its tolerance, 2 for bad "
-            "input."
-        ),
-    )
-    sp.add_argument(
-        "--case", dest="cases", action="extend", nargs="+", choices=CASES, metavar="CASE",
-        help=f"case(s) to run, any of {', '.join(CASES)}; repeatable (default: all)",
-    )
-    sp.add_argument(
-        "--duration", type=float, default=10.0, metavar="S",
-        help=f"simulated time of each case in seconds, in (0, {MAX_DURATION:g}] (default 10)",
-    )
-    sp.add_argument(
-        "--tolerance", type=float, default=DEFAULT_TOLERANCE, metavar="M",
-        help="largest allowed position discrepancy in metres, >= 0; also the angle "
-             "tolerance in radians unless --angle-tolerance is given (default 1e-6)",
-    )
-    sp.add_argument(
-        "--angle-tolerance", type=float, default=None, metavar="RAD",
-        help="largest allowed angle discrepancy in radians, >= 0 (default: --tolerance)",
-    )
-    sp.add_argument(
-        "--out", default=None, metavar="DIR",
-        help=f"write {FIG3_NAME} (paper figure 3, needs the hover case), {FIG4_NAME} "
-             f"(figure 4, needs takeoff) and {JSON_NAME} into DIR (created if missing)",
-    )
-    sp.set_defaults(func=_main)
-
-
-def _main(args: argparse.Namespace) -> int:
-    cases = tuple(args.cases) if args.cases else CASES
-    # Validate everything before any work or any file, so bad input writes nothing.
-    for c in cases:
-        _check_case(c)
-    duration = _check_number("--duration", args.duration, allow_zero=False, unit="s",
-                             upper=MAX_DURATION)
-    tol = _check_number("--tolerance", args.tolerance, allow_zero=True, unit="m")
-    atol = None if args.angle_tolerance is None else _check_number(
-        "--angle-tolerance", args.angle_tolerance, allow_zero=True, unit="rad")
-    if duration < 1e-3:
-        raise ValueError(f"--duration = {duration!r}: must be at least one control period "
-                         "(0.001 s)")
-    if args.out is not None:
-        _check_out_dir(args.out)
-    results = run_verification(cases, duration=duration, tolerance=tol, angle_tolerance=atol)
-    for r in results:
-        print(r.summary_line())
-    if args.out is not None:
-        for path in write_outputs(results, args.out):
-            print(f"wrote {path}")
-    return 0 if all(r.passed for r in results) else 1

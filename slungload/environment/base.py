@@ -1,0 +1,84 @@
+"""The environment contract: what pushes on the vehicle and the load from outside.
+
+An environment gives, at every control instant, one **external-input row** ``d`` that the
+simulator hands to the model's kernel together with the command (the model's contract is in
+:mod:`slungload.models.base`). Its layout, every entry in the world frame, SI units:
+
+==========  ====================  ===================================================
+indices     name                  meaning
+==========  ====================  ===================================================
+0, 1, 2     ``wind``              air velocity (m/s)
+3, 4, 5     ``force_quadrotor``   external force on the quadrotor (N)
+6, 7, 8     ``force_load``        external force on the load (N)
+==========  ====================  ===================================================
+
+Today no environment is modelled: the simulator passes rows of zeros and the paper's
+8-DOF models read none of them. The physics of wind, gusts, turbulence and impacts fills
+this package. What a new environment element (a disturbance) must do:
+
+1. Subclass :class:`Disturbance` and implement :meth:`Disturbance.sample`: given the
+   control instants ``t`` (s, shape (N,)), return an array (N, ``N_D``) that is *added* to
+   the row (zeros where it has no effect). It is evaluated once per run, on the whole
+   grid, before the compiled loop starts (vectorised, no Python per step).
+2. Be deterministic for a given seed (a random element takes ``seed`` and draws from its
+   own ``numpy.random.Generator``), so that a run can be repeated and a sweep resumed.
+3. Hold each row over one control period, as the command is held: the simulator
+   samples at ``t_k = k dt`` and integrates over ``[t_k, t_k + dt)`` with ``d_k``.
+4. Register in :mod:`slungload.environment.registry` (one line: name -> class), so that
+   a scenario file can name it; copy :mod:`slungload.environment.template` to start.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["Disturbance", "D_WIND", "D_FORCE_QUADROTOR", "D_FORCE_LOAD", "N_D", "D_NAMES",
+           "zero_rows"]
+
+#: First index of each block of the external-input row.
+D_WIND = 0
+D_FORCE_QUADROTOR = 3
+D_FORCE_LOAD = 6
+#: Width of the external-input row.
+N_D = 9
+#: Names of the row's entries, in order.
+D_NAMES = ("wind_x", "wind_y", "wind_z", "force_quadrotor_x", "force_quadrotor_y",
+           "force_quadrotor_z", "force_load_x", "force_load_y", "force_load_z")
+
+
+class Disturbance:
+    """Base class of environment elements (wind, gusts, impacts): see the module contract."""
+
+    #: Short name, as a scenario file gives it.
+    name: str = "disturbance"
+
+    def sample(self, t: np.ndarray) -> np.ndarray:
+        """This element's contribution to the external-input rows.
+
+        Parameters
+        ----------
+        t : ndarray, shape (N,)
+            Control instants (s).
+
+        Returns
+        -------
+        ndarray, shape (N, N_D)
+            World-frame wind velocity (m/s) and forces (N), laid out as the module says.
+        """
+        raise NotImplementedError
+
+
+def zero_rows(n: int) -> np.ndarray:
+    """The external-input rows of a calm run: zeros.
+
+    Parameters
+    ----------
+    n : int
+        Number of control instants.
+
+    Returns
+    -------
+    ndarray, shape (n, N_D)
+        Zeros.
+    """
+    return np.zeros((n, N_D))

@@ -1,0 +1,109 @@
+"""What a reproduction writes: each run's files, the summary table's rows, the paragraphs.
+
+Shared by the sections of :mod:`slungload.paper.reproduce` and
+:mod:`slungload.paper.antiswing`.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from slungload.results import SimResult, write_atomic
+
+__all__ = ["Report", "CSV_EVERY", "fmt"]
+
+CSV_EVERY = 10  # trajectory.csv at 100 Hz (the control rate is 1 kHz)
+
+
+@dataclass
+class Report:
+    """What a reproduction has written so far: files, table rows, paragraphs."""
+
+    out: Path
+    rows: list[dict] = field(default_factory=list)
+    paragraphs: list[tuple[str, str]] = field(default_factory=list)
+    files: list[Path] = field(default_factory=list)
+    log: Callable[[str], None] = print
+
+    def save_run(self, key: str, res: SimResult, extra: dict | None = None) -> dict:
+        """Write one run's files under ``runs/KEY`` and add its row to the table.
+
+        Parameters
+        ----------
+        key : str
+            The run's name (its folder and its row's label).
+        res : SimResult
+            The flight.
+        extra : dict, optional
+            More metrics for its row and its ``metrics.json``.
+
+        Returns
+        -------
+        dict
+            The row: ``run`` and every metric.
+        """
+        folder = self.out / "runs" / key
+        folder.mkdir(parents=True, exist_ok=True)
+        m = res.metrics()
+        m.update(extra or {})
+        m["info"] = {k: v for k, v in res.info.items() if k != "params"}
+        res.to_csv(folder / "trajectory.csv", every=CSV_EVERY)
+        write_atomic(folder / "metrics.json", json.dumps(m, indent=2) + "\n")
+        self.files += [folder / "trajectory.csv", folder / "metrics.json"]
+        row = {"run": key, **m}
+        self.rows.append(row)
+        return row
+
+    def figure(self, name: str) -> Path:
+        """The path of a figure file, recorded as written.
+
+        Parameters
+        ----------
+        name : str
+            File name inside the output folder.
+
+        Returns
+        -------
+        Path
+            Where to write it.
+        """
+        path = self.out / name
+        self.files.append(path)
+        return path
+
+    def say(self, title: str, text: str) -> None:
+        """Add a paragraph to the summary.
+
+        Parameters
+        ----------
+        title : str
+            Its heading.
+        text : str
+            Its text (Markdown).
+        """
+        self.paragraphs.append((title, text))
+
+
+def _fmt(x: float | None, spec: str = ".3g") -> str:
+    return "n/a" if x is None else format(x, spec)
+
+
+def fmt(x: float | None, spec: str = ".3g") -> str:
+    """A number for the summary, or ``n/a``.
+
+    Parameters
+    ----------
+    x : float or None
+        The number.
+    spec : str
+        Its format specification.
+
+    Returns
+    -------
+    str
+        The formatted number, ``"n/a"`` for None.
+    """
+    return "n/a" if x is None else format(x, spec)

@@ -1,0 +1,156 @@
+"""The pieces of one control period, compiled, shared by the simulator and the analysis.
+
+A control period at ``t_k = k dt``: :func:`check_state` (finite, away from the
+coordinates' singularities), the controller's command (compiled through
+:func:`slungload.sim._dispatch.controller_update`, or from Python), :func:`actuate` (rotor
+limits, the derivative at the period's start and the tension check), then :func:`hold`
+(RK4 over the period with the command and the external-input row held).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from slungload.events import EV_CABLE, EV_NONFINITE, EV_PITCH, EV_SLACK, EVENT_NONE
+from slungload.models.state import ALPHA, THETA
+from slungload.rotors import saturate_tuple
+from slungload.sim._dispatch import model_derivative
+
+__all__ = ["check_state", "saturate_into", "actuate", "hold", "N_WORK"]
+
+#: Rows of the work array :func:`hold` needs: k1, k2, k3, k4 and a stage state.
+N_WORK = 5
+
+
+@njit(cache=True, error_model="numpy")
+def check_state(y: np.ndarray, lim_theta: float, lim_alpha: float) -> int:
+    """The event code of a state: non-finite, or too near a singularity; 0 if fine.
+
+    Parameters
+    ----------
+    y : ndarray, shape (n,)
+        The state.
+    lim_theta, lim_alpha : float
+        ``|sin(theta)|`` and ``|sin(alpha)|`` at or above which the pitch or the cable
+        angle counts as singular (unitless).
+
+    Returns
+    -------
+    int
+        An event code of :mod:`slungload.events`.
+    """
+    for i in range(y.shape[0]):
+        if not math.isfinite(y[i]):
+            return EV_NONFINITE
+    if abs(math.sin(y[THETA])) >= lim_theta:
+        return EV_PITCH
+    if abs(math.sin(y[ALPHA])) >= lim_alpha:
+        return EV_CABLE
+    return EVENT_NONE
+
+
+@njit(cache=True, error_model="numpy")
+def saturate_into(Uc: np.ndarray, p: np.ndarray, Ua: np.ndarray) -> None:
+    """The command the rotors deliver (their speed limits), written into Ua.
+
+    Parameters
+    ----------
+    Uc : ndarray, shape (4,)
+        Commanded thrust (N) and torques (N m).
+    p : ndarray
+        The plant's parameter array.
+    Ua : ndarray, shape (4,)
+        Output: the delivered command.
+    """
+    a = saturate_tuple(Uc[0], Uc[1], Uc[2], Uc[3], p)
+    for i in range(4):
+        Ua[i] = a[i]
+
+
+@njit(cache=True, error_model="numpy")
+def actuate(model: int, t: float, y: np.ndarray, Uc: np.ndarray, d: np.ndarray,
+            p: np.ndarray, Ua: np.ndarray, dy: np.ndarray) -> tuple:
+    """Rotor limits on the command, then the derivative at y and the tension check.
+
+    Parameters
+    ----------
+    model : int
+        The model's code in the dispatch.
+    t : float
+        Time (s).
+    y : ndarray, shape (n,)
+        State at the period's start.
+    Uc : ndarray, shape (4,)
+        The controller's command (N, N m).
+    d : ndarray, shape (N_D,)
+        External-input row.
+    p : ndarray
+        The plant's parameter array.
+    Ua : ndarray, shape (4,)
+        Output: the delivered command.
+    dy : ndarray, shape (n,)
+        Output: the derivative at y under Ua (the first RK4 stage of :func:`hold`).
+
+    Returns
+    -------
+    tuple (int, float)
+        The event code (slack cable, non-finite tension, or 0) and the tension (N).
+    """
+    saturate_into(Uc, p, Ua)
+    T = model_derivative(model, t, y, Ua, d, p, dy)
+    if not math.isfinite(T):
+        return EV_NONFINITE, T
+    if T < 0.0:
+        return EV_SLACK, T
+    return EVENT_NONE, T
+
+
+@njit(cache=True, error_model="numpy")
+def hold(model: int, t: float, y: np.ndarray, Ua: np.ndarray, d: np.ndarray, p: np.ndarray,
+         h: float, nsub: int, work: np.ndarray, k1_ready: bool) -> None:
+    """Integrate y in place over ``nsub`` RK4 steps of length h, Ua and d held.
+
+    Parameters
+    ----------
+    model : int
+        The model's code in the dispatch.
+    t : float
+        Time (s) at the start.
+    y : ndarray, shape (n,)
+        State, advanced in place.
+    Ua : ndarray, shape (4,)
+        Delivered command (N, N m).
+    d : ndarray, shape (N_D,)
+        External-input row.
+    p : ndarray
+        The plant's parameter array.
+    h : float
+        Step length (s).
+    nsub : int
+        Number of steps.
+    work : ndarray, shape (N_WORK, n)
+        Scratch rows; row 0 is k1.
+    k1_ready : bool
+        Row 0 already holds the derivative at y (:func:`actuate` computed it), which saves
+        one evaluation per control period.
+    """
+    k1, k2, k3, k4, tmp = work[0], work[1], work[2], work[3], work[4]
+    n = y.shape[0]
+    for j in range(nsub):
+        tj = t + j * h
+        if j > 0 or not k1_ready:
+            model_derivative(model, tj, y, Ua, d, p, k1)
+        for i in range(n):
+            tmp[i] = y[i] + 0.5 * h * k1[i]
+        model_derivative(model, tj + 0.5 * h, tmp, Ua, d, p, k2)
+        for i in range(n):
+            tmp[i] = y[i] + 0.5 * h * k2[i]
+        model_derivative(model, tj + 0.5 * h, tmp, Ua, d, p, k3)
+        for i in range(n):
+            tmp[i] = y[i] + h * k3[i]
+        model_derivative(model, tj + h, tmp, Ua, d, p, k4)
+        for i in range(n):
+            y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])

@@ -1,0 +1,179 @@
+"""The closed loop over a run: the compiled loop, and the loop for a Python controller.
+
+Both loops do, at every control instant ``k`` (``t_k = k dt``): check the state, get the
+command, then :func:`finish_period` (rotor limits, tension check, recording, integration
+over the period). They differ only in where the command comes from.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+from numba import njit
+
+from slungload.events import EV_NONFINITE, EVENT_NONE
+from slungload.sim._dispatch import controller_update
+from slungload.sim.kernels import N_WORK, actuate, check_state, hold
+
+__all__ = ["run_compiled", "run_python", "finish_period"]
+
+
+@njit(cache=True, error_model="numpy")
+def finish_period(model: int, k: int, n_steps: int, every: int, dt: float, nsub: int,
+                  y: np.ndarray, Uc: np.ndarray, d: np.ndarray, p: np.ndarray,
+                  Ua: np.ndarray, work: np.ndarray, j: int, out_k: np.ndarray,
+                  out_y: np.ndarray, out_Uc: np.ndarray, out_Ua: np.ndarray,
+                  out_T: np.ndarray) -> tuple:
+    """The rest of control period k once the command Uc is known.
+
+    Applies the rotor limits, checks the tension, records the sample if ``k`` is a
+    multiple of ``every`` (or the last), then integrates y over the period unless it is
+    the last.
+
+    Parameters
+    ----------
+    model : int
+        The model's code in the dispatch.
+    k, n_steps, every : int
+        This control instant, the last one, and the recording stride.
+    dt : float
+        Control period (s).
+    nsub : int
+        RK4 steps per period.
+    y : ndarray, shape (n,)
+        The state, advanced in place.
+    Uc : ndarray, shape (4,)
+        The controller's command (N, N m).
+    d : ndarray, shape (N_D,)
+        External-input row of this period.
+    p : ndarray
+        The plant's parameter array.
+    Ua : ndarray, shape (4,)
+        Output: the delivered command.
+    work : ndarray, shape (N_WORK, n)
+        Scratch rows for the integrator.
+    j : int
+        Number of samples recorded so far.
+    out_k, out_y, out_Uc, out_Ua, out_T : ndarray
+        The record: step index, state, commands and tension.
+
+    Returns
+    -------
+    tuple (int, int)
+        The event code (0 for none) and the new number of samples.
+    """
+    t = k * dt
+    ev, T = actuate(model, t, y, Uc, d, p, Ua, work[0])
+    if ev != EVENT_NONE:
+        return ev, j
+    if k % every == 0 or k == n_steps:
+        out_k[j] = k
+        out_y[j] = y
+        out_Uc[j] = Uc
+        out_Ua[j] = Ua
+        out_T[j] = T
+        j += 1
+    if k < n_steps:
+        hold(model, t, y, Ua, d, p, dt / nsub, nsub, work, True)
+    return EVENT_NONE, j
+
+
+@njit(cache=True, error_model="numpy")
+def run_compiled(model: int, y0: np.ndarray, p: np.ndarray, dt: float, n_steps: int,
+                 nsub: int, kind: int, gains: np.ndarray, cstate: np.ndarray,
+                 pm: np.ndarray, ref: np.ndarray, d: np.ndarray, lim_theta: float,
+                 lim_alpha: float, every: int, out_k: np.ndarray, out_y: np.ndarray,
+                 out_Uc: np.ndarray, out_Ua: np.ndarray, out_T: np.ndarray) -> tuple:
+    """The whole closed loop in compiled code, with a compiled controller.
+
+    Parameters
+    ----------
+    model : int
+        The model's code in the dispatch.
+    y0 : ndarray, shape (n,)
+        Initial state.
+    p : ndarray
+        The plant's parameter array.
+    dt : float
+        Control period (s).
+    n_steps : int
+        Number of control periods; instants 0..n_steps are visited.
+    nsub : int
+        RK4 steps per period.
+    kind : int
+        The controller's code in the dispatch.
+    gains, cstate, pm : ndarray
+        The controller's gains, memory (mutated) and model parameters.
+    ref : ndarray, shape (n_steps + 1, 12)
+        The packed reference on the control grid.
+    d : ndarray, shape (n_steps + 1, N_D)
+        The external-input rows on the control grid.
+    lim_theta, lim_alpha : float
+        Singularity thresholds of :func:`slungload.sim.kernels.check_state`.
+    every : int
+        Record every ``every``-th instant (and the last).
+    out_k, out_y, out_Uc, out_Ua, out_T : ndarray
+        The record: step index, state, commands and tension.
+
+    Returns
+    -------
+    tuple (int, int, int)
+        Number of samples recorded, the event code (0 for none) and the step at which the
+        run ended (``n_steps`` if it completed).
+    """
+    n = y0.shape[0]
+    y = y0.copy()
+    work = np.empty((N_WORK, n))
+    Uc = np.empty(4)
+    Ua = np.empty(4)
+    j = 0
+    for k in range(n_steps + 1):
+        ev = check_state(y, lim_theta, lim_alpha)
+        if ev != EVENT_NONE:
+            return j, ev, k
+        controller_update(kind, k * dt, y, ref[k], gains, cstate, pm, dt, Uc)
+        ev, j = finish_period(model, k, n_steps, every, dt, nsub, y, Uc, d[k], p, Ua, work,
+                              j, out_k, out_y, out_Uc, out_Ua, out_T)
+        if ev != EVENT_NONE:
+            return j, ev, k
+    return j, EVENT_NONE, n_steps
+
+
+def run_python(command: Callable[[int, float, np.ndarray], np.ndarray], model: int,
+               y0: np.ndarray, p: np.ndarray, dt: float, n_steps: int, nsub: int,
+               d: np.ndarray, lim: float, every: int, out_k: np.ndarray, out_y: np.ndarray,
+               out_Uc: np.ndarray, out_Ua: np.ndarray, out_T: np.ndarray) -> tuple:
+    """The closed loop with the command from Python, the rest compiled.
+
+    Parameters
+    ----------
+    command : callable
+        ``command(k, t, y) -> Uc``: the command (N, N m) at instant k, time t (s), state y
+        (a copy); a non-finite command stops the run (``non_finite_state``).
+    model, y0, p, dt, n_steps, nsub, d, every, out_k, out_y, out_Uc, out_Ua, out_T
+        As for :func:`run_compiled`.
+    lim : float
+        Singularity threshold for both the pitch and the cable angle.
+
+    Returns
+    -------
+    tuple (int, int, int)
+        As for :func:`run_compiled`.
+    """
+    y = y0.copy()
+    work = np.empty((N_WORK, y.shape[0]))
+    Ua = np.empty(4)
+    j = 0
+    for k in range(n_steps + 1):
+        ev = check_state(y, lim, lim)
+        if ev != EVENT_NONE:
+            return j, ev, k
+        Uc = np.ascontiguousarray(command(k, k * dt, y.copy()), dtype=float)
+        if not np.all(np.isfinite(Uc)):
+            return j, EV_NONFINITE, k
+        ev, j = finish_period(model, k, n_steps, every, dt, nsub, y, Uc, d[k], p, Ua, work,
+                              j, out_k, out_y, out_Uc, out_Ua, out_T)
+        if ev != EVENT_NONE:
+            return j, ev, k
+    return j, EVENT_NONE, n_steps

@@ -1,0 +1,201 @@
+"""The simulator: fixed control period with zero-order hold, RK4 in between.
+
+``simulate`` owns time. At every control instant ``t_k = k dt`` it
+
+1. checks the state (finite, away from the Euler-angle and cable-angle singularities),
+2. asks the controller for a command and applies the rotor limits to it (the actuator),
+3. checks that the cable stays taut under that command (tension >= 0),
+4. records the sample, and
+5. integrates the model over one control period with ``substeps`` RK4 steps, the command
+   held constant.
+
+An event (slack cable, non-finite state, singularity) ends the run cleanly: the result
+keeps every sample computed before it and names the event.
+
+With a built-in controller (or an open-loop command) the whole loop is compiled: the
+reference is sampled on the control grid beforehand, so no Python runs per step. A Python
+controller is called once per control period, the integration between calls staying
+compiled.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from slungload import validation as check
+from slungload.control.base import Controller, ReferenceSample, as_controller
+from slungload.environment.base import zero_rows
+from slungload.events import EVENT_NONE, event_from_code
+from slungload.models.base import Model
+from slungload.models.newton_euler import NewtonEulerModel
+from slungload.models.registry import model_code
+from slungload.models.state import N_STATE, PSI
+from slungload.params import Params
+from slungload.results import SimResult
+from slungload.sim.loop import run_compiled, run_python
+from slungload.trajectories import Hover, Trajectory
+from slungload.validation import as_vector
+
+__all__ = ["simulate", "initial_state"]
+
+
+def initial_state(params: Params, position: np.ndarray, yaw: float = 0.0) -> np.ndarray:
+    """At rest at ``position`` (m) with the given yaw (rad), level, the load hanging.
+
+    Parameters
+    ----------
+    params : Params
+        The plant (its layout is the taut cable's, 16 states).
+    position : array_like, shape (3,)
+        Quadrotor position (m).
+    yaw : float
+        Yaw (rad).
+
+    Returns
+    -------
+    ndarray, shape (16,)
+        The state ``[q, q_dot]``.
+    """
+    y = np.zeros(N_STATE)
+    y[:3] = as_vector("position", position, 3)
+    y[PSI] = float(yaw)
+    return y
+
+
+def _as_model(model: object) -> Model:
+    if model is None:
+        return NewtonEulerModel(Params.sadr2014())
+    if isinstance(model, Model):
+        return model
+    if isinstance(model, Params):
+        return NewtonEulerModel(model)
+    raise ValueError(
+        "model: expected a model (NewtonEulerModel, LagrangeModel, ...) or a Params "
+        f"(Newton-Euler), got {type(model).__name__}"
+    )
+
+
+def simulate(
+    model: Model | Params | None = None,
+    controller: Controller | object = None,
+    reference: Trajectory | None = None,
+    duration: float = 10.0,
+    *,
+    x0: np.ndarray | None = None,
+    dt: float = 1e-3,
+    substeps: int = 1,
+    singularity_margin_deg: float = 5.0,
+    record_every: int = 1,
+) -> SimResult:
+    """Fly a controller along a reference.
+
+    Parameters
+    ----------
+    model : Model or Params, optional
+        The plant (a registered model such as :class:`~slungload.NewtonEulerModel`). A
+        Params means the Newton-Euler model of it; default the paper's system.
+    controller : Controller, callable or array_like (4,)
+        The controller, a function ``f(t, state, ref) -> U`` or a constant command U.
+    reference : Trajectory, optional
+        Desired path; default hovering at the initial position.
+    duration : float
+        Simulated time (s), > 0.
+    x0 : array_like, shape (n,), optional
+        Initial state ``[q, q_dot]``; default at rest at the reference's start, level, the
+        load hanging.
+    dt : float
+        Control period (s), default 1 ms (1 kHz); commands are held over it.
+    substeps : int
+        RK4 steps per control period (>= 1).
+    singularity_margin_deg : float
+        The run stops when the pitch or the cable angle alpha comes within this many
+        degrees of +-90 deg, where the coordinates are singular.
+    record_every : int
+        Keep every ``record_every``-th control instant in the result (and the last one);
+        1 (default) keeps all. Larger values save memory and time in Monte Carlo studies;
+        the flight itself is the same, its metrics are computed on the kept samples.
+
+    Returns
+    -------
+    SimResult
+        Samples up to the end or the first event.
+    """
+    mdl = _as_model(model)
+    ctrl = as_controller(controller)
+    n_state = mdl.layout.size
+    duration = check.positive("duration", duration, "s")
+    dt = check.positive("dt", dt, "s")
+    substeps = check.integer("substeps", substeps, 1)
+    every = check.integer("record_every", record_every, 1)
+    margin = check.in_range("singularity_margin_deg", singularity_margin_deg, 0.0, 90.0, "deg",
+                            low_open=True, high_open=True)
+    n_steps = int(round(duration / dt))
+    if n_steps < 1:
+        raise ValueError(f"duration = {duration!r}: must cover at least one control period "
+                         f"dt = {dt!r}")
+    if reference is None:
+        pos0 = (0.0, 0.0, 2.0) if x0 is None else as_vector("x0", x0, n_state)[:3]
+        reference = Hover(position=pos0, duration=duration)
+    if not isinstance(reference, Trajectory):
+        raise ValueError(f"reference: expected a Trajectory, got {type(reference).__name__}")
+    t = np.arange(n_steps + 1) * dt
+    ref = reference.evaluate(t)
+    ref_packed = np.ascontiguousarray(ref.packed())
+    if x0 is None:
+        y0 = initial_state(mdl.params, ref.pos[0], ref.yaw[0])
+    else:
+        y0 = as_vector("x0", x0, n_state)
+    lim = math.cos(math.radians(margin))  # |sin(angle)| >= cos(margin) <=> within margin of 90
+    p = mdl.p
+    mcode = model_code(mdl)
+    d = zero_rows(n_steps + 1)  # a calm environment (slungload.environment)
+    n_out = n_steps // every + 2
+    out_k = np.empty(n_out, dtype=np.int64)
+    out_y = np.empty((n_out, n_state))
+    out_Uc = np.empty((n_out, 4))
+    out_Ua = np.empty((n_out, 4))
+    out_T = np.empty(n_out)
+    outs = (out_k, out_y, out_Uc, out_Ua, out_T)
+
+    ctrl.set_control_period(dt)
+    ctrl.reset()
+    comp = ctrl.compiled()
+    if comp is not None:
+        n_rec, ev, k_end = run_compiled(
+            mcode, y0, p, dt, n_steps, substeps, comp.kind, comp.gains, comp.state,
+            comp.model_params, ref_packed, d, lim, lim, every, *outs,
+        )
+    else:
+        def command(k: int, tk: float, y: np.ndarray) -> np.ndarray:
+            Uc = np.asarray(ctrl.update(tk, y, ReferenceSample(tk, ref_packed[k])),
+                            dtype=float)
+            if Uc.shape != (4,):
+                raise ValueError(
+                    f"controller {ctrl.name!r}: update() must return 4 numbers [U1..U4], "
+                    f"got shape {Uc.shape}"
+                )
+            return Uc
+
+        n_rec, ev, k_end = run_python(command, mcode, y0, p, dt, n_steps, substeps, d, lim,
+                                      every, *outs)
+    event = None
+    if ev != EVENT_NONE:
+        event = event_from_code(int(ev), float(k_end * dt))
+    idx = out_k[:n_rec]
+    return SimResult(
+        t=t[idx] if every > 1 else t[:n_rec],
+        state=out_y[:n_rec],
+        U_cmd=out_Uc[:n_rec],
+        U=out_Ua[:n_rec],
+        tension=out_T[:n_rec],
+        reference=ref_packed[idx] if every > 1 else ref_packed[:n_rec],
+        params=mdl.params,
+        model=mdl.name,
+        controller=ctrl.name,
+        dt=dt,
+        rest_time=float(reference.rest_time),
+        event=event,
+        layout=mdl.layout,
+    )

@@ -1,0 +1,122 @@
+"""A smooth path through given waypoints: a quintic spline, at rest at both ends.
+
+Units SI (m, s, rad), world frame, z up.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+from slungload import validation as check
+from slungload.trajectories.base import Reference, TrajectoryError, _Described, _moving, _reference
+
+__all__ = ["Waypoints"]
+
+
+class Waypoints(_Described):
+    """Smooth path through waypoints: a quintic spline, at rest at both ends.
+
+    Passes through ``points[k]`` at ``times[k]`` with continuous position, velocity and
+    acceleration (an interpolating quintic B-spline, scipy's ``make_interp_spline`` with
+    ``k = 5``), with zero velocity and acceleration at the first and last waypoint, so it
+    joins the rest before ``times[0]`` and after ``times[-1]`` with no step at all.
+
+    Parameters
+    ----------
+    points : array_like, shape (K, 3)
+        Waypoints (m), K >= 2, finite.
+    times : array_like, shape (K,)
+        Times (s) at which they are reached: finite, ``times[0] >= 0``, strictly
+        increasing.
+    yaw : None, float or array_like, shape (K,)
+        Desired yaw (rad): None for 0, a number for a constant, or one value per waypoint,
+        interpolated by the same kind of spline (as given: not wrapped, so pass unwrapped
+        angles for the shortest turn).
+    hold : float
+        Time to hold the last waypoint (s), >= 0; :attr:`duration` is
+        ``times[-1] + hold``.
+
+    Notes
+    -----
+    :attr:`rest_time` is ``times[-1]``. Before ``times[0]`` the first waypoint is held.
+    A quintic spline can overshoot between widely spaced or unevenly timed waypoints;
+    space the times in proportion to the distances.
+    """
+
+    def __init__(
+        self,
+        points: Any,
+        times: Any,
+        yaw: None | float | Sequence[float] = None,
+        hold: float = 15.0,
+    ) -> None:
+        p = check.array("points", points, (None, 3), "a (K, 3) array of waypoints in m",
+                        error=TrajectoryError)
+        k = p.shape[0]
+        if k < 2:
+            raise TrajectoryError(f"points = {check.show(points)}: need at least 2 waypoints")
+        tt = check.array("times", times, (None,), f"{k} times in s, one per waypoint",
+                         error=TrajectoryError)
+        if tt.shape != (k,):
+            raise TrajectoryError(
+                f"times = {check.show(times)}: must have one time per waypoint ({k}), "
+                f"got {tt.shape[0]}"
+            )
+        if np.any(np.diff(tt) <= 0.0):
+            raise TrajectoryError(f"times = {check.show(times)}: must be strictly increasing")
+        if tt[0] < 0.0:
+            raise TrajectoryError(f"times = {check.show(times)}: must start at t >= 0 s")
+        self.points = p
+        self.times = tt
+        self.hold = check.nonnegative("hold", hold, "s", error=TrajectoryError)
+        self.rest_time = float(tt[-1])
+        self.duration = self.rest_time + self.hold
+
+        self._yaw_const: float | None
+        self._yaw_spline: Any
+        if yaw is None:
+            self._yaw_const, self._yaw_spline, self.yaw = 0.0, None, None
+        elif np.ndim(yaw) == 0:
+            self._yaw_const = check.real("yaw", yaw, "rad", error=TrajectoryError)
+            self._yaw_spline, self.yaw = None, self._yaw_const
+        else:
+            y = check.array("yaw", yaw, (k,), f"None, a number or {k} angles in rad",
+                            error=TrajectoryError)
+            self._yaw_const, self.yaw = None, y
+            self._yaw_spline = self._spline(tt, y, 0.0)
+
+        self._spline_pos = self._spline(tt, p, np.zeros(3))
+        self._args = dict(points=p, times=tt, yaw=self.yaw, hold=self.hold)
+
+    @staticmethod
+    def _spline(t: np.ndarray, y: np.ndarray, zero: float | np.ndarray) -> Any:
+        """Interpolating quintic with zero first and second derivative at both ends."""
+        bc = [(1, zero), (2, zero)]
+        from scipy.interpolate import make_interp_spline  # not at import: it costs 0.25 s
+
+        return make_interp_spline(t, y, k=5, bc_type=(bc, bc))
+
+    def _evaluate(self, t: np.ndarray) -> Reference:
+        t0, t1 = float(self.times[0]), self.rest_time
+        tc = np.clip(t, t0, t1)
+        moving = _moving(t, t0, t1)
+        spl = self._spline_pos
+        pos = spl(tc)
+        vel = np.where(moving[:, None], spl(tc, 1), 0.0)
+        acc = np.where(moving[:, None], spl(tc, 2), 0.0)
+        if self._yaw_spline is None:
+            n = t.shape[0]
+            yaw = np.full(n, self._yaw_const)
+            return _reference(t, pos, vel, acc, yaw=yaw)
+        ys = self._yaw_spline
+        return _reference(
+            t, pos, vel, acc,
+            yaw=ys(tc),
+            yaw_rate=np.where(moving, ys(tc, 1), 0.0),
+            yaw_acc=np.where(moving, ys(tc, 2), 0.0),
+        )
+
+
