@@ -35,6 +35,7 @@ sys.path.insert(0, os.path.dirname(__file__))
 from _common import machine, median_time  # noqa: E402
 
 import slungload as sl  # noqa: E402
+from slungload.control.registry import compiled_form  # noqa: E402
 from slungload.environment.base import zero_rows  # noqa: E402
 from slungload.models.registry import model_code  # noqa: E402
 from slungload.scenario import load_scenario  # noqa: E402
@@ -95,7 +96,7 @@ def _in_process() -> None:
     ref_packed = np.ascontiguousarray(traj.evaluate(np.arange(n + 1) * sc.dt).packed())
     ctrl.set_control_period(sc.dt)
     ctrl.reset()
-    comp = ctrl.compiled()
+    code, comp = compiled_form(ctrl)
     state0 = comp.state.copy()
     lim = math.cos(math.radians(5.0))  # simulate's default singularity margin
     out_y, out_Uc, out_Ua = np.empty((n + 1, 16)), np.empty((n + 1, 4)), np.empty((n + 1, 4))
@@ -106,7 +107,7 @@ def _in_process() -> None:
 
     def loop() -> None:
         comp.state[:] = state0
-        n_rec, ev, _ = run_compiled(mcode, x0, plant.p, sc.dt, n, sc.substeps, comp.kind,
+        n_rec, ev, _ = run_compiled(mcode, x0, plant.p, sc.dt, n, sc.substeps, code,
                                     comp.gains, comp.state, comp.model_params, ref_packed, d,
                                     lim, lim, 1, out_k, out_y, out_Uc, out_Ua, out_T)
         assert ev == 0 and n_rec == n + 1

@@ -12,9 +12,10 @@ A number is a real number: an ``int``, a ``float`` or a numpy integer or floatin
 
 from __future__ import annotations
 
+import importlib
 import math
 import numbers
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping
 from typing import Any
 
 import numpy as np
@@ -30,6 +31,7 @@ __all__ = [
     "as_vector",
     "array",
     "choice",
+    "load_classes",
 ]
 
 
@@ -361,3 +363,33 @@ def choice(name: str, value: Any, allowed: Iterable[str], *,
     if not isinstance(value, str) or value not in names:
         raise error(f"{name} = {show(value)}: allowed are " + ", ".join(names))
     return value
+
+
+def load_classes(table: Mapping[str, str]) -> dict[str, type]:
+    """Resolve a registry's ``name -> "package.module:Class"`` table into classes.
+
+    Parameters
+    ----------
+    table : mapping of str to str
+        Registry names and where each class lives.
+
+    Returns
+    -------
+    dict of str to type
+        The same names, in the same order, to the imported classes.
+
+    Raises
+    ------
+    ValueError
+        If an entry is not ``"module:Class"`` or names no such class.
+    """
+    out: dict[str, type] = {}
+    for name, where in table.items():
+        module, _, attr = where.partition(":")
+        try:
+            cls = getattr(importlib.import_module(module), attr)
+        except (ImportError, AttributeError, ValueError) as exc:
+            raise ValueError(f"registry entry {name!r} = {where!r}: expected "
+                             f"'package.module:Class' of an existing class ({exc})") from None
+        out[name] = cls
+    return out

@@ -45,7 +45,7 @@ from numba import njit
 
 from slungload import validation as check
 from slungload.control import registry as controllers
-from slungload.control.base import Controller, ReferenceSample, as_controller
+from slungload.control.base import Controller, ReferenceSample
 from slungload.control.gains import Gains
 from slungload.environment.base import N_D
 from slungload.models import registry as models
@@ -152,7 +152,7 @@ def _make_controller(params: Params, controller: str | Controller | object,
                              + ", ".join(repr(c) for c in controllers.CONTROLLERS)
                              + " or a Controller")
         return controllers.make_controller(name, params, gains)
-    return as_controller(controller)
+    return controllers.as_controller(controller)
 
 
 def hover_map(params: Params, controller: str | Controller | object,
@@ -193,15 +193,15 @@ def hover_map(params: Params, controller: str | Controller | object,
     ctrl = _make_controller(params, controller, gains)
     ctrl.set_control_period(dt)
     ctrl.reset()
-    comp = ctrl.compiled()
+    form = controllers.compiled_form(ctrl)
     y0 = np.zeros(N_STATE)
     y0[0:3] = pos
 
-    if comp is not None:
+    if form is not None:
+        kind, comp = form
         c0, c_index, c_names = type(ctrl).memory(comp.gains)
         gains_a = np.ascontiguousarray(comp.gains, dtype=float)
         pm = np.ascontiguousarray(comp.model_params, dtype=float)
-        kind = int(comp.kind)
 
         def fn(x: np.ndarray) -> np.ndarray:
             out = np.empty(x.shape[0])

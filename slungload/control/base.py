@@ -55,7 +55,6 @@ __all__ = [
     "CompiledController",
     "CompiledKind",
     "CompiledLoopController",
-    "as_controller",
 ]
 
 
@@ -65,9 +64,9 @@ class CompiledController:
 
     Attributes
     ----------
-    kind : int
-        The controller's code in the compiled dispatch (its position in
-        :data:`slungload.control.registry.COMPILED`).
+    step : callable
+        The compiled update; its position in :data:`slungload.control.registry.COMPILED`
+        is its code in the compiled dispatch.
     gains : ndarray
         Gains and settings, layout owned by the controller's module.
     state : ndarray
@@ -76,7 +75,7 @@ class CompiledController:
         The parameter array of the controller's own model of the plant.
     """
 
-    kind: int
+    step: Callable
     gains: np.ndarray
     state: np.ndarray
     model_params: np.ndarray
@@ -163,7 +162,13 @@ class Controller:
         raise NotImplementedError
 
     def compiled(self) -> CompiledController | None:
-        """A description for the compiled loop, or None to be called from Python."""
+        """A description for the compiled loop, or None to be called from Python.
+
+        Returns
+        -------
+        CompiledController or None
+            None here: a plain controller runs from Python.
+        """
         return None
 
 
@@ -241,21 +246,16 @@ class CompiledKind(Controller):
                         self.dt, U)
         return U
 
-    def compiled(self) -> CompiledController | None:
+    def compiled(self) -> CompiledController:
         """The controller's description for the compiled loop.
 
         Returns
         -------
-        CompiledController or None
-            Its dispatch code, gains, memory (shared, mutated by the loop) and model; None
-            if its update is not registered (then the simulator calls :meth:`update`).
+        CompiledController
+            Its compiled update, gains, memory (shared, mutated by the loop) and model. An
+            update that is not registered runs from Python, through :meth:`update`.
         """
-        from slungload.control.registry import compiled_code
-
-        code = compiled_code(type(self))
-        if code is None:
-            return None
-        return CompiledController(code, self._gains, self._state, self._pm)
+        return CompiledController(type(self).step, self._gains, self._state, self._pm)
 
     @classmethod
     def memory(cls, gains: np.ndarray) -> tuple[np.ndarray, np.ndarray, tuple[str, ...]]:
@@ -316,26 +316,3 @@ class CompiledLoopController(CompiledKind):
 
     def __repr__(self) -> str:
         return f"{type(self).__name__}(gains={self.gains!r}, dt={self.dt!r})"
-
-
-def as_controller(obj: object) -> Controller:
-    """Turn what a user passes as a controller into a :class:`Controller`.
-
-    Parameters
-    ----------
-    obj : Controller, callable, or array_like of shape (4,)
-        A controller, a function ``f(t, state, ref) -> U``, or a constant command.
-
-    Returns
-    -------
-    Controller
-    """
-    if isinstance(obj, Controller):
-        return obj
-    if callable(obj):
-        return FunctionController(obj)
-    if obj is None:
-        raise ValueError("controller: required (a Controller, a function or a constant U)")
-    from slungload.control.open_loop import ConstantCommand
-
-    return ConstantCommand(obj)

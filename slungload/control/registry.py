@@ -12,23 +12,29 @@ adding a line, regenerate the compiled dispatch with ``python -m slungload.sim.d
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Callable
 from typing import Any
 
-from slungload.control.base import CompiledKind, CompiledLoopController, Controller
+from slungload.control.base import (
+    CompiledController,
+    CompiledKind,
+    CompiledLoopController,
+    Controller,
+    FunctionController,
+)
 from slungload.control.gains import GainError, Gains
-from slungload.control.model_based import ModelBasedController
-from slungload.control.open_loop import OpenLoopSchedule
-from slungload.control.pid import PIDController
+from slungload.control.open_loop import ConstantCommand, OpenLoopSchedule
 from slungload.params import Params
+from slungload.validation import load_classes
 
 __all__ = ["CONTROLLERS", "COMPILED", "controller_class", "make_controller", "make_gains",
-           "compiled_code"]
+           "compiled_code", "compiled_form", "as_controller"]
 
-#: Controllers by name, in the order the command line lists them.
-CONTROLLERS: dict[str, type[CompiledLoopController]] = {
-    "mba": ModelBasedController,
-    "pid": PIDController,
-}
+#: Controllers by name, in the order the command line lists them: "module:Class".
+CONTROLLERS: dict[str, type[CompiledLoopController]] = load_classes({
+    "mba": "slungload.control.model_based:ModelBasedController",
+    "pid": "slungload.control.pid:PIDController",
+})
 
 #: Every compiled kind, in code order (code = position).
 COMPILED: tuple[type[CompiledKind], ...] = (
@@ -123,23 +129,64 @@ def make_controller(name: str, params: Params, gains: Any = "tuned",
     return controller_class(name)(params, make_gains(name, gains), dt=dt)
 
 
-def compiled_code(cls: type) -> int | None:
-    """A compiled kind's integer code in the dispatch, or None if it has none.
+def compiled_code(step: Callable) -> int | None:
+    """A compiled update's integer code in the dispatch, or None if it is not registered.
 
     Parameters
     ----------
-    cls : type
-        A :class:`~slungload.control.base.CompiledKind` subclass.
+    step : callable
+        A compiled controller update (the ``step`` of a
+        :class:`~slungload.control.base.CompiledKind`).
 
     Returns
     -------
     int or None
-        The position in :data:`COMPILED` of the class or of its nearest registered base
-        with the same compiled update (a
-        :class:`~slungload.control.open_loop.ConstantCommand` is an open-loop schedule);
-        None if there is none: the simulator then calls the controller from Python.
+        Its position in :data:`COMPILED`; None if no registered kind has it (the
+        simulator then calls the controller from Python).
     """
-    for base in cls.__mro__:
-        if base in COMPILED and base.step is cls.step:
-            return COMPILED.index(base)
+    for code, cls in enumerate(COMPILED):
+        if cls.step is step:
+            return code
     return None
+
+
+def compiled_form(ctrl: Controller) -> tuple[int, CompiledController] | None:
+    """How the compiled loop runs a controller, if it can.
+
+    Parameters
+    ----------
+    ctrl : Controller
+        Any controller.
+
+    Returns
+    -------
+    tuple (int, CompiledController) or None
+        Its code in the dispatch and its description; None for a controller that runs
+        from Python (no compiled form, or an update that is not registered).
+    """
+    comp = ctrl.compiled()
+    if comp is None:
+        return None
+    code = compiled_code(comp.step)
+    return None if code is None else (code, comp)
+
+
+def as_controller(obj: object) -> Controller:
+    """Turn what a user passes as a controller into a :class:`Controller`.
+
+    Parameters
+    ----------
+    obj : Controller, callable, or array_like of shape (4,)
+        A controller, a function ``f(t, state, ref) -> U``, or a constant command.
+
+    Returns
+    -------
+    Controller
+    """
+    if isinstance(obj, Controller):
+        return obj
+    if callable(obj):
+        return FunctionController(obj)
+    if obj is None:
+        raise ValueError("controller: required (a Controller, a function or a constant U)")
+    return ConstantCommand(obj)

@@ -55,7 +55,45 @@ from slungload.models.state import (
 )
 from slungload.params import I_G, I_JX, I_JY, I_JZ, I_KL, I_KR, I_M, I_ML, I_R
 
-__all__ = ["NewtonEulerModel", "ne_derivative", "ne_accelerations"]
+__all__ = ["NewtonEulerModel", "ne_derivative", "ne_accelerations", "attitude_accelerations"]
+
+
+@njit(cache=True, error_model="numpy")
+def attitude_accelerations(cf: float, sf: float, ct: float, st: float, phid: float,
+                           thetad: float, psid: float, U2: float, U3: float, U4: float,
+                           p: np.ndarray) -> tuple:
+    """Euler-angle accelerations of the quadrotor body from Euler's equation.
+
+    ``J omega_dot = tau - omega x J omega - k_r omega``, then
+    ``eta_ddot = P (omega_dot - W_dot eta_dot)``. The cable is attached at the centre of
+    mass, so it exerts no torque.
+
+    Parameters
+    ----------
+    cf, sf, ct, st : float
+        cos and sin of the roll phi and of the pitch theta (unitless).
+    phid, thetad, psid : float
+        Euler-angle rates (rad/s).
+    U2, U3, U4 : float
+        Body torques (N m).
+    p : ndarray
+        Parameter array (inertia and k_r are read).
+
+    Returns
+    -------
+    tuple (float, float, float)
+        ``phi_ddot, theta_ddot, psi_ddot`` (rad/s^2).
+    """
+    Jx, Jy, Jz, kr = p[I_JX], p[I_JY], p[I_JZ], p[I_KR]
+    wx, wy, wz = body_rates_sc(cf, sf, ct, st, phid, thetad, psid)
+    wdx = (U2 - (Jz - Jy) * wy * wz - kr * wx) / Jx
+    wdy = (U3 - (Jx - Jz) * wz * wx - kr * wy) / Jy
+    wdz = (U4 - (Jy - Jx) * wx * wy - kr * wz) / Jz
+    Wd = body_rate_matrix_dot_sc(cf, sf, ct, st, phid, thetad)
+    cx = Wd[0] * phid + Wd[1] * thetad + Wd[2] * psid
+    cy = Wd[3] * phid + Wd[4] * thetad + Wd[5] * psid
+    cz = Wd[6] * phid + Wd[7] * thetad + Wd[8] * psid
+    return euler_rates_sc(cf, sf, ct, st, wdx - cx, wdy - cy, wdz - cz)
 
 
 @njit(cache=True, error_model="numpy")
@@ -84,8 +122,7 @@ def ne_derivative(t: float, y: np.ndarray, u: np.ndarray, d: np.ndarray, p: np.n
         Cable tension (N); negative means the cable could not stay taut.
     """
     m, mL, r, g = p[I_M], p[I_ML], p[I_R], p[I_G]
-    kl, kr = p[I_KL], p[I_KR]
-    Jx, Jy, Jz = p[I_JX], p[I_JY], p[I_JZ]
+    kl = p[I_KL]
     phi, theta, psi, alpha, beta = y[PHI], y[THETA], y[PSI], y[ALPHA], y[BETA]
     vx, vy, vz = y[VX], y[VY], y[VZ]
     phid, thetad, psid = y[PHI_DOT], y[THETA_DOT], y[PSI_DOT]
@@ -128,15 +165,8 @@ def ne_derivative(t: float, y: np.ndarray, u: np.ndarray, d: np.ndarray, p: np.n
     betadd = (Jn[3] * ex + Jn[4] * ey + Jn[5] * ez) / (ca * ca)
 
     # --- rotation: Euler's equation in the body frame
-    wx, wy, wz = body_rates_sc(cf, sf, ct, st, phid, thetad, psid)
-    wdx = (U2 - (Jz - Jy) * wy * wz - kr * wx) / Jx
-    wdy = (U3 - (Jx - Jz) * wz * wx - kr * wy) / Jy
-    wdz = (U4 - (Jy - Jx) * wx * wy - kr * wz) / Jz
-    Wd = body_rate_matrix_dot_sc(cf, sf, ct, st, phid, thetad)
-    cx = Wd[0] * phid + Wd[1] * thetad + Wd[2] * psid
-    cy = Wd[3] * phid + Wd[4] * thetad + Wd[5] * psid
-    cz = Wd[6] * phid + Wd[7] * thetad + Wd[8] * psid
-    phidd, thetadd, psidd = euler_rates_sc(cf, sf, ct, st, wdx - cx, wdy - cy, wdz - cz)
+    phidd, thetadd, psidd = attitude_accelerations(cf, sf, ct, st, phid, thetad, psid,
+                                                   U2, U3, U4, p)
 
     for i in range(N_Q):
         dy[i] = y[N_Q + i]

@@ -8,16 +8,15 @@ fixes each model's integer code in the compiled loop; append, never reorder.
 from __future__ import annotations
 
 from slungload.models.base import Model
-from slungload.models.lagrange import LagrangeModel
-from slungload.models.newton_euler import NewtonEulerModel
+from slungload.validation import load_classes
 
 __all__ = ["MODELS", "model_class", "model_code"]
 
-#: Registered models, in code order.
-MODELS: dict[str, type[Model]] = {
-    "newton_euler": NewtonEulerModel,
-    "lagrange": LagrangeModel,
-}
+#: Registered models, in code order: "module:Class".
+MODELS: dict[str, type[Model]] = load_classes({
+    "newton_euler": "slungload.models.newton_euler:NewtonEulerModel",
+    "lagrange": "slungload.models.lagrange:LagrangeModel",
+})
 
 
 def model_class(name: str) -> type[Model]:

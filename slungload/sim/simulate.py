@@ -25,7 +25,8 @@ import math
 import numpy as np
 
 from slungload import validation as check
-from slungload.control.base import Controller, ReferenceSample, as_controller
+from slungload.control.base import Controller, ReferenceSample
+from slungload.control.registry import as_controller, compiled_form
 from slungload.environment.base import zero_rows
 from slungload.events import EVENT_NONE, event_from_code
 from slungload.models.base import Model
@@ -161,10 +162,11 @@ def simulate(
 
     ctrl.set_control_period(dt)
     ctrl.reset()
-    comp = ctrl.compiled()
-    if comp is not None:
+    form = compiled_form(ctrl)
+    if form is not None:
+        code, comp = form
         n_rec, ev, k_end = run_compiled(
-            mcode, y0, p, dt, n_steps, substeps, comp.kind, comp.gains, comp.state,
+            mcode, y0, p, dt, n_steps, substeps, code, comp.gains, comp.state,
             comp.model_params, ref_packed, d, lim, lim, every, *outs,
         )
     else:
