@@ -6,7 +6,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from slungload.analysis.modes import ClosedLoopModes, closed_loop_modes
+from slungload.analysis.modes import ClosedLoopModes, Mode, closed_loop_modes
 from slungload.analysis.poles import loop_poles
 from slungload.control.registry import CONTROLLERS, controller_class, make_gains
 from slungload.params import Params
@@ -29,6 +29,15 @@ def _fmt_roots(axes: list[np.ndarray], labels: str) -> str:
     for lab, t in zip(labels, texts, strict=True):
         groups.setdefault(t, []).append(lab)
     return "; ".join(f"{''.join(v)}: {t}" for t, v in groups.items())
+
+
+def _one_of_each_pair(modes: list[Mode]) -> list[Mode]:
+    """The modes with Im s >= 0: one of each conjugate pair."""
+    return [m for m in modes if m.s.imag >= -1e-6 * abs(m.s)]
+
+
+def _dominant(m: Mode) -> str:
+    return ", ".join(f"{n} {v:.2f}" for n, v in m.dominant)
 
 
 def _stability_text(cm: ClosedLoopModes) -> str:
@@ -162,22 +171,16 @@ def report(
                          f"{cm.max_real_s:.4g} | {swing} | {pos} | {att} |")
             for kind, ms in (("growing", cm.unstable_modes()),
                              ("marginal", cm.marginal_modes())):
-                for m in ms:
-                    if m.s.imag < -1e-6 * abs(m.s):
-                        continue  # one of each conjugate pair
-                    dom = ", ".join(f"{n} {v:.2f}" for n, v in m.dominant)
+                for m in _one_of_each_pair(ms):
                     notes.append(f"- {ctrl}/{gname}: {kind} mode s = {_fmt_root(m.s)} 1/s "
-                                 f"(abs(z) - 1 = {abs(m.z) - 1:.2e}; {dom})")
+                                 f"(abs(z) - 1 = {abs(m.z) - 1:.2e}; {_dominant(m)})")
             if list_modes:
                 details += ["", f"## {ctrl} / {gname}: all modes", "",
                             "| s (1/s) | abs(z) | w_n (rad/s) | zeta | dominant states |",
                             "|---|---|---|---|---|"]
-                for m in cm.modes():
-                    if m.s.imag < -1e-6 * abs(m.s):
-                        continue  # one of each conjugate pair
-                    dom = ", ".join(f"{n} {v:.2f}" for n, v in m.dominant)
+                for m in _one_of_each_pair(cm.modes()):
                     details.append(f"| {_fmt_root(m.s)} | {abs(m.z):.9f} | {m.frequency:.4g} "
-                                   f"| {m.damping:.4g} | {dom} |")
+                                   f"| {m.damping:.4g} | {_dominant(m)} |")
     if notes:
         lines += ["", "Notes (marginal: abs(z) within 1e-9 of 1; the swing is the x-z "
                       "plane's, the y-z one agrees unless noted):", "", *notes]

@@ -1,8 +1,9 @@
 """The closed loop over a run: the compiled loop, and the loop for a Python controller.
 
-Both loops do, at every control instant ``k`` (``t_k = k dt``): check the state, get the
-command, then :func:`finish_period` (rotor limits, tension check, recording, integration
-over the period). They differ only in where the command comes from.
+Both loops check the initial state, then at every control instant ``k`` (``t_k = k dt``)
+get the command and call :func:`finish_period` (rotor limits, tension check, recording,
+integration over the period, the check of the state it reaches). They differ only in
+where the command comes from.
 """
 
 from __future__ import annotations
@@ -22,14 +23,14 @@ __all__ = ["run_compiled", "run_python", "finish_period"]
 @njit(cache=True, error_model="numpy")
 def finish_period(model: int, k: int, n_steps: int, every: int, dt: float, nsub: int,
                   y: np.ndarray, Uc: np.ndarray, d: np.ndarray, p: np.ndarray,
-                  Ua: np.ndarray, work: np.ndarray, j: int, out_k: np.ndarray,
-                  out_y: np.ndarray, out_Uc: np.ndarray, out_Ua: np.ndarray,
-                  out_T: np.ndarray) -> tuple:
+                  Ua: np.ndarray, work: np.ndarray, lim_theta: float, lim_alpha: float,
+                  j: int, out_k: np.ndarray, out_y: np.ndarray, out_Uc: np.ndarray,
+                  out_Ua: np.ndarray, out_T: np.ndarray) -> tuple:
     """The rest of control period k once the command Uc is known.
 
     Applies the rotor limits, checks the tension, records the sample if ``k`` is a
-    multiple of ``every`` (or the last), then integrates y over the period unless it is
-    the last.
+    multiple of ``every`` (or the last), then, unless it is the last, integrates y over the
+    period and checks the state it reaches (an event there belongs to instant k + 1).
 
     Parameters
     ----------
@@ -53,6 +54,8 @@ def finish_period(model: int, k: int, n_steps: int, every: int, dt: float, nsub:
         Output: the delivered command.
     work : ndarray, shape (N_WORK, n)
         Scratch rows for the integrator.
+    lim_theta, lim_alpha : float
+        Singularity thresholds of :func:`slungload.sim.kernels.check_state`.
     j : int
         Number of samples recorded so far.
     out_k, out_y, out_Uc, out_Ua, out_T : ndarray
@@ -60,13 +63,14 @@ def finish_period(model: int, k: int, n_steps: int, every: int, dt: float, nsub:
 
     Returns
     -------
-    tuple (int, int)
-        The event code (0 for none) and the new number of samples.
+    tuple (int, int, int)
+        The event code (0 for none), the new number of samples and the instant the event
+        belongs to (k, or k + 1 for the state the period reached).
     """
     t = k * dt
     ev, T = actuate(model, t, y, Uc, d, p, Ua, work[0])
     if ev != EVENT_NONE:
-        return ev, j
+        return ev, j, k
     if k % every == 0 or k == n_steps:
         out_k[j] = k
         out_y[j] = y
@@ -74,9 +78,10 @@ def finish_period(model: int, k: int, n_steps: int, every: int, dt: float, nsub:
         out_Ua[j] = Ua
         out_T[j] = T
         j += 1
-    if k < n_steps:
-        hold(model, t, y, Ua, d, p, dt / nsub, nsub, work, True)
-    return EVENT_NONE, j
+    if k == n_steps:
+        return EVENT_NONE, j, k
+    hold(model, t, y, Ua, d, p, dt / nsub, nsub, work, True)
+    return check_state(y, lim_theta, lim_alpha), j, k + 1
 
 
 @njit(cache=True, error_model="numpy")
@@ -128,15 +133,16 @@ def run_compiled(model: int, y0: np.ndarray, p: np.ndarray, dt: float, n_steps: 
     Uc = np.empty(4)
     Ua = np.empty(4)
     j = 0
+    ev = check_state(y, lim_theta, lim_alpha)
+    if ev != EVENT_NONE:
+        return j, ev, 0
     for k in range(n_steps + 1):
-        ev = check_state(y, lim_theta, lim_alpha)
-        if ev != EVENT_NONE:
-            return j, ev, k
         controller_update(kind, k * dt, y, ref[k], gains, cstate, pm, dt, Uc)
-        ev, j = finish_period(model, k, n_steps, every, dt, nsub, y, Uc, d[k], p, Ua, work,
-                              j, out_k, out_y, out_Uc, out_Ua, out_T)
+        ev, j, k_ev = finish_period(model, k, n_steps, every, dt, nsub, y, Uc, d[k], p, Ua,
+                                    work, lim_theta, lim_alpha, j, out_k, out_y, out_Uc,
+                                    out_Ua, out_T)
         if ev != EVENT_NONE:
-            return j, ev, k
+            return j, ev, k_ev
     return j, EVENT_NONE, n_steps
 
 
@@ -165,15 +171,15 @@ def run_python(command: Callable[[int, float, np.ndarray], np.ndarray], model: i
     work = np.empty((N_WORK, y.shape[0]))
     Ua = np.empty(4)
     j = 0
+    ev = check_state(y, lim, lim)
+    if ev != EVENT_NONE:
+        return j, ev, 0
     for k in range(n_steps + 1):
-        ev = check_state(y, lim, lim)
-        if ev != EVENT_NONE:
-            return j, ev, k
         Uc = np.ascontiguousarray(command(k, k * dt, y.copy()), dtype=float)
         if not np.all(np.isfinite(Uc)):
             return j, EV_NONFINITE, k
-        ev, j = finish_period(model, k, n_steps, every, dt, nsub, y, Uc, d[k], p, Ua, work,
-                              j, out_k, out_y, out_Uc, out_Ua, out_T)
+        ev, j, k_ev = finish_period(model, k, n_steps, every, dt, nsub, y, Uc, d[k], p, Ua,
+                                    work, lim, lim, j, out_k, out_y, out_Uc, out_Ua, out_T)
         if ev != EVENT_NONE:
-            return j, ev, k
+            return j, ev, k_ev
     return j, EVENT_NONE, n_steps
