@@ -35,7 +35,7 @@ EVENTS = {
 class Event:
     """Why a run stopped early.
 
-    Attributes
+    Parameters
     ----------
     name : str
         ``slack_cable``, ``non_finite_state``, ``pitch_singularity`` or

@@ -69,7 +69,22 @@ def rotation_tuple(phi: float, theta: float, psi: float) -> tuple:
 
 @njit(cache=True, error_model="numpy")
 def rotation_sc(cf: float, sf: float, ct: float, st: float, cp: float, sp: float) -> tuple:
-    """:func:`rotation_tuple` from the cosines and sines of phi, theta, psi."""
+    """:func:`rotation_tuple` from the cosines and sines of phi, theta, psi.
+
+    Parameters
+    ----------
+    cf, sf : float
+        Cosine and sine of the roll phi.
+    ct, st : float
+        Cosine and sine of the pitch theta.
+    cp, sp : float
+        Cosine and sine of the yaw psi.
+
+    Returns
+    -------
+    tuple of 9 floats
+        ``(R00, R01, R02, R10, R11, R12, R20, R21, R22)``, row-major.
+    """
     return (
         ct * cp, sf * st * cp - cf * sp, cf * st * cp + sf * sp,
         ct * sp, sf * st * sp + cf * cp, cf * st * sp - sf * cp,
@@ -122,7 +137,22 @@ def body_rates_tuple(phi: float, theta: float, phid: float, thetad: float,
 @njit(cache=True, error_model="numpy")
 def body_rates_sc(cf: float, sf: float, ct: float, st: float, phid: float, thetad: float,
                   psid: float) -> tuple:
-    """:func:`body_rates_tuple` from the cosines and sines of phi and theta."""
+    """:func:`body_rates_tuple` from the cosines and sines of phi and theta.
+
+    Parameters
+    ----------
+    cf, sf : float
+        Cosine and sine of the roll phi.
+    ct, st : float
+        Cosine and sine of the pitch theta.
+    phid, thetad, psid : float
+        Euler-angle rates (rad/s).
+
+    Returns
+    -------
+    tuple of 3 floats
+        ``(omega_x, omega_y, omega_z)`` in the body frame (rad/s).
+    """
     return (phid - st * psid, cf * thetad + sf * ct * psid, -sf * thetad + cf * ct * psid)
 
 
@@ -151,7 +181,22 @@ def euler_rates_tuple(phi: float, theta: float, wx: float, wy: float, wz: float)
 @njit(cache=True, error_model="numpy")
 def euler_rates_sc(cf: float, sf: float, ct: float, st: float, wx: float, wy: float,
                    wz: float) -> tuple:
-    """:func:`euler_rates_tuple` from the cosines and sines of phi and theta."""
+    """:func:`euler_rates_tuple` from the cosines and sines of phi and theta.
+
+    Parameters
+    ----------
+    cf, sf : float
+        Cosine and sine of the roll phi.
+    ct, st : float
+        Cosine and sine of the pitch theta (``ct`` must not be 0).
+    wx, wy, wz : float
+        Body angular velocity (rad/s), or any body-frame vector to map.
+
+    Returns
+    -------
+    tuple of 3 floats
+        ``(phi_dot, theta_dot, psi_dot)`` (rad/s).
+    """
     return (wx + (sf * wy + cf * wz) * st / ct, cf * wy - sf * wz, (sf * wy + cf * wz) / ct)
 
 
@@ -178,7 +223,22 @@ def body_rate_matrix_dot_tuple(phi: float, theta: float, phid: float,
 @njit(cache=True, error_model="numpy")
 def body_rate_matrix_dot_sc(cf: float, sf: float, ct: float, st: float, phid: float,
                             thetad: float) -> tuple:
-    """:func:`body_rate_matrix_dot_tuple` from the cosines and sines of phi and theta."""
+    """:func:`body_rate_matrix_dot_tuple` from the cosines and sines of phi and theta.
+
+    Parameters
+    ----------
+    cf, sf : float
+        Cosine and sine of the roll phi.
+    ct, st : float
+        Cosine and sine of the pitch theta.
+    phid, thetad : float
+        Roll and pitch rates (rad/s).
+
+    Returns
+    -------
+    tuple of 9 floats
+        Elements of ``dW/dt`` (1/s), row-major.
+    """
     return (
         0.0, 0.0, -ct * thetad,
         0.0, -sf * phid, cf * ct * phid - sf * st * thetad,
@@ -253,13 +313,37 @@ def body_rate_matrix_dot(phi: float, theta: float, phid: float, thetad: float) -
 
 @njit(cache=True, error_model="numpy")
 def cable_direction_tuple(alpha: float, beta: float) -> tuple:
-    """Allocation-free :func:`cable_direction`: ``(n_x, n_y, n_z)``."""
+    """Allocation-free :func:`cable_direction`: ``(n_x, n_y, n_z)``.
+
+    Parameters
+    ----------
+    alpha, beta : float
+        Cable angles (rad).
+
+    Returns
+    -------
+    tuple of 3 floats
+        ``(n_x, n_y, n_z)``, the unit vector from the load up to the quadrotor.
+    """
     return cable_direction_sc(math.cos(alpha), math.sin(alpha), math.cos(beta), math.sin(beta))
 
 
 @njit(cache=True, error_model="numpy")
 def cable_direction_sc(ca: float, sa: float, cb: float, sb: float) -> tuple:
-    """:func:`cable_direction_tuple` from the cosines and sines of alpha and beta."""
+    """:func:`cable_direction_tuple` from the cosines and sines of alpha and beta.
+
+    Parameters
+    ----------
+    ca, sa : float
+        Cosine and sine of the cable angle alpha.
+    cb, sb : float
+        Cosine and sine of the cable angle beta.
+
+    Returns
+    -------
+    tuple of 3 floats
+        ``(n_x, n_y, n_z)``.
+    """
     return (ca * sb, -sa, ca * cb)
 
 
@@ -286,13 +370,37 @@ def cable_direction(alpha: float, beta: float) -> np.ndarray:
 
 @njit(cache=True, error_model="numpy")
 def cable_jacobian_tuple(alpha: float, beta: float) -> tuple:
-    """Allocation-free :func:`cable_jacobian`: ``(dn/dalpha (3), dn/dbeta (3))`` flattened."""
+    """Allocation-free :func:`cable_jacobian`: ``(dn/dalpha (3), dn/dbeta (3))`` flattened.
+
+    Parameters
+    ----------
+    alpha, beta : float
+        Cable angles (rad).
+
+    Returns
+    -------
+    tuple of 6 floats
+        ``dn/dalpha`` then ``dn/dbeta`` (1/rad).
+    """
     return cable_jacobian_sc(math.cos(alpha), math.sin(alpha), math.cos(beta), math.sin(beta))
 
 
 @njit(cache=True, error_model="numpy")
 def cable_jacobian_sc(ca: float, sa: float, cb: float, sb: float) -> tuple:
-    """:func:`cable_jacobian_tuple` from the cosines and sines of alpha and beta."""
+    """:func:`cable_jacobian_tuple` from the cosines and sines of alpha and beta.
+
+    Parameters
+    ----------
+    ca, sa : float
+        Cosine and sine of the cable angle alpha.
+    cb, sb : float
+        Cosine and sine of the cable angle beta.
+
+    Returns
+    -------
+    tuple of 6 floats
+        ``dn/dalpha`` then ``dn/dbeta`` (1/rad).
+    """
     return (-sa * sb, -ca, -sa * cb, ca * cb, 0.0, -ca * sb)
 
 
@@ -364,7 +472,22 @@ def cable_curvature_tuple(alpha: float, beta: float, alphad: float, betad: float
 @njit(cache=True, error_model="numpy")
 def cable_curvature_sc(ca: float, sa: float, cb: float, sb: float, alphad: float,
                        betad: float) -> tuple:
-    """:func:`cable_curvature_tuple` from the cosines and sines of alpha and beta."""
+    """:func:`cable_curvature_tuple` from the cosines and sines of alpha and beta.
+
+    Parameters
+    ----------
+    ca, sa : float
+        Cosine and sine of the cable angle alpha.
+    cb, sb : float
+        Cosine and sine of the cable angle beta.
+    alphad, betad : float
+        Cable angle rates (rad/s).
+
+    Returns
+    -------
+    tuple of 3 floats
+        ``h`` (1/s^2).
+    """
     aa = alphad * alphad
     ab = 2.0 * alphad * betad
     bb = betad * betad
@@ -378,7 +501,18 @@ def cable_curvature_sc(ca: float, sa: float, cb: float, sb: float, alphad: float
 
 @njit(cache=True, error_model="numpy")
 def swing_angle(alpha: float, beta: float) -> float:
-    """Angle of the cable from the downward vertical, ``arccos(cos a cos b)`` (rad)."""
+    """Angle of the cable from the downward vertical, ``arccos(cos a cos b)`` (rad).
+
+    Parameters
+    ----------
+    alpha, beta : float
+        Cable angles (rad).
+
+    Returns
+    -------
+    float
+        Swing angle in [0, pi] (rad).
+    """
     c = math.cos(alpha) * math.cos(beta)
     if c > 1.0:
         c = 1.0
@@ -389,5 +523,16 @@ def swing_angle(alpha: float, beta: float) -> float:
 
 @njit(cache=True, error_model="numpy")
 def swing_azimuth(alpha: float, beta: float) -> float:
-    """Azimuth of the cable direction in the horizontal plane, ``atan2(n_y, n_x)`` (rad)."""
+    """Azimuth of the cable direction in the horizontal plane, ``atan2(n_y, n_x)`` (rad).
+
+    Parameters
+    ----------
+    alpha, beta : float
+        Cable angles (rad).
+
+    Returns
+    -------
+    float
+        Azimuth in [-pi, pi] (rad).
+    """
     return math.atan2(-math.sin(alpha), math.cos(alpha) * math.sin(beta))

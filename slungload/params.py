@@ -175,7 +175,19 @@ class Params:
         return cls(**base)
 
     def replace(self, **changes: float) -> Params:
-        """Return a copy with some fields changed (validated again)."""
+        """Return a copy with some fields changed (validated again).
+
+        Parameters
+        ----------
+        **changes
+            Fields of :class:`Params` and their new values, in the units of the field,
+            e.g. ``m_load=0.5``.
+
+        Returns
+        -------
+        Params
+            The new, validated parameter set; ``self`` is unchanged.
+        """
         return replace(self, **changes)
 
     # ------------------------------------------------------------------ derived
@@ -215,7 +227,14 @@ class Params:
         return math.sqrt(self.g * self.total_mass / (self.m * self.cable_length))
 
     def to_array(self) -> np.ndarray:
-        """Flat float64 array read by compiled code; layout in ``P_INDEX``."""
+        """Flat float64 array read by compiled code; layout in ``P_INDEX``.
+
+        Returns
+        -------
+        ndarray, shape (N_PARAM_ARRAY,)
+            The fields in SI units, with the derived ``k_T`` and ``k_Q`` in place of
+            C_T, C_Q, rho and the propeller radius.
+        """
         a = np.empty(N_PARAM_ARRAY)
         a[P_INDEX["m"]] = self.m
         a[P_INDEX["m_load"]] = self.m_load
@@ -232,7 +251,13 @@ class Params:
         return a
 
     def as_dict(self) -> dict:
-        """Plain dict of the fields (for TOML/JSON export)."""
+        """Plain dict of the fields (for TOML/JSON export).
+
+        Returns
+        -------
+        dict
+            Field name to value (SI units), ``inertia`` as a list of three floats.
+        """
         out = {f.name: getattr(self, f.name) for f in fields(self) if not f.name.startswith("_")}
         out["inertia"] = list(self.inertia)
         return out

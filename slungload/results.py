@@ -48,7 +48,15 @@ CSV_COLUMNS = csv_columns(TAUT_CABLE)
 
 
 def write_atomic(path: str | os.PathLike, text: str) -> None:
-    """Write text to path through a temporary file, so a failure leaves nothing half-written."""
+    """Write text to path through a temporary file, so a failure leaves nothing half-written.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        File to write; its directory must exist. Replaced if it exists.
+    text : str
+        The contents, written as UTF-8 with ``\\n`` line endings.
+    """
     path = Path(path)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
@@ -72,7 +80,7 @@ def _umask() -> int:
 class SimResult:
     """One simulated flight.
 
-    Attributes
+    Parameters
     ----------
     t : ndarray, shape (N,)
         Control instants (s).
@@ -86,7 +94,8 @@ class SimResult:
     tension : ndarray, shape (N,)
         Cable tension (N).
     reference : ndarray, shape (N, 12)
-        Packed reference (pos, vel, acc, yaw, yaw rate, yaw acceleration).
+        Packed reference: position (m), velocity (m/s), acceleration (m/s^2), yaw (rad),
+        yaw rate (rad/s), yaw acceleration (rad/s^2).
     params : Params
         The plant's parameters.
     model, controller : str
@@ -169,7 +178,19 @@ class SimResult:
 
     # ------------------------------------------------------------------ metrics
     def rms_error_over(self, t_from: float) -> float | None:
-        """RMS position error (m) over the samples with ``t >= t_from`` (s)."""
+        """RMS position error (m) over the samples with ``t >= t_from`` (s).
+
+        Parameters
+        ----------
+        t_from : float
+            Start of the window (s).
+
+        Returns
+        -------
+        float or None
+            RMS of the position error norm (m); None if no sample is in the window or
+            the value is not finite.
+        """
         sel = self.t >= t_from - 1e-12
         if not sel.any():
             return None
@@ -236,7 +257,14 @@ class SimResult:
 
     # ------------------------------------------------------------------ files
     def table(self) -> np.ndarray:
-        """The rows of trajectory.csv, shape (N, len(columns))."""
+        """The rows of trajectory.csv, shape (N, len(columns)).
+
+        Returns
+        -------
+        ndarray, shape (N, len(csv_columns(layout)))
+            One row per sample, in the order of :func:`csv_columns`; units as in
+            :meth:`to_csv`.
+        """
         return np.column_stack([
             self.t, self.state, self.ref_pos, self.reference[:, 9], self.swing_deg,
             self.tension, self.U,
@@ -266,11 +294,28 @@ class SimResult:
         write_atomic(path, buf.getvalue())
 
     def metrics_json(self, **kwargs: float) -> str:
-        """metrics() as JSON text."""
+        """metrics() as JSON text.
+
+        Parameters
+        ----------
+        **kwargs
+            Passed to :meth:`metrics` (``reach_tolerance`` in m, ``settle_time`` in s).
+
+        Returns
+        -------
+        str
+            Indented JSON, ending in a newline.
+        """
         return json.dumps(self.metrics(**kwargs), indent=2) + "\n"
 
     def save(self, out_dir: str | os.PathLike) -> None:
-        """Write ``trajectory.csv`` and ``metrics.json`` into ``out_dir`` (created)."""
+        """Write ``trajectory.csv`` and ``metrics.json`` into ``out_dir`` (created).
+
+        Parameters
+        ----------
+        out_dir : str or os.PathLike
+            Directory to write into; created with its parents if missing.
+        """
         out = Path(out_dir)
         out.mkdir(parents=True, exist_ok=True)
         self.to_csv(out / "trajectory.csv")

@@ -170,6 +170,17 @@ def mixer_matrix(params: Params) -> np.ndarray:
 
 
 def max_thrust(params: Params) -> float:
-    """Largest total thrust the rotors can give, ``4 k_T w_max^2`` (N)."""
+    """Largest total thrust the rotors can give, ``4 k_T w_max^2`` (N).
+
+    Parameters
+    ----------
+    params : Params
+        The plant's parameters (``k_T`` and ``rotor_speed_max``).
+
+    Returns
+    -------
+    float
+        Total thrust of the four rotors at ``rotor_speed_max`` (N).
+    """
     return 4.0 * params.k_T * params.rotor_speed_max**2
 

@@ -73,7 +73,14 @@ class ScenarioError(ValueError):
 
 
 def builtin_scenarios() -> list[str]:
-    """Names of the built-in scenarios."""
+    """Names of the built-in scenarios.
+
+    Returns
+    -------
+    list of str
+        Sorted names of the TOML files shipped in ``slungload/scenarios`` (no suffix),
+        each accepted by :func:`load_scenario`.
+    """
     files = resources.files("slungload.scenarios")
     return sorted(p.name[:-5] for p in files.iterdir() if p.name.endswith(".toml"))
 
@@ -82,13 +89,16 @@ def builtin_scenarios() -> list[str]:
 class Scenario:
     """A parsed, validated scenario.
 
-    Attributes
+    Parameters
     ----------
     name, description : str
+        The ``[scenario]`` name (default the file's stem) and description.
     source : str
         Where it came from (a built-in name or a file path).
     params : Params
+        The plant's parameters: :meth:`Params.sadr2014` with the ``[params]`` overrides.
     trajectory : Trajectory
+        The reference trajectory built from the ``[trajectory]`` table.
     trajectory_spec : dict
         The ``[trajectory]`` table.
     controller : str
@@ -100,11 +110,13 @@ class Scenario:
     duration : float or None
         Simulated time (s); None for the trajectory's own.
     dt : float
-        Control period (s).
+        Control period (s), ``1 / control_rate``.
     substeps : int
+        RK4 steps per control period.
     model : str
+        Plant model, ``"newton_euler"`` or ``"lagrange"``.
     initial : dict
-        The ``[initial]`` table.
+        The ``[initial]`` table: ``position`` (m), ``yaw``, ``alpha``, ``beta`` (rad).
     """
 
     name: str

@@ -121,12 +121,13 @@ def closed_loop_step(model: int, x: np.ndarray, t: float, ref: np.ndarray, kind:
 class HoverMap:
     """The closed-loop map at a hover, callable as ``F(x) -> x_next`` (Python-level).
 
-    Attributes
+    Parameters
     ----------
     fn : callable
         ``fn(x) -> x_next`` over one control period.
-    x0 : ndarray
-        The hover (augmented state).
+    x0 : ndarray, shape (16 + nc,)
+        The hover (augmented state: ``[q, q_dot]`` in SI and rad, then the nc controller
+        memory entries).
     names : tuple of str
         Names of the augmented state's entries.
     controller : Controller
@@ -139,7 +140,18 @@ class HoverMap:
     controller: Controller
 
     def __call__(self, x: np.ndarray) -> np.ndarray:
-        """The augmented state one period after x."""
+        """The augmented state one period after x.
+
+        Parameters
+        ----------
+        x : ndarray, shape (16 + nc,)
+            Augmented state, laid out as ``x0`` (SI, rad).
+
+        Returns
+        -------
+        ndarray, shape (16 + nc,)
+            ``fn(x)``: the augmented state one control period later.
+        """
         return self.fn(x)
 
 

@@ -57,7 +57,7 @@ _DEGENERATE_TOL = 1e-6  # |z_i - z_j| below this: one repeated eigenvalue
 class Mode:
     """One mode of the sampled closed loop.
 
-    Attributes
+    Parameters
     ----------
     index : int
         Column of the mode in :attr:`ClosedLoopModes.eigenvectors`.
@@ -87,7 +87,14 @@ class Mode:
         return abs(self.z)
 
     def as_dict(self) -> dict:
-        """JSON-friendly dict (non-finite numbers as None)."""
+        """JSON-friendly dict (non-finite numbers as None).
+
+        Returns
+        -------
+        dict
+            ``s_real``, ``s_imag`` (1/s), ``z_abs`` (unitless), ``frequency`` (rad/s),
+            ``damping`` (unitless) and ``dominant`` (a list of ``[state name, share]``).
+        """
         return {
             "s_real": _finite(self.s.real), "s_imag": _finite(self.s.imag),
             "z_abs": abs(self.z), "frequency": _finite(self.frequency),
@@ -100,8 +107,11 @@ class Mode:
 class SwingMode(Mode):
     """The swing of the load in one vertical plane.
 
-    Attributes
+    Parameters
     ----------
+    index, z, s, frequency, damping, dominant
+        As for :class:`Mode`: column, eigenvalue (unitless), ``log(z) / dt`` (1/s),
+        natural frequency (rad/s), damping ratio (unitless) and dominant states.
     plane : str
         ``"x-z"`` (cable angle beta) or ``"y-z"`` (alpha).
     angle : str
@@ -120,6 +130,14 @@ class SwingMode(Mode):
     vector: np.ndarray | None = field(default=None, compare=False, repr=False)
 
     def as_dict(self) -> dict:
+        """JSON-friendly dict: :meth:`Mode.as_dict` plus the plane.
+
+        Returns
+        -------
+        dict
+            The keys of :meth:`Mode.as_dict`, then ``plane``, ``angle`` and
+            ``cable_share`` (unitless).
+        """
         d = super().as_dict()
         d.update(plane=self.plane, angle=self.angle, cable_share=self.cable_share)
         return d
@@ -142,7 +160,7 @@ def _mode_numbers(s: complex) -> tuple[float, float]:
 class ClosedLoopModes:
     """Modes of the sampled closed loop linearized at a hover.
 
-    Attributes
+    Parameters
     ----------
     z : ndarray of complex, shape (n,)
         Eigenvalues of the one-period Jacobian (unitless), least stable first.
@@ -204,7 +222,19 @@ class ClosedLoopModes:
         return float(np.max(self.s.real))
 
     def mode(self, k: int) -> Mode:
-        """Mode k (column k of :attr:`eigenvectors`)."""
+        """Mode k (column k of :attr:`eigenvectors`).
+
+        Parameters
+        ----------
+        k : int
+            Index of the mode, 0 for the least stable.
+
+        Returns
+        -------
+        Mode
+            Its eigenvalue, frequency (rad/s), damping ratio and its three states of
+            largest participation.
+        """
         w, zeta = _mode_numbers(complex(self.s[k]))
         col = self.participation[:, k]
         order = np.argsort(-col)[:3]
@@ -212,25 +242,69 @@ class ClosedLoopModes:
         return Mode(int(k), complex(self.z[k]), complex(self.s[k]), w, zeta, dom)
 
     def modes(self) -> list[Mode]:
-        """All modes, least stable first (complex pairs listed once each, both signs)."""
+        """All modes, least stable first (complex pairs listed once each, both signs).
+
+        Returns
+        -------
+        list of Mode
+            ``[mode(0), ..., mode(n - 1)]``.
+        """
         return [self.mode(k) for k in range(self.z.shape[0])]
 
     def unstable_modes(self) -> list[Mode]:
-        """Modes with ``|z| > 1 + tol`` (growing)."""
+        """Modes with ``|z| > 1 + tol`` (growing).
+
+        Returns
+        -------
+        list of Mode
+            The growing modes, least stable first; empty if there are none.
+        """
         return [self.mode(k) for k in np.flatnonzero(np.abs(self.z) > 1.0 + self.tol)]
 
     def marginal_modes(self) -> list[Mode]:
-        """Modes with ``| |z| - 1 | <= tol``: neither decaying nor growing within round-off."""
+        """Modes with ``| |z| - 1 | <= tol``: neither decaying nor growing within round-off.
+
+        Returns
+        -------
+        list of Mode
+            The marginal modes, least stable first; empty if there are none.
+        """
         return [self.mode(k) for k in np.flatnonzero(np.abs(np.abs(self.z) - 1.0) <= self.tol)]
 
     def share(self, states: Sequence[str | int]) -> np.ndarray:
-        """Fraction of each mode's squared eigenvector on the given states, shape (n,)."""
+        """Fraction of each mode's squared eigenvector on the given states, shape (n,).
+
+        Parameters
+        ----------
+        states : sequence of str or int
+            States by name (of :attr:`state_names`) or by index.
+
+        Returns
+        -------
+        ndarray, shape (n,)
+            For each mode, the sum of its squared participation over ``states``
+            (unitless, 0 to 1).
+        """
         idx = [self.state_names.index(s) if isinstance(s, str) else int(s) for s in states]
         return np.sum(self.participation[idx, :] ** 2, axis=0)
 
     def dominant_modes(self, states: Sequence[str | int], count: int = 2) -> list[Mode]:
-        """The ``count`` modes with the largest share on ``states`` (a conjugate pair is
-        two modes), largest first."""
+        """The ``count`` modes with the largest share on ``states``, largest first.
+
+        A conjugate pair counts as two modes.
+
+        Parameters
+        ----------
+        states : sequence of str or int
+            States by name or index, as for :meth:`share`.
+        count : int
+            How many modes to return.
+
+        Returns
+        -------
+        list of Mode
+            At most ``count`` modes, by decreasing :meth:`share` on ``states``.
+        """
         order = np.argsort(-self.share(states), kind="stable")[:count]
         return [self.mode(int(k)) for k in order]
 
@@ -271,7 +345,16 @@ class ClosedLoopModes:
         return out
 
     def as_dict(self) -> dict:
-        """JSON-friendly summary: stability, the swing modes and every mode."""
+        """JSON-friendly summary: stability, the swing modes and every mode.
+
+        Returns
+        -------
+        dict
+            ``controller``, ``gains``, ``dt`` (s), ``states``, ``stable``,
+            ``asymptotically_stable``, ``max_real_s`` (1/s), ``pendulum_frequency`` and
+            ``free_swing_frequency`` (rad/s), ``swing`` (plane to :meth:`SwingMode.as_dict`),
+            and ``unstable``, ``marginal`` and ``modes`` (lists of :meth:`Mode.as_dict`).
+        """
         sw = self.swing_modes()
         return {
             "controller": self.controller,

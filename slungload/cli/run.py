@@ -12,7 +12,14 @@ __all__ = ["register", "cmd_run"]
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    """Add the ``run`` subcommand."""
+    """Add the ``run`` subcommand.
+
+    Parameters
+    ----------
+    sub : argparse._SubParsersAction
+        The subparsers of the ``slungload`` parser; the new parser's ``func`` is
+        :func:`cmd_run`.
+    """
     from slungload.scenario import CONTROLLERS, MODELS, SHAPER_TUNINGS, builtin_scenarios
 
     p = sub.add_parser(
@@ -52,7 +59,20 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def cmd_run(args: argparse.Namespace) -> int:
-    """Run the ``run`` subcommand; returns the exit status."""
+    """Run the ``run`` subcommand; returns the exit status.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed arguments of :func:`register`'s parser.
+
+    Returns
+    -------
+    int
+        Exit status: 0 if the flight completed, 1 if it stopped on an event (the files are
+        still written). Bad input raises :class:`~slungload.scenario.ScenarioError`,
+        which :func:`slungload.cli.main.main` reports with exit status 2.
+    """
     from slungload.results import write_atomic
     from slungload.scenario import ScenarioError, load_scenario, run_scenario
 

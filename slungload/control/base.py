@@ -62,7 +62,7 @@ __all__ = [
 class CompiledController:
     """How a built-in controller runs inside the compiled loop.
 
-    Attributes
+    Parameters
     ----------
     step : callable
         The compiled update; its position in :data:`slungload.control.registry.COMPILED`
@@ -84,16 +84,20 @@ class CompiledController:
 class ReferenceSample:
     """The reference at one instant, as the controller sees it.
 
-    Attributes
+    Parameters
     ----------
     t : float
         Time (s).
+    row : ndarray, shape (12,)
+        The packed form (see :class:`slungload.trajectories.base.Reference`), kept as
+        given (not copied).
+
+    Attributes
+    ----------
     pos, vel, acc : ndarray, shape (3,)
-        Desired position (m), velocity (m/s), acceleration (m/s^2).
+        Desired position (m), velocity (m/s), acceleration (m/s^2): views of ``row``.
     yaw, yaw_rate, yaw_acc : float
         Desired yaw (rad) and its rates (rad/s, rad/s^2).
-    row : ndarray, shape (12,)
-        The packed form (see :class:`slungload.trajectories.base.Reference`).
     """
 
     __slots__ = ("t", "row")
@@ -140,7 +144,15 @@ class Controller:
         """Clear internal state (integrators); the simulator calls it before each run."""
 
     def set_control_period(self, dt: float) -> None:
-        """Told by the simulator, before :meth:`reset`, the control period dt (s)."""
+        """Told by the simulator, before :meth:`reset`, the control period dt (s).
+
+        Does nothing here; a controller whose update depends on the period overrides it.
+
+        Parameters
+        ----------
+        dt : float
+            Control period (s).
+        """
 
     def update(self, t: float, state: np.ndarray, ref: ReferenceSample) -> np.ndarray:
         """The command for the next control period.
@@ -190,6 +202,22 @@ class FunctionController(Controller):
         self.name = name
 
     def update(self, t: float, state: np.ndarray, ref: ReferenceSample) -> np.ndarray:
+        """The command for the next control period: ``fn(t, state, ref)``.
+
+        Parameters
+        ----------
+        t : float
+            Time (s).
+        state : ndarray, shape (16,)
+            ``[q, q_dot]`` measured (SI, rad).
+        ref : ReferenceSample
+            The reference at t.
+
+        Returns
+        -------
+        array_like, shape (4,)
+            What ``fn`` returns, ``[U1 (N), U2, U3, U4 (N m)]``.
+        """
         return self.fn(t, state, ref)
 
 

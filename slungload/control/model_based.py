@@ -76,7 +76,19 @@ __all__ = ["ModelBasedController", "MBAGains", "mba_update", "attitude_setpoint"
 
 @njit(cache=True, error_model="numpy")
 def wrap_angle(a: float) -> float:
-    """Angle wrapped to [-pi, pi) (rad)."""
+    """Angle wrapped to [-pi, pi) (rad).
+
+    Parameters
+    ----------
+    a : float
+        Angle (rad).
+
+    Returns
+    -------
+    float
+        ``a`` shifted by a multiple of 2 pi into [-pi, pi) (rad); ``a`` itself if already
+        there.
+    """
     if -math.pi <= a < math.pi:  # the usual case, without the cost of a modulo
         return a
     return (a + math.pi) % (2.0 * math.pi) - math.pi

@@ -59,7 +59,10 @@ _PARAM_INDEX = {
 class Derivation:
     """The symbolic model; every matrix is a ``sympy.Matrix``.
 
-    Attributes
+    ``M(q) qdd + V(q, qd) + G(q) = B(q) U + D(q, qd)``; the rows of V, G and D are
+    generalized forces (N for the positions, N m for the angles).
+
+    Parameters
     ----------
     q, qd : tuple of Symbol
         Generalized coordinates ``[x, y, z, phi, theta, psi, alpha, beta]`` (m, rad) and
@@ -72,7 +75,7 @@ class Derivation:
     T, Vpot : Expr
         Kinetic and potential energy (J).
     M : Matrix, shape (8, 8)
-        Mass matrix.
+        Mass matrix (kg, kg m, kg m^2).
     V : Matrix, shape (8, 1)
         Velocity (Coriolis and centripetal) terms.
     G : Matrix, shape (8, 1)

@@ -64,7 +64,17 @@ def shaper_study(scenario: str, controller: str = "mba",
 
 
 def section_antiswing(rep: Report) -> None:
-    """Figures 13 to 20 and S2, S3, with the metrics table rows and the paragraphs."""
+    """Figures 13 to 20 and S2, S3, with the metrics table rows and the paragraphs.
+
+    Flies the anti-swing scenarios with and without shaping (and with shapers tuned to
+    the identified closed-loop swing mode) and writes everything through ``rep``.
+
+    Parameters
+    ----------
+    rep : Report
+        The reproduction being written: receives the figures, each run's files and table
+        row, and the paragraphs.
+    """
     from slungload.report import figures as plots
     from slungload.scenario import run_scenario
     from slungload.shaping import design

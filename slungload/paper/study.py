@@ -20,7 +20,21 @@ CSV_EVERY = 10  # trajectory.csv at 100 Hz (the control rate is 1 kHz)
 
 @dataclass
 class Report:
-    """What a reproduction has written so far: files, table rows, paragraphs."""
+    """What a reproduction has written so far: files, table rows, paragraphs.
+
+    Parameters
+    ----------
+    out : Path
+        The output folder; runs go under ``out/runs``.
+    rows : list of dict
+        The summary table's rows, one per saved run (see :meth:`save_run`).
+    paragraphs : list of (str, str)
+        The summary's paragraphs as ``(title, Markdown text)``.
+    files : list of Path
+        Every file written (or to be written) so far.
+    log : callable
+        ``log(message)`` for progress lines; default :func:`print`.
+    """
 
     out: Path
     rows: list[dict] = field(default_factory=list)

@@ -98,7 +98,7 @@ _ANG = slice(3, 8)
 class VerifyResult:
     """Outcome of one verification case.
 
-    Attributes
+    Parameters
     ----------
     name : str
         The case, one of :data:`CASES`.
@@ -164,7 +164,15 @@ class VerifyResult:
         return self.ne[:, _ANG] - self.desired[:, _ANG]
 
     def summary_line(self) -> str:
-        """One line: the largest discrepancies, their tolerances and PASS or FAIL."""
+        """One line: the largest discrepancies, their tolerances and PASS or FAIL.
+
+        Returns
+        -------
+        str
+            The case name, the position (m) and angle (rad) discrepancies with their
+            tolerances, the inverse-dynamics residual (``n/a`` for ``"replay"``), PASS or
+            FAIL, and any events in brackets.
+        """
         res = ("n/a" if self.max_inverse_residual is None
                else f"{self.max_inverse_residual:.2e}")
         line = (
@@ -217,7 +225,26 @@ def _json_float(x: float) -> float | None:
 # ---------------------------------------------------------------------------- checks
 def check_number(name: str, value: object, *, allow_zero: bool, unit: str,
                   upper: float | None = None) -> float:
-    """A finite number > 0 (or >= 0), at most ``upper``; ValueError naming it otherwise."""
+    """A finite number > 0 (or >= 0), at most ``upper``; ValueError naming it otherwise.
+
+    Parameters
+    ----------
+    name : str
+        The argument's name, for the message (e.g. ``"--duration"``).
+    value : object
+        The value to check.
+    allow_zero : bool
+        Whether 0 is allowed (``>= 0``) or not (``> 0``).
+    unit : str
+        Its unit, for the message (e.g. ``"s"``).
+    upper : float, optional
+        Largest allowed value (inclusive), in ``unit``; default no bound.
+
+    Returns
+    -------
+    float
+        ``float(value)``.
+    """
     if upper is not None:
         return check.in_range(name, value, 0.0, upper, unit, low_open=not allow_zero)
     if allow_zero:
@@ -226,6 +253,18 @@ def check_number(name: str, value: object, *, allow_zero: bool, unit: str,
 
 
 def check_case(name: object) -> str:
+    """The normalised name of a verification case; ValueError if it is not one.
+
+    Parameters
+    ----------
+    name : object
+        A case name of :data:`CASES`, in any letter case, surrounding spaces allowed.
+
+    Returns
+    -------
+    str
+        The name stripped and lower-cased.
+    """
     if not isinstance(name, str) or name.strip().lower() not in CASES:
         raise ValueError(f"case = {name!r}: unknown verification case; allowed are "
                          f"{', '.join(CASES)}")
@@ -536,6 +575,20 @@ def write_outputs(results: Sequence[VerifyResult], out_dir: str | os.PathLike) -
 
 
 def check_out_dir(out_dir: str | os.PathLike) -> Path:
+    """An output folder as a Path; ValueError if it exists and is not a directory.
+
+    Does not create it (:func:`write_outputs` does).
+
+    Parameters
+    ----------
+    out_dir : str or os.PathLike
+        The folder given with ``--out``.
+
+    Returns
+    -------
+    Path
+        ``Path(out_dir)``.
+    """
     out = Path(out_dir)
     if out.exists() and not out.is_dir():
         raise ValueError(f"--out {str(out)!r}: exists and is not a directory")

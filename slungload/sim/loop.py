@@ -151,10 +151,13 @@ def run_python(command: Callable[[int, float, np.ndarray], np.ndarray], model: i
     command : callable
         ``command(k, t, y) -> Uc``: the command (N, N m) at instant k, time t (s), state y
         (a copy); a non-finite command stops the run (``non_finite_state``).
-    model, y0, p, dt, n_steps, nsub, d, every, out_k, out_y, out_Uc, out_Ua, out_T
-        As for :func:`run_compiled`.
+    model, y0, p, dt, n_steps, nsub, d
+        As for :func:`run_compiled` (``dt`` in s).
     lim : float
-        Singularity threshold for both the pitch and the cable angle.
+        Singularity threshold for both the pitch and the cable angle: ``lim_theta`` and
+        ``lim_alpha`` of :func:`slungload.sim.kernels.check_state` (unitless).
+    every, out_k, out_y, out_Uc, out_Ua, out_T
+        As for :func:`run_compiled`.
 
     Returns
     -------

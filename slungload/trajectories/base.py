@@ -90,7 +90,7 @@ class TrajectoryError(ParamError):
 class Reference:
     """A reference sampled at N times.
 
-    Attributes
+    Parameters
     ----------
     t : ndarray, shape (N,)
         Times (s).
