@@ -207,13 +207,14 @@ def test_save_figure_is_atomic_and_closes(tmp_path):
 
     from slungload.report import figures as plots
 
+    open_before = plt.get_fignums()
     fig, (ax,) = plots.new_figure(title=plots.paper_title(0, "test"))
     ax.plot([0.0, 1.0], [0.0, 1.0], label="line")
     plots.style_axes(ax, "t (s)", "z (m)")
     with pytest.raises(ValueError):  # matplotlib knows no such format
         plots.save_figure(fig, tmp_path / "figure.nosuchformat")
     assert os.listdir(tmp_path) == []  # neither the file nor a temporary one
-    assert not plt.fignum_exists(fig.number)
+    assert plt.get_fignums() == open_before  # pyplot holds no figure of ours
     fig, _ = plots.new_figure()
     path = plots.save_figure(fig, tmp_path / "ok.png")
     assert path.read_bytes().startswith(b"\x89PNG") and os.listdir(tmp_path) == ["ok.png"]

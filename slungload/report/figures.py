@@ -1,9 +1,11 @@
 """Figures of the project: shared style and helpers, then one function per figure.
 
-Every figure is drawn off screen (the Agg backend, selected before pyplot is imported, so
-this works without a display) and saved atomically by :func:`save_figure`: rendered to a
-temporary file in the destination folder, then moved into place with ``os.replace``, so
-an interrupted or failed save never leaves a half-written image.
+Every figure is a plain :class:`matplotlib.figure.Figure`, never registered with pyplot: it
+needs no display and no global backend (importing this module leaves matplotlib's backend
+as it is), nothing stays open after a save, and it is saved atomically by
+:func:`save_figure`: rendered to a temporary file in the destination folder, then moved
+into place with ``os.replace``, so an interrupted or failed save never leaves a
+half-written image.
 
 Conventions, so that all figures look alike:
 
@@ -26,13 +28,8 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-import matplotlib
-
-matplotlib.use("Agg")
-
-import matplotlib.pyplot as plt  # noqa: E402
-from matplotlib.axes import Axes  # noqa: E402
-from matplotlib.figure import Figure  # noqa: E402
+from matplotlib.axes import Axes
+from matplotlib.figure import Figure
 
 __all__ = [
     "PAPER",
@@ -118,8 +115,8 @@ def new_figure(
         raise ValueError(f"nrows = {nrows!r}, ncols = {ncols!r}: must both be >= 1")
     if figsize is None:
         figsize = (FIGSIZE[0], max(FIGSIZE[1], 2.2 * nrows + 0.8))
-    fig, ax = plt.subplots(nrows, ncols, figsize=figsize, sharex=sharex, squeeze=False,
-                           layout="constrained")
+    fig = Figure(figsize=figsize, layout="constrained")  # no pyplot: no global backend
+    ax = fig.subplots(nrows, ncols, sharex=sharex, squeeze=False)
     if title:
         fig.suptitle(title)
     return fig, list(ax.ravel())
@@ -157,11 +154,11 @@ def style_axes(ax: Axes, xlabel: str | None = None, ylabel: str | None = None, *
 
 
 def save_figure(fig: Figure, path: str | os.PathLike, *, dpi: int = DPI) -> Path:
-    """Save a figure atomically and close it.
+    """Save a figure atomically.
 
     The image is rendered to a temporary file in the destination folder and moved into
     place with ``os.replace``; on any failure the temporary file is removed and nothing
-    appears at ``path``. The figure is closed in every case.
+    appears at ``path``. The figure is not held by pyplot, so nothing is left open.
 
     Parameters
     ----------
@@ -189,7 +186,6 @@ def save_figure(fig: Figure, path: str | os.PathLike, *, dpi: int = DPI) -> Path
         os.replace(tmp, path)
         tmp = None
     finally:
-        plt.close(fig)
         if tmp is not None and os.path.exists(tmp):
             os.unlink(tmp)
     return path
@@ -300,7 +296,7 @@ def plot_paths_3d(results: dict[str, Any], path: str | os.PathLike, *, number: i
     -------
     Path
     """
-    fig = plt.figure(figsize=(7.0, 5.6), layout="constrained")
+    fig = Figure(figsize=(7.0, 5.6), layout="constrained")
     ax = fig.add_subplot(projection="3d")
     first = next(iter(results.values()))
     ref = first.ref_pos
