@@ -18,6 +18,7 @@ import numpy as np
 from slungload.events import EVENT_NONE, Event, event_from_code
 from slungload.models.state import ALPHA, BETA, PHI, TAUT_CABLE, THETA, StateLayout
 from slungload.params import Params
+from slungload.trajectories.base import R_POS, R_YAW
 
 __all__ = ["SimResult", "Event", "event_from_code", "write_atomic", "EVENT_NONE", "CSV_COLUMNS",
            "csv_columns"]
@@ -146,7 +147,7 @@ class SimResult:
     @property
     def ref_pos(self) -> np.ndarray:
         """Desired position (N, 3) (m)."""
-        return self.reference[:, 0:3]
+        return self.reference[:, R_POS:R_POS + 3]
 
     @property
     def position_error(self) -> np.ndarray:
@@ -266,7 +267,7 @@ class SimResult:
             :meth:`to_csv`.
         """
         return np.column_stack([
-            self.t, self.state, self.ref_pos, self.reference[:, 9], self.swing_deg,
+            self.t, self.state, self.ref_pos, self.reference[:, R_YAW], self.swing_deg,
             self.tension, self.U,
         ])
 

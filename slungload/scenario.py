@@ -34,10 +34,12 @@ from typing import Any
 
 import numpy as np
 
+from slungload import validation as check
 from slungload.control import registry as controllers
 from slungload.control.base import Controller
 from slungload.control.gains import GainError, Gains
 from slungload.models import registry as models
+from slungload.models.state import ALPHA, BETA
 from slungload.params import ParamError, Params
 from slungload.results import SimResult
 from slungload.sim import initial_state, simulate
@@ -155,7 +157,7 @@ def _check_types(src: str, data: dict) -> None:
                                 + ", ".join(sorted(schema)))
             want = schema[key]
             ok = isinstance(v, want) if isinstance(want, tuple) else (
-                (want is float and isinstance(v, int | float) and not isinstance(v, bool))
+                (want is float and check.is_number(v))
                 or (want is int and isinstance(v, int) and not isinstance(v, bool))
                 or (want not in (float, int) and isinstance(v, want))
             )
@@ -209,23 +211,21 @@ def load_scenario(scenario: str | Path) -> Scenario:
         raise _err(src, f"[controller] kind = {ckind!r}: allowed are " + ", ".join(CONTROLLERS))
     gains = ctrl.get("gains", "tuned")
     _make_gains(ckind, gains, src)  # validate now
-    rate = meta.get("control_rate", 1000.0)
-    if not (math.isfinite(rate) and rate > 0):
-        raise _err(src, f"[scenario] control_rate = {rate!r}: must be a number > 0 (Hz)")
+    rate = check.positive(f"{src}: [scenario] control_rate", meta.get("control_rate", 1000.0),
+                          "Hz", error=ScenarioError)
     duration = meta.get("duration")
-    if duration is not None and not (math.isfinite(duration) and duration > 0):
-        raise _err(src, f"[scenario] duration = {duration!r}: must be a number > 0 (s)")
-    substeps = meta.get("substeps", 1)
-    if substeps < 1:
-        raise _err(src, f"[scenario] substeps = {substeps!r}: must be an integer >= 1")
+    if duration is not None:
+        duration = check.positive(f"{src}: [scenario] duration", duration, "s",
+                                  error=ScenarioError)
+    substeps = check.integer(f"{src}: [scenario] substeps", meta.get("substeps", 1), 1,
+                             error=ScenarioError)
     model = meta.get("model", "newton_euler")
     if model not in MODELS:
         raise _err(src, f"[scenario] model = {model!r}: allowed are " + ", ".join(MODELS))
     initial = dict(data.get("initial", {}))
     if "position" in initial:
         pos = initial["position"]
-        if (len(pos) != 3 or not all(isinstance(v, int | float) and not isinstance(v, bool)
-                                     for v in pos)):
+        if len(pos) != 3 or not all(check.is_number(v) for v in pos):
             raise _err(src, f"[initial] position = {pos!r}: must be three numbers (m)")
     shaper = data.get("shaper")
     if shaper is not None and "kind" not in shaper:
@@ -350,8 +350,8 @@ def run_scenario(
     start = traj.evaluate(0.0)
     pos0 = np.asarray(sc.initial.get("position", start.pos[0]), dtype=float)
     x0 = initial_state(p, pos0, float(sc.initial.get("yaw", start.yaw[0])))
-    x0[6] = float(sc.initial.get("alpha", 0.0))
-    x0[7] = float(sc.initial.get("beta", 0.0))
+    x0[ALPHA] = float(sc.initial.get("alpha", 0.0))
+    x0[BETA] = float(sc.initial.get("beta", 0.0))
     res = simulate(plant, ctrl, traj, dur, x0=x0, dt=sc.dt, substeps=sc.substeps)
     res.info.update({
         "scenario": sc.name,

@@ -468,10 +468,12 @@ def closed_loop_modes(
     ----------
     params : Params
         The plant (and, for ``"mba"``/``"pid"``, the controller's model of it).
-    controller : {"mba", "pid"} or Controller
-        A built-in controller by name, or any controller (then ``gains`` is ignored). One
+    controller : str or Controller
+        A registered controller by name (``"mba"``, ``"pid"``, see
+        :data:`slungload.control.registry.CONTROLLERS`), or any controller (then ``gains``
+        is ignored). One
         with no compiled form is called through ``update`` and linearized as memoryless.
-    gains : str, MBAGains or PIDGains
+    gains : str or Gains
         Gains of a named controller: a preset ``"tuned"`` or ``"paper"``, or the object.
     position : array_like, shape (3,)
         Hover position (m); yaw 0.

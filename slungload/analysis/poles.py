@@ -47,8 +47,8 @@ def loop_poles(gains: Gains | str, params: Params | None = None,
         The gains; a preset name needs ``controller``.
     params : Params, optional
         For the inertia of an unscaled PID attitude loop; default the paper's.
-    controller : {"mba", "pid"}, optional
-        With a preset name for ``gains``.
+    controller : str, optional
+        The registered controller, with a preset name for ``gains``.
 
     Returns
     -------

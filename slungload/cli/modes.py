@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 
 import numpy as np
 
+from slungload import validation as check
 from slungload.analysis.modes_report import analyse, presets, report
 from slungload.control.registry import CONTROLLERS
 from slungload.models.registry import MODELS
@@ -73,9 +73,7 @@ def run(args: argparse.Namespace) -> int:
     params = Params.sadr2014()
     if args.cable_length is not None:
         params = params.replace(cable_length=args.cable_length)
-    dt = float(args.dt)
-    if not (math.isfinite(dt) and dt > 0.0):
-        raise ValueError(f"--dt = {args.dt!r}: must be a number > 0 (s)")
+    dt = check.positive("--dt", args.dt, "s")
     ctrls = (args.controller,) if args.controller else tuple(CONTROLLERS)
     if args.json:
         out = []

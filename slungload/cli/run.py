@@ -4,11 +4,24 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import sys
 from pathlib import Path
 
-__all__ = ["register", "cmd_run"]
+from slungload import validation as check
+from slungload.control.registry import controller_class
+from slungload.results import write_atomic
+from slungload.scenario import (
+    CONTROLLERS,
+    MODELS,
+    SHAPER_TUNINGS,
+    ScenarioError,
+    builtin_scenarios,
+    load_scenario,
+    run_scenario,
+)
+from slungload.shaping.registry import KINDS
+
+__all__ = ["register", "run"]
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -18,10 +31,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     ----------
     sub : argparse._SubParsersAction
         The subparsers of the ``slungload`` parser; the new parser's ``func`` is
-        :func:`cmd_run`.
+        :func:`run`.
     """
-    from slungload.scenario import CONTROLLERS, MODELS, SHAPER_TUNINGS, builtin_scenarios
-
     p = sub.add_parser(
         "run",
         help="fly a scenario (built-in or TOML) and write trajectory.csv and metrics.json",
@@ -38,10 +49,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--controller", choices=CONTROLLERS, default=None,
                    help="controller (default: the scenario's)")
     p.add_argument("--gains", default=None, metavar="PRESET",
-                   help="gain preset: tuned (default) or paper (Table 1)")
+                   help="gain preset: tuned (default) or paper (Table 1, for mba and pid)")
     p.add_argument("--shaper", default=None, metavar="KIND",
-                   help="input shaper for the reference: none, zv, zvd, zvdd, zvddd, mzv, ei, "
-                        "ei2, ei3, options allowed as in 'ei(v_tol=0.02)'; designed for "
+                   help="input shaper for the reference: none, " + ", ".join(KINDS)
+                        + ", options allowed as in 'ei(v_tol=0.02)'; designed for "
                         "sqrt(g / r) (default: the scenario's, usually none)")
     p.add_argument("--shaper-tuning", choices=SHAPER_TUNINGS, default="pendulum",
                    help="design the shaper for the pendulum sqrt(g / r) (default, the paper's "
@@ -55,10 +66,10 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="override the cable length in m (the shaper is designed for it)")
     p.add_argument("--out", default=None, metavar="DIR",
                    help="output folder (default out/SCENARIO_CONTROLLER)")
-    p.set_defaults(func=cmd_run)
+    p.set_defaults(func=run)
 
 
-def cmd_run(args: argparse.Namespace) -> int:
+def run(args: argparse.Namespace) -> int:
     """Run the ``run`` subcommand; returns the exit status.
 
     Parameters
@@ -73,18 +84,16 @@ def cmd_run(args: argparse.Namespace) -> int:
         still written). Bad input raises :class:`~slungload.scenario.ScenarioError`,
         which :func:`slungload.cli.main.main` reports with exit status 2.
     """
-    from slungload.results import write_atomic
-    from slungload.scenario import ScenarioError, load_scenario, run_scenario
-
     sc = load_scenario(args.scenario)
-    if args.duration is not None and not (math.isfinite(args.duration) and args.duration > 0):
-        raise ScenarioError(f"--duration = {args.duration!r}: must be a number > 0 (s)")
+    if args.duration is not None:
+        check.positive("--duration", args.duration, "s", error=ScenarioError)
     params = None
     if args.cable_length is not None:
         params = sc.params.replace(cable_length=args.cable_length)
     gains = args.gains
-    if gains is not None and gains not in ("tuned", "paper"):
-        raise ScenarioError(f"--gains = {gains!r}: allowed are tuned, paper")
+    if gains is not None:
+        presets = controller_class(args.controller or sc.controller).gains_class.PRESETS
+        check.choice("--gains", gains, presets, error=ScenarioError)
     res = run_scenario(sc, controller=args.controller, shaper=args.shaper, params=params,
                        gains=gains, duration=args.duration, model=args.model,
                        shaper_tuning=args.shaper_tuning)

@@ -46,6 +46,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from slungload.models.state import N_STATE
+from slungload.trajectories.base import R_ACC, R_POS, R_VEL, R_YAW, R_YAW_ACC, R_YAW_RATE
 from slungload.validation import as_vector
 
 __all__ = [
@@ -108,27 +109,27 @@ class ReferenceSample:
 
     @property
     def pos(self) -> np.ndarray:
-        return self.row[0:3]
+        return self.row[R_POS:R_POS + 3]
 
     @property
     def vel(self) -> np.ndarray:
-        return self.row[3:6]
+        return self.row[R_VEL:R_VEL + 3]
 
     @property
     def acc(self) -> np.ndarray:
-        return self.row[6:9]
+        return self.row[R_ACC:R_ACC + 3]
 
     @property
     def yaw(self) -> float:
-        return float(self.row[9])
+        return float(self.row[R_YAW])
 
     @property
     def yaw_rate(self) -> float:
-        return float(self.row[10])
+        return float(self.row[R_YAW_RATE])
 
     @property
     def yaw_acc(self) -> float:
-        return float(self.row[11])
+        return float(self.row[R_YAW_ACC])
 
 
 class Controller:

@@ -16,6 +16,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from slungload.paper.study import CONTROLLERS
 from slungload.params import Params
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -44,7 +45,8 @@ def shaper_study(scenario: str, controller: str = "mba",
     ----------
     scenario : str
         Built-in scenario name or TOML path.
-    controller : {"mba", "pid"}
+    controller : str
+        A registered controller name (``"mba"``, ``"pid"``).
     shapers : tuple of str
         Shaper names (options allowed).
     params : Params, optional
@@ -124,7 +126,7 @@ def section_antiswing(rep: Report) -> None:
 
     # ---- beyond the paper: shapers tuned to the identified closed-loop swing mode
     cl_lines = []
-    for ctrl in ("mba", "pid"):
+    for ctrl in CONTROLLERS:
         line = ""
         for sc in ANTISWING_SCENARIOS:
             if ctrl == "mba":  # flown and saved in the study above

@@ -19,16 +19,13 @@ from collections.abc import Callable
 from pathlib import Path
 
 from slungload.paper.antiswing import section_antiswing
-from slungload.paper.study import CSV_EVERY, Report, fmt
+from slungload.paper.study import CONTROLLERS, CSV_EVERY, PRESETS, Report, fmt
 from slungload.results import SimResult, write_atomic
 
 __all__ = ["reproduce", "Report", "CSV_EVERY"]
 
 #: The flight case studies of section 3.2 and the closed-loop checks of section 2.2.4.
 FLIGHT_SCENARIOS = ("hover", "takeoff", "linear", "circle")
-#: The paper's two controllers and its two gain sets.
-CONTROLLERS = ("mba", "pid")
-PRESETS = ("tuned", "paper")
 
 
 # ------------------------------------------------------------------ section 2.2.4

@@ -13,9 +13,12 @@ from pathlib import Path
 
 from slungload.results import SimResult, write_atomic
 
-__all__ = ["Report", "CSV_EVERY", "fmt"]
+__all__ = ["Report", "CSV_EVERY", "CONTROLLERS", "PRESETS", "fmt"]
 
 CSV_EVERY = 10  # trajectory.csv at 100 Hz (the control rate is 1 kHz)
+#: The paper's two controllers (registry names) and the two gain sets of each.
+CONTROLLERS = ("mba", "pid")
+PRESETS = ("tuned", "paper")
 
 
 @dataclass

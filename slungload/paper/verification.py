@@ -41,6 +41,7 @@ from slungload.control.model_based import ModelBasedController
 from slungload.control.open_loop import OpenLoopSchedule
 from slungload.models.lagrange import LagrangeModel, lagrange_inverse_dynamics
 from slungload.models.newton_euler import NewtonEulerModel
+from slungload.models.state import PSI
 from slungload.params import Params, require_params
 from slungload.results import SimResult, write_atomic
 from slungload.sim import simulate
@@ -303,7 +304,7 @@ def desired_path(trajectory: Trajectory, t: np.ndarray) -> tuple[np.ndarray, np.
     qd = np.zeros((n, 8))
     qdd = np.zeros((n, 8))
     q[:, _POS], qd[:, _POS], qdd[:, _POS] = ref.pos, ref.vel, ref.acc
-    q[:, 5], qd[:, 5], qdd[:, 5] = ref.yaw, ref.yaw_rate, ref.yaw_acc
+    q[:, PSI], qd[:, PSI], qdd[:, PSI] = ref.yaw, ref.yaw_rate, ref.yaw_acc
     return q, qd, qdd
 
 
