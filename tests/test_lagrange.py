@@ -336,7 +336,8 @@ def test_derivative_for_simulator():
     q, qd = random_state(rng)
     U = np.array([9.0, 0.1, -0.2, 0.05])
     dy = np.empty(16)
-    T = lagrange_derivative(0.0, np.concatenate([q, qd]), U, np.zeros(9), P0.to_array(), dy)
+    T = lagrange_derivative(0.0, np.concatenate([q, qd]), tuple(U), (0.0,) * 9, P0.to_array(),
+                            dy)
     model = LagrangeModel(P0)
     np.testing.assert_array_equal(dy[:8], qd)
     np.testing.assert_allclose(dy[8:], model.accelerations(q, qd, U), rtol=1e-15)

@@ -47,12 +47,12 @@ from slungload import validation as check
 from slungload.control import registry as controllers
 from slungload.control.base import Controller, ReferenceSample
 from slungload.control.gains import Gains
-from slungload.environment.base import N_D
+from slungload.environment.base import N_D, row_at
 from slungload.models import registry as models
 from slungload.models.state import N_STATE, TAUT_CABLE
 from slungload.params import Params, require_params
 from slungload.sim._dispatch import controller_update
-from slungload.sim.kernels import N_WORK, hold, saturate_into
+from slungload.sim.kernels import hold, saturate_into, work_arrays
 from slungload.validation import as_vector
 
 __all__ = ["STATE_NAMES", "closed_loop_step", "hover_map", "HoverMap", "central_jacobian"]
@@ -108,8 +108,9 @@ def closed_loop_step(model: int, x: np.ndarray, t: float, ref: np.ndarray, kind:
     controller_update(kind, t, y, ref, gains, c, pm, dt, Uc)
     Ua = np.empty(4)
     saturate_into(Uc, p, Ua)
-    d = np.zeros(N_D)
-    work = np.empty((N_WORK, y.shape[0]))
+    d = row_at(np.zeros((1, N_D)), 0)
+    n = y.shape[0]
+    work = (np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(n))
     hold(model, t, y, Ua, d, p, dt / nsub, nsub, work, False)
     for i in range(N_STATE):
         x_next[i] = y[i]
@@ -226,8 +227,8 @@ def hover_map(params: Params, controller: str | Controller | object,
 
     # A Python controller: call it from Python on a fresh copy each time (memoryless).
     base = ctrl
-    work = np.empty((N_WORK, N_STATE))
-    d = np.zeros(N_D)
+    work = work_arrays(N_STATE)
+    d = (0.0,) * N_D
 
     def fn_py(x: np.ndarray) -> np.ndarray:
         c = copy.deepcopy(base)

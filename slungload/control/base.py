@@ -14,7 +14,8 @@ control period (zero-order hold) and applies the rotor limits to it. Three ways 
   1. Write its gains as a dataclass deriving from :class:`~slungload.control.gains.Gains`
      (fields, per-axis ``TRIPLES``, ``PRESETS`` with at least ``"tuned"``, and
      ``to_array(params)`` laid out by module-level ``G_*`` indices).
-  2. Write its update as a numba function (``@njit(cache=True, error_model="numpy")``)
+  2. Write its update as a numba function
+     (``@njit(cache=True, error_model="numpy", inline="always")``, inlined into the loop)
      ``update(t, y, ref, gains, cstate, pm, dt, U) -> None``: ``t`` time (s); ``y`` the
      measured state (read it by the named indices of :mod:`slungload.models.state`,
      never by numbers); ``ref`` the packed reference row (indices ``R_*`` of

@@ -132,7 +132,7 @@ def attitude_setpoint(Fx: float, Fy: float, Fz: float, psi_d: float,
     return Fx, Fy, Fz, phi_d, theta_d
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def mba_update(t: float, y: np.ndarray, ref: np.ndarray, gains: np.ndarray,
                cstate: np.ndarray, pm: np.ndarray, dt: float, U: np.ndarray) -> None:
     """One step of the model-based controller (compiled).

@@ -16,7 +16,7 @@ from slungload.validation import as_vector
 __all__ = ["ConstantCommand", "OpenLoopSchedule", "schedule_update"]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def schedule_update(t: float, y: np.ndarray, ref: np.ndarray, gains: np.ndarray,
                     cstate: np.ndarray, pm: np.ndarray, dt: float, U: np.ndarray) -> None:
     """The command of the current control period from a schedule (compiled).

@@ -54,7 +54,7 @@ def _pid_axis(e: float, edot: float, gains: np.ndarray, kp_index: int, axis: int
     return kp * e + ki * cstate[i] + kd * edot
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def pid_update(t: float, y: np.ndarray, ref: np.ndarray, gains: np.ndarray,
                cstate: np.ndarray, pm: np.ndarray, dt: float, U: np.ndarray) -> None:
     """One step of the cascaded PID controller (compiled).

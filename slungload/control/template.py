@@ -81,7 +81,7 @@ class TemplateGains(Gains):
                          math.radians(self.max_tilt_deg), max_thrust(params)])
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def template_update(t: float, y: np.ndarray, ref: np.ndarray, gains: np.ndarray,
                     cstate: np.ndarray, pm: np.ndarray, dt: float, U: np.ndarray) -> None:
     """One step of the template controller (compiled).

@@ -3,7 +3,7 @@
 registry: every run is calm, the external-input row is zero.
 """
 
-from slungload.environment.base import N_D, Disturbance, zero_rows
+from slungload.environment.base import N_D, Disturbance, row_at, zero_rows
 from slungload.environment.registry import DISTURBANCES
 
-__all__ = ["DISTURBANCES", "Disturbance", "N_D", "zero_rows"]
+__all__ = ["DISTURBANCES", "Disturbance", "N_D", "row_at", "zero_rows"]

@@ -2,7 +2,9 @@
 
 An environment gives, at every control instant, one **external-input row** ``d`` that the
 simulator hands to the model's kernel together with the command (the model's contract is in
-:mod:`slungload.models.base`). Its layout, every entry in the world frame, SI units:
+:mod:`slungload.models.base`), as a tuple of ``N_D`` floats (passed by value, which costs
+the compiled loop less than an array). Its layout, every entry in the world frame, SI
+units:
 
 ==========  ====================  ===================================================
 indices     name                  meaning
@@ -12,9 +14,10 @@ indices     name                  meaning
 6, 7, 8     ``force_load``        external force on the load (N)
 ==========  ====================  ===================================================
 
-Today no environment is modelled: the simulator passes rows of zeros and the paper's
-8-DOF models read none of them. The physics of wind, gusts, turbulence and impacts fills
-this package. What a new environment element (a disturbance) must do:
+Today no environment is modelled: the simulator passes a row of zeros (one row, held over
+the whole run: :func:`zero_rows` ``(1)``) and the paper's 8-DOF models read none of it.
+The physics of wind, gusts, turbulence and impacts fills this package. What a new
+environment element (a disturbance) must do:
 
 1. Subclass :class:`Disturbance` and implement :meth:`Disturbance.sample`: given the
    control instants ``t`` (s, shape (N,)), return an array (N, ``N_D``) that is *added* to
@@ -23,7 +26,8 @@ this package. What a new environment element (a disturbance) must do:
 2. Be deterministic for a given seed (a random element takes ``seed`` and draws from its
    own ``numpy.random.Generator``), so that a run can be repeated and a sweep resumed.
 3. Hold each row over one control period, as the command is held: the simulator
-   samples at ``t_k = k dt`` and integrates over ``[t_k, t_k + dt)`` with ``d_k``.
+   samples at ``t_k = k dt`` and integrates over ``[t_k, t_k + dt)`` with ``d_k``
+   (:func:`row_at`; an array of one row is held over the whole run).
 4. Register in :mod:`slungload.environment.registry` (one line: name -> class), so that
    a scenario file can name it; copy :mod:`slungload.environment.template` to start.
 """
@@ -31,9 +35,10 @@ this package. What a new environment element (a disturbance) must do:
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
 
 __all__ = ["Disturbance", "D_WIND", "D_FORCE_QUADROTOR", "D_FORCE_LOAD", "N_D", "D_NAMES",
-           "zero_rows"]
+           "zero_rows", "row_at"]
 
 #: First index of each block of the external-input row.
 D_WIND = 0
@@ -82,3 +87,24 @@ def zero_rows(n: int) -> np.ndarray:
         Zeros.
     """
     return np.zeros((n, N_D))
+
+
+@njit(cache=True, error_model="numpy")
+def row_at(rows: np.ndarray, k: int) -> tuple:
+    """The external-input row of control period k, as the tuple a model kernel takes.
+
+    Parameters
+    ----------
+    rows : ndarray, shape (N, N_D) or (1, N_D)
+        One row per control instant, or a single row held over the run.
+    k : int
+        The control period.
+
+    Returns
+    -------
+    tuple of N_D float
+        Wind velocity (m/s) and forces (N), world frame.
+    """
+    i = k if rows.shape[0] > 1 else 0
+    return (rows[i, 0], rows[i, 1], rows[i, 2], rows[i, 3], rows[i, 4], rows[i, 5],
+            rows[i, 6], rows[i, 7], rows[i, 8])

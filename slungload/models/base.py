@@ -3,18 +3,21 @@
 A model is the equations of motion of the quadrotor and its load, written for the compiled
 loop. To add one (copy :mod:`slungload.models.template`):
 
-1. Write its **kernel**, a numba function (``@njit(cache=True, error_model="numpy")``)
+1. Write its **kernel**, a numba function
+   (``@njit(cache=True, error_model="numpy", inline="always")``: inlined into the
+   simulator's loop, which saves a call with array arguments at every RK4 stage)
 
    ``derivative(t, y, u, d, p, dy) -> float``
 
    - ``t``: time (s), float;
    - ``y``: the state, ndarray (n,), laid out as the model's :class:`StateLayout` says
      (``[q, q_dot]``, SI units and radians);
-   - ``u``: the command the rotors deliver, ndarray (4,): thrust along body z (N) and body
-     torques (N m), already limited by the rotors, held over the control period;
-   - ``d``: the external-input row, ndarray (``N_D``,): wind velocity (m/s) and external
-     forces (N), world frame, layout in :mod:`slungload.environment.base`; zeros in a
-     calm run, and a model that models none of them ignores it;
+   - ``u``: the command the rotors deliver, a tuple of 4 floats: thrust along body z (N)
+     and body torques (N m), already limited by the rotors, held over the control period;
+   - ``d``: the external-input row, a tuple of ``N_D`` floats: wind velocity (m/s) and
+     external forces (N), world frame, layout in :mod:`slungload.environment.base`;
+     zeros in a calm run, and a model that models none of them ignores it (``u`` and
+     ``d`` are tuples because the loop passes them by value, cheaper than arrays);
    - ``p``: the plant's parameter array, ``Params.to_array()`` (indices ``I_*`` of
      :mod:`slungload.params`);
    - ``dy``: output, ndarray (n,): the state's time derivative, written in place.
@@ -92,7 +95,8 @@ class Model:
         y[:n] = as_vector("q", q, n)
         y[n:] = as_vector("qd", qd, n)
         dy = np.empty(2 * n)
-        T = type(self).derivative(0.0, y, as_vector("U", U, 4), np.zeros(N_D), self.p, dy)
+        u = tuple(float(x) for x in as_vector("U", U, 4))
+        T = type(self).derivative(0.0, y, u, (0.0,) * N_D, self.p, dy)
         return dy[n:], float(T)
 
     def accelerations(self, q: np.ndarray, qd: np.ndarray, U: np.ndarray) -> np.ndarray:

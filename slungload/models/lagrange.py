@@ -106,8 +106,8 @@ def lagrange_cable_tension(q: np.ndarray, qd: np.ndarray, qdd: np.ndarray,
     return p[I_ML] * (n_pdd + p[I_R] * nd2 + p[I_G] * n[2])
 
 
-@njit(cache=True, error_model="numpy")
-def lagrange_derivative(t: float, y: np.ndarray, u: np.ndarray, d: np.ndarray,
+@njit(cache=True, error_model="numpy", inline="always")
+def lagrange_derivative(t: float, y: np.ndarray, u: tuple, d: tuple,
                         p: np.ndarray, dy: np.ndarray) -> float:
     """State derivative ``[qd, qdd]`` of the Lagrange model, written into ``dy`` (the kernel).
 
@@ -119,9 +119,9 @@ def lagrange_derivative(t: float, y: np.ndarray, u: np.ndarray, d: np.ndarray,
         Time (s); the model is autonomous.
     y : ndarray, shape (16,)
         State ``[q, qd]`` (m, rad; m/s, rad/s).
-    u : ndarray, shape (4,)
+    u : tuple of 4 float
         Thrust (N) and body torques (N m).
-    d : ndarray, shape (N_D,)
+    d : tuple of N_D float
         External-input row (:mod:`slungload.environment.base`); not modelled here.
     p : ndarray
         Parameter array, ``Params.to_array()``.
@@ -135,7 +135,10 @@ def lagrange_derivative(t: float, y: np.ndarray, u: np.ndarray, d: np.ndarray,
     """
     q = y[:N_Q]
     qd = y[N_Q:N_STATE]
-    qdd = lagrange_accelerations(q, qd, u, p)
+    U = np.empty(4)
+    for i in range(4):
+        U[i] = u[i]
+    qdd = lagrange_accelerations(q, qd, U, p)
     for i in range(N_Q):
         dy[i] = qd[i]
         dy[N_Q + i] = qdd[i]

@@ -24,7 +24,7 @@ import math
 import numpy as np
 from numba import njit
 
-from slungload.environment.base import N_D
+from slungload.environment.base import N_D, row_at
 from slungload.frames import (
     body_rate_matrix_dot_sc,
     body_rates_sc,
@@ -61,7 +61,7 @@ __all__ = ["NewtonEulerModel", "ne_derivative", "ne_accelerations", "attitude_ac
 @njit(cache=True, error_model="numpy")
 def attitude_accelerations(cf: float, sf: float, ct: float, st: float, phid: float,
                            thetad: float, psid: float, U2: float, U3: float, U4: float,
-                           p: np.ndarray) -> tuple:
+                           Jx: float, Jy: float, Jz: float, kr: float) -> tuple:
     """Euler-angle accelerations of the quadrotor body from Euler's equation.
 
     ``J omega_dot = tau - omega x J omega - k_r omega``, then
@@ -76,15 +76,16 @@ def attitude_accelerations(cf: float, sf: float, ct: float, st: float, phid: flo
         Euler-angle rates (rad/s).
     U2, U3, U4 : float
         Body torques (N m).
-    p : ndarray
-        Parameter array (inertia and k_r are read).
+    Jx, Jy, Jz : float
+        Principal moments of inertia (kg m^2).
+    kr : float
+        Rotational friction factor (N m s/rad).
 
     Returns
     -------
     tuple (float, float, float)
         ``phi_ddot, theta_ddot, psi_ddot`` (rad/s^2).
     """
-    Jx, Jy, Jz, kr = p[I_JX], p[I_JY], p[I_JZ], p[I_KR]
     wx, wy, wz = body_rates_sc(cf, sf, ct, st, phid, thetad, psid)
     wdx = (U2 - (Jz - Jy) * wy * wz - kr * wx) / Jx
     wdy = (U3 - (Jx - Jz) * wz * wx - kr * wy) / Jy
@@ -96,8 +97,8 @@ def attitude_accelerations(cf: float, sf: float, ct: float, st: float, phid: flo
     return euler_rates_sc(cf, sf, ct, st, wdx - cx, wdy - cy, wdz - cz)
 
 
-@njit(cache=True, error_model="numpy")
-def ne_derivative(t: float, y: np.ndarray, u: np.ndarray, d: np.ndarray, p: np.ndarray,
+@njit(cache=True, error_model="numpy", inline="always")
+def ne_derivative(t: float, y: np.ndarray, u: tuple, d: tuple, p: np.ndarray,
                   dy: np.ndarray) -> float:
     """State derivative of the Newton-Euler model, allocation-free (the model kernel).
 
@@ -107,9 +108,9 @@ def ne_derivative(t: float, y: np.ndarray, u: np.ndarray, d: np.ndarray, p: np.n
         Time (s); the model is autonomous.
     y : ndarray, shape (16,)
         State ``[q, q_dot]`` (SI units, rad).
-    u : ndarray, shape (4,)
+    u : tuple of 4 float
         Thrust (N) and body torques (N m) actually applied.
-    d : ndarray, shape (N_D,)
+    d : tuple of N_D float
         External-input row (:mod:`slungload.environment.base`); not modelled here.
     p : ndarray
         Parameter array (``Params.to_array()``).
@@ -166,7 +167,8 @@ def ne_derivative(t: float, y: np.ndarray, u: np.ndarray, d: np.ndarray, p: np.n
 
     # --- rotation: Euler's equation in the body frame
     phidd, thetadd, psidd = attitude_accelerations(cf, sf, ct, st, phid, thetad, psid,
-                                                   U2, U3, U4, p)
+                                                   U2, U3, U4, p[I_JX], p[I_JY], p[I_JZ],
+                                                   p[I_KR])
 
     for i in range(N_Q):
         dy[i] = y[N_Q + i]
@@ -206,7 +208,7 @@ def ne_accelerations(q: np.ndarray, qd: np.ndarray, U: np.ndarray,
     y[:N_Q] = q
     y[N_Q:] = qd
     dy = np.empty(N_STATE)
-    T = ne_derivative(0.0, y, U, np.zeros(N_D), p, dy)
+    T = ne_derivative(0.0, y, (U[0], U[1], U[2], U[3]), row_at(np.zeros((1, N_D)), 0), p, dy)
     return dy[N_Q:].copy(), T
 
 

@@ -39,13 +39,13 @@ from slungload.models.state import (
     VY,
     VZ,
 )
-from slungload.params import I_G, I_KL, I_M, I_ML
+from slungload.params import I_G, I_JX, I_JY, I_JZ, I_KL, I_KR, I_M, I_ML
 
 __all__ = ["RigidLoadModel", "rigid_load_derivative"]
 
 
-@njit(cache=True, error_model="numpy")
-def rigid_load_derivative(t: float, y: np.ndarray, u: np.ndarray, d: np.ndarray,
+@njit(cache=True, error_model="numpy", inline="always")
+def rigid_load_derivative(t: float, y: np.ndarray, u: tuple, d: tuple,
                           p: np.ndarray, dy: np.ndarray) -> float:
     """State derivative of the quadrotor with its load held rigidly (the model kernel).
 
@@ -55,9 +55,9 @@ def rigid_load_derivative(t: float, y: np.ndarray, u: np.ndarray, d: np.ndarray,
         Time (s); the model is autonomous.
     y : ndarray, shape (16,)
         State ``[q, q_dot]`` (SI units, rad).
-    u : ndarray, shape (4,)
+    u : tuple of 4 float
         Thrust (N) and body torques (N m) actually applied.
-    d : ndarray, shape (N_D,)
+    d : tuple of N_D float
         External-input row; not modelled here.
     p : ndarray
         Parameter array (``Params.to_array()``).
@@ -79,7 +79,8 @@ def rigid_load_derivative(t: float, y: np.ndarray, u: np.ndarray, d: np.ndarray,
     ay = (u[0] * R[5] - kl * y[VY]) / mt
     az = (u[0] * R[8] - kl * y[VZ]) / mt - g
     phidd, thetadd, psidd = attitude_accelerations(cf, sf, ct, st, y[PHI_DOT], y[THETA_DOT],
-                                                   y[PSI_DOT], u[1], u[2], u[3], p)
+                                                   y[PSI_DOT], u[1], u[2], u[3], p[I_JX],
+                                                   p[I_JY], p[I_JZ], p[I_KR])
     for i in range(N_Q):
         dy[i] = y[N_Q + i]
     dy[VX], dy[VY], dy[VZ] = ax, ay, az

@@ -23,8 +23,8 @@ MODEL_NAMES = ('newton_euler', 'lagrange')
 CONTROLLER_NAMES = ('open_loop', 'mba', 'pid')
 
 
-@njit(cache=True, error_model="numpy")
-def model_derivative(model: int, t: float, y: np.ndarray, u: np.ndarray, d: np.ndarray,
+@njit(cache=True, error_model="numpy", inline="always")
+def model_derivative(model: int, t: float, y: np.ndarray, u: tuple, d: tuple,
                      p: np.ndarray, dy: np.ndarray) -> float:
     """The kernel of model ``model`` (its code): derivative into dy, returns the tension (N)."""
     if model == 0:  # newton_euler
@@ -34,7 +34,7 @@ def model_derivative(model: int, t: float, y: np.ndarray, u: np.ndarray, d: np.n
     return math.nan
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def controller_update(kind: int, t: float, y: np.ndarray, ref: np.ndarray, gains: np.ndarray,
                       cstate: np.ndarray, pm: np.ndarray, dt: float, U: np.ndarray) -> None:
     """The compiled update of controller ``kind`` (its code): the command into U."""

@@ -23,7 +23,7 @@ __all__ = ["generate_source", "main", "DEFAULT_OUT"]
 
 #: Where the generated module lives.
 DEFAULT_OUT = Path(__file__).with_name("_dispatch.py")
-_JIT = '@njit(cache=True, error_model="numpy")'
+_JIT = '@njit(cache=True, error_model="numpy", inline="always")'
 
 
 def generate_source() -> str:
@@ -68,8 +68,7 @@ def generate_source() -> str:
         "",
         "",
         _JIT,
-        "def model_derivative(model: int, t: float, y: np.ndarray, u: np.ndarray, "
-        "d: np.ndarray,",
+        "def model_derivative(model: int, t: float, y: np.ndarray, u: tuple, d: tuple,",
         "                     p: np.ndarray, dy: np.ndarray) -> float:",
         '    """The kernel of model ``model`` (its code): derivative into dy, returns the '
         'tension (N)."""',

@@ -19,13 +19,10 @@ from slungload.models.state import ALPHA, THETA
 from slungload.rotors import saturate_tuple
 from slungload.sim._dispatch import model_derivative
 
-__all__ = ["check_state", "saturate_into", "actuate", "hold", "N_WORK"]
-
-#: Rows of the work array :func:`hold` needs: k1, k2, k3, k4 and a stage state.
-N_WORK = 5
+__all__ = ["check_state", "saturate_into", "actuate", "hold", "work_arrays"]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def check_state(y: np.ndarray, lim_theta: float, lim_alpha: float) -> int:
     """The event code of a state: non-finite, or too near a singularity; 0 if fine.
 
@@ -52,7 +49,7 @@ def check_state(y: np.ndarray, lim_theta: float, lim_alpha: float) -> int:
     return EVENT_NONE
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def saturate_into(Uc: np.ndarray, p: np.ndarray, Ua: np.ndarray) -> None:
     """The command the rotors deliver (their speed limits), written into Ua.
 
@@ -70,8 +67,8 @@ def saturate_into(Uc: np.ndarray, p: np.ndarray, Ua: np.ndarray) -> None:
         Ua[i] = a[i]
 
 
-@njit(cache=True, error_model="numpy")
-def actuate(model: int, t: float, y: np.ndarray, Uc: np.ndarray, d: np.ndarray,
+@njit(cache=True, error_model="numpy", inline="always")
+def actuate(model: int, t: float, y: np.ndarray, Uc: np.ndarray, d: tuple,
             p: np.ndarray, Ua: np.ndarray, dy: np.ndarray) -> tuple:
     """Rotor limits on the command, then the derivative at y and the tension check.
 
@@ -85,8 +82,8 @@ def actuate(model: int, t: float, y: np.ndarray, Uc: np.ndarray, d: np.ndarray,
         State at the period's start.
     Uc : ndarray, shape (4,)
         The controller's command (N, N m).
-    d : ndarray, shape (N_D,)
-        External-input row.
+    d : tuple of N_D float
+        External-input row (:func:`slungload.environment.base.row_at`).
     p : ndarray
         The plant's parameter array.
     Ua : ndarray, shape (4,)
@@ -100,7 +97,7 @@ def actuate(model: int, t: float, y: np.ndarray, Uc: np.ndarray, d: np.ndarray,
         The event code (slack cable, non-finite tension, or 0) and the tension (N).
     """
     saturate_into(Uc, p, Ua)
-    T = model_derivative(model, t, y, Ua, d, p, dy)
+    T = model_derivative(model, t, y, (Ua[0], Ua[1], Ua[2], Ua[3]), d, p, dy)
     if not math.isfinite(T):
         return EV_NONFINITE, T
     if T < 0.0:
@@ -108,9 +105,9 @@ def actuate(model: int, t: float, y: np.ndarray, Uc: np.ndarray, d: np.ndarray,
     return EVENT_NONE, T
 
 
-@njit(cache=True, error_model="numpy")
-def hold(model: int, t: float, y: np.ndarray, Ua: np.ndarray, d: np.ndarray, p: np.ndarray,
-         h: float, nsub: int, work: np.ndarray, k1_ready: bool) -> None:
+@njit(cache=True, error_model="numpy", inline="always")
+def hold(model: int, t: float, y: np.ndarray, Ua: np.ndarray, d: tuple, p: np.ndarray,
+         h: float, nsub: int, work: tuple, k1_ready: bool) -> None:
     """Integrate y in place over ``nsub`` RK4 steps of length h, Ua and d held.
 
     Parameters
@@ -123,34 +120,50 @@ def hold(model: int, t: float, y: np.ndarray, Ua: np.ndarray, d: np.ndarray, p: 
         State, advanced in place.
     Ua : ndarray, shape (4,)
         Delivered command (N, N m).
-    d : ndarray, shape (N_D,)
-        External-input row.
+    d : tuple of N_D float
+        External-input row (:func:`slungload.environment.base.row_at`).
     p : ndarray
         The plant's parameter array.
     h : float
         Step length (s).
     nsub : int
         Number of steps.
-    work : ndarray, shape (N_WORK, n)
-        Scratch rows; row 0 is k1.
+    work : tuple of 5 ndarray, each shape (n,)
+        Scratch arrays (:func:`work_arrays`): k1, k2, k3, k4 and a stage state.
     k1_ready : bool
-        Row 0 already holds the derivative at y (:func:`actuate` computed it), which saves
+        ``work[0]`` already holds the derivative at y (:func:`actuate` computed it), which saves
         one evaluation per control period.
     """
     k1, k2, k3, k4, tmp = work[0], work[1], work[2], work[3], work[4]
+    u = (Ua[0], Ua[1], Ua[2], Ua[3])  # by value: cheaper than an array in a call
     n = y.shape[0]
-    for j in range(nsub):
+    for j in range(nsub):  # the stages written out: a loop over them runs 10 % slower
         tj = t + j * h
         if j > 0 or not k1_ready:
-            model_derivative(model, tj, y, Ua, d, p, k1)
+            model_derivative(model, tj, y, u, d, p, k1)
         for i in range(n):
             tmp[i] = y[i] + 0.5 * h * k1[i]
-        model_derivative(model, tj + 0.5 * h, tmp, Ua, d, p, k2)
+        model_derivative(model, tj + 0.5 * h, tmp, u, d, p, k2)
         for i in range(n):
             tmp[i] = y[i] + 0.5 * h * k2[i]
-        model_derivative(model, tj + 0.5 * h, tmp, Ua, d, p, k3)
+        model_derivative(model, tj + 0.5 * h, tmp, u, d, p, k3)
         for i in range(n):
             tmp[i] = y[i] + h * k3[i]
-        model_derivative(model, tj + h, tmp, Ua, d, p, k4)
+        model_derivative(model, tj + h, tmp, u, d, p, k4)
         for i in range(n):
             y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+
+def work_arrays(n: int) -> tuple:
+    """Scratch arrays for :func:`hold`: the four RK4 stages and a stage state.
+
+    Parameters
+    ----------
+    n : int
+        Length of the state.
+
+    Returns
+    -------
+    tuple of 5 ndarray, each shape (n,)
+        Uninitialised float64 arrays (a tuple, so that compiled code indexes it for free).
+    """
+    return (np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(n))

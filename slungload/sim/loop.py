@@ -13,17 +13,18 @@ from collections.abc import Callable
 import numpy as np
 from numba import njit
 
+from slungload.environment.base import row_at
 from slungload.events import EV_NONFINITE, EVENT_NONE
 from slungload.sim._dispatch import controller_update
-from slungload.sim.kernels import N_WORK, actuate, check_state, hold
+from slungload.sim.kernels import actuate, check_state, hold, work_arrays
 
 __all__ = ["run_compiled", "run_python", "finish_period"]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def finish_period(model: int, k: int, n_steps: int, every: int, dt: float, nsub: int,
-                  y: np.ndarray, Uc: np.ndarray, d: np.ndarray, p: np.ndarray,
-                  Ua: np.ndarray, work: np.ndarray, lim_theta: float, lim_alpha: float,
+                  y: np.ndarray, Uc: np.ndarray, d: tuple, p: np.ndarray,
+                  Ua: np.ndarray, work: tuple, lim_theta: float, lim_alpha: float,
                   j: int, out_k: np.ndarray, out_y: np.ndarray, out_Uc: np.ndarray,
                   out_Ua: np.ndarray, out_T: np.ndarray) -> tuple:
     """The rest of control period k once the command Uc is known.
@@ -46,14 +47,14 @@ def finish_period(model: int, k: int, n_steps: int, every: int, dt: float, nsub:
         The state, advanced in place.
     Uc : ndarray, shape (4,)
         The controller's command (N, N m).
-    d : ndarray, shape (N_D,)
+    d : tuple of N_D float
         External-input row of this period.
     p : ndarray
         The plant's parameter array.
     Ua : ndarray, shape (4,)
         Output: the delivered command.
-    work : ndarray, shape (N_WORK, n)
-        Scratch rows for the integrator.
+    work : tuple of 5 ndarray
+        Scratch arrays for the integrator (:func:`slungload.sim.kernels.work_arrays`).
     lim_theta, lim_alpha : float
         Singularity thresholds of :func:`slungload.sim.kernels.check_state`.
     j : int
@@ -112,8 +113,8 @@ def run_compiled(model: int, y0: np.ndarray, p: np.ndarray, dt: float, n_steps: 
         The controller's gains, memory (mutated) and model parameters.
     ref : ndarray, shape (n_steps + 1, 12)
         The packed reference on the control grid.
-    d : ndarray, shape (n_steps + 1, N_D)
-        The external-input rows on the control grid.
+    d : ndarray, shape (n_steps + 1, N_D) or (1, N_D)
+        The external-input rows on the control grid, or one row held over the run.
     lim_theta, lim_alpha : float
         Singularity thresholds of :func:`slungload.sim.kernels.check_state`.
     every : int
@@ -129,7 +130,7 @@ def run_compiled(model: int, y0: np.ndarray, p: np.ndarray, dt: float, n_steps: 
     """
     n = y0.shape[0]
     y = y0.copy()
-    work = np.empty((N_WORK, n))
+    work = (np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(n))
     Uc = np.empty(4)
     Ua = np.empty(4)
     j = 0
@@ -138,9 +139,9 @@ def run_compiled(model: int, y0: np.ndarray, p: np.ndarray, dt: float, n_steps: 
         return j, ev, 0
     for k in range(n_steps + 1):
         controller_update(kind, k * dt, y, ref[k], gains, cstate, pm, dt, Uc)
-        ev, j, k_ev = finish_period(model, k, n_steps, every, dt, nsub, y, Uc, d[k], p, Ua,
-                                    work, lim_theta, lim_alpha, j, out_k, out_y, out_Uc,
-                                    out_Ua, out_T)
+        ev, j, k_ev = finish_period(model, k, n_steps, every, dt, nsub, y, Uc, row_at(d, k),
+                                    p, Ua, work, lim_theta, lim_alpha, j, out_k, out_y,
+                                    out_Uc, out_Ua, out_T)
         if ev != EVENT_NONE:
             return j, ev, k_ev
     return j, EVENT_NONE, n_steps
@@ -171,7 +172,7 @@ def run_python(command: Callable[[int, float, np.ndarray], np.ndarray], model: i
         As for :func:`run_compiled`.
     """
     y = y0.copy()
-    work = np.empty((N_WORK, y.shape[0]))
+    work = work_arrays(y.shape[0])
     Ua = np.empty(4)
     j = 0
     ev = check_state(y, lim, lim)
@@ -181,8 +182,9 @@ def run_python(command: Callable[[int, float, np.ndarray], np.ndarray], model: i
         Uc = np.ascontiguousarray(command(k, k * dt, y.copy()), dtype=float)
         if not np.all(np.isfinite(Uc)):
             return j, EV_NONFINITE, k
-        ev, j, k_ev = finish_period(model, k, n_steps, every, dt, nsub, y, Uc, d[k], p, Ua,
-                                    work, lim, lim, j, out_k, out_y, out_Uc, out_Ua, out_T)
+        ev, j, k_ev = finish_period(model, k, n_steps, every, dt, nsub, y, Uc, row_at(d, k),
+                                    p, Ua, work, lim, lim, j, out_k, out_y, out_Uc, out_Ua,
+                                    out_T)
         if ev != EVENT_NONE:
             return j, ev, k_ev
     return j, EVENT_NONE, n_steps

@@ -151,7 +151,7 @@ def simulate(
     lim = math.cos(math.radians(margin))  # |sin(angle)| >= cos(margin) <=> within margin of 90
     p = mdl.p
     mcode = model_code(mdl)
-    d = zero_rows(n_steps + 1)  # a calm environment (slungload.environment)
+    d = zero_rows(1)  # a calm run: one row of zeros, held (slungload.environment)
     n_out = n_steps // every + 2
     out_k = np.empty(n_out, dtype=np.int64)
     out_y = np.empty((n_out, n_state))
