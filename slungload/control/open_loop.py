@@ -85,8 +85,9 @@ class OpenLoopSchedule(CompiledKind):
         ndarray, shape (n_steps, 4)
             Thrust (N) and torques (N m) per period.
         """
-        idx = np.minimum(np.arange(n_steps), self.U.shape[0] - 1)
-        return self.U[idx]
+        rows = self._gains.reshape(-1, 4)
+        idx = np.minimum(np.arange(n_steps), rows.shape[0] - 1)
+        return rows[idx]
 
 
 class ConstantCommand(OpenLoopSchedule):
@@ -101,7 +102,9 @@ class ConstantCommand(OpenLoopSchedule):
     name = "constant"
 
     def __init__(self, U: np.ndarray) -> None:
-        super().__init__(as_vector("U", U, 4)[None, :])
+        U = as_vector("U", U, 4)
+        super().__init__(U[None, :])
+        self.U = U  # the command, shape (4,)
 
     def update(self, t: float, state: np.ndarray, ref: ReferenceSample) -> np.ndarray:
         """The constant command.
@@ -120,4 +123,4 @@ class ConstantCommand(OpenLoopSchedule):
         ndarray, shape (4,)
             ``U`` (N, N m).
         """
-        return self.U[0].copy()
+        return self.U.copy()
