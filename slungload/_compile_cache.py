@@ -9,7 +9,10 @@ Editing a figure or the command line leaves the hash, and so the cache, as it is
 a model, a controller or the simulator gives a fresh folder. Older folders are pruned,
 keeping the newest few. It must run before the first compiled function is defined
 (``slungload/__init__.py`` calls it first). A user-set ``NUMBA_CACHE_DIR`` is respected as
-the parent folder.
+the parent folder; a child process that inherits the folder set here uses the same parent
+(``SLUNGLOAD_CACHE_FOLDER``, ``SLUNGLOAD_CACHE_PARENT``).
+Pruning removes only folders named as this module names them (``numba-`` and 16 hex
+digits), never anything else in the parent.
 """
 
 from __future__ import annotations
@@ -32,6 +35,8 @@ _ROOT = Path(__file__).resolve().parent
 _IMPORT = re.compile(r"^\s*(?:from\s+(slungload(?:\.\w+)*)\s+import\s+([\w\s,()]+)"
                      r"|import\s+(slungload(?:\.\w+)*))", re.MULTILINE)
 _NUMBA = re.compile(r"^\s*(?:from\s+numba\b|import\s+numba\b)", re.MULTILINE)
+#: The names of the folders this module makes (and so may prune).
+_OURS = re.compile(r"numba-[0-9a-f]{16}")
 
 
 def _module_file(name: str) -> Path | None:
@@ -91,7 +96,8 @@ def _source_hash() -> str:
 def _prune(parent: Path, current: Path) -> None:
     """Remove old ``numba-*`` folders, keeping the newest :data:`KEEP` and any in use."""
     try:
-        folders = sorted((p for p in parent.glob("numba-*") if p.is_dir() and p != current),
+        folders = sorted((p for p in parent.glob("numba-*")
+                          if p.is_dir() and p != current and _OURS.fullmatch(p.name)),
                          key=lambda p: p.stat().st_mtime, reverse=True)
     except OSError:
         return
@@ -112,14 +118,17 @@ def configure() -> Path:
     Path
         The cache folder.
     """
-    parent = Path(os.environ.get("NUMBA_CACHE_DIR") or os.path.join(
-        os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache"),
-        "slungload",
-    ))
-    if parent.name.startswith("numba-"):  # a child process inherits the folder itself
-        parent = parent.parent
+    numba_dir = os.environ.get("NUMBA_CACHE_DIR")
+    if numba_dir and numba_dir == os.environ.get("SLUNGLOAD_CACHE_FOLDER"):
+        parent = Path(os.environ["SLUNGLOAD_CACHE_PARENT"])  # inherited from our parent
+    else:
+        parent = Path(numba_dir or os.path.join(
+            os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache"),
+            "slungload"))
     folder = parent / f"numba-{_source_hash()}"
     os.environ["NUMBA_CACHE_DIR"] = str(folder)
+    os.environ["SLUNGLOAD_CACHE_FOLDER"] = str(folder)  # so that a child process knows
+    os.environ["SLUNGLOAD_CACHE_PARENT"] = str(parent)  # it inherited them, not chose them
     import numba.core.config as config
 
     config.CACHE_DIR = str(folder)

@@ -368,6 +368,9 @@ def choice(name: str, value: Any, allowed: Iterable[str], *,
 def load_classes(table: Mapping[str, str]) -> dict[str, type]:
     """Resolve a registry's ``name -> "package.module:Class"`` table into classes.
 
+    Each class must carry its registry name as its ``name`` attribute (results and files
+    are labelled by it).
+
     Parameters
     ----------
     table : mapping of str to str
@@ -381,15 +384,23 @@ def load_classes(table: Mapping[str, str]) -> dict[str, type]:
     Raises
     ------
     ValueError
-        If an entry is not ``"module:Class"`` or names no such class.
+        If an entry is not ``"module:Class"``, names no such class, or the class's
+        ``name`` differs from its key. (An error raised inside the module while it is
+        imported propagates as it is.)
     """
     out: dict[str, type] = {}
     for name, where in table.items():
         module, _, attr = where.partition(":")
-        try:
-            cls = getattr(importlib.import_module(module), attr)
-        except (ImportError, AttributeError, ValueError) as exc:
+        if not module or not attr:
             raise ValueError(f"registry entry {name!r} = {where!r}: expected "
-                             f"'package.module:Class' of an existing class ({exc})") from None
+                             "'package.module:Class'")
+        mod = importlib.import_module(module)
+        if not hasattr(mod, attr):
+            raise ValueError(f"registry entry {name!r} = {where!r}: module {module!r} has no "
+                             f"{attr!r}")
+        cls = getattr(mod, attr)
+        if getattr(cls, "name", name) != name:
+            raise ValueError(f"registry entry {name!r} = {where!r}: the class's name is "
+                             f"{cls.name!r}; make its name attribute {name!r}")
         out[name] = cls
     return out

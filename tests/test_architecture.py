@@ -178,3 +178,37 @@ def test_a_compiled_controller_is_one_module_and_one_registry_line(tmp_path):
     out = subprocess.run([sys.executable, "-c", code], cwd=work, env=env, check=True,
                          capture_output=True, text=True).stdout.split()
     assert out[0] == "3" and out[1] == "True" and float(out[2]) < 1e-9
+
+
+def test_a_stale_dispatch_is_refused(monkeypatch):
+    from slungload.control import open_loop
+
+    dispatch.require_current.cache_clear()
+    monkeypatch.setattr(controllers, "COMPILED",
+                        (*controllers.COMPILED, open_loop.ConstantCommand))
+    with pytest.raises(RuntimeError, match="run python -m slungload.sim.dispatch"):
+        dispatch.require_current()
+    monkeypatch.undo()
+    dispatch.require_current.cache_clear()
+    dispatch.require_current()  # the shipped one is current
+
+
+def test_registry_entries_are_checked():
+    from slungload.validation import load_classes
+
+    with pytest.raises(ValueError, match="the class's name is 'template'"):
+        load_classes({"mine": "slungload.control.template:TemplateController"})
+    with pytest.raises(ValueError, match="has no 'Nope'"):
+        load_classes({"template": "slungload.control.template:Nope"})
+    with pytest.raises(ValueError, match="expected 'package.module:Class'"):
+        load_classes({"x": "slungload.control.template"})
+    assert load_classes({"template": "slungload.control.template:TemplateController"}) == {
+        "template": TemplateController}
+
+
+def test_the_external_row_has_its_width():
+    from slungload.environment.base import D_NAMES, N_D, ZERO_ROW, row_at, zero_rows
+
+    rows = np.arange(3 * N_D, dtype=float).reshape(3, N_D)
+    assert row_at(rows, 2) == tuple(rows[2]) and len(D_NAMES) == N_D
+    assert row_at(zero_rows(1), 7) == ZERO_ROW == (0.0,) * N_D  # one row: held

@@ -44,16 +44,39 @@ def test_old_cache_folders_are_pruned_keeping_the_newest(tmp_path):
     cc, _ = _load_copy(tmp_path)
     parent = tmp_path / "cache"
     now = time.time()
-    for i in range(8):  # numba-0 newest ... numba-7 oldest, all unused for days
-        d = parent / f"numba-{i}"
+    name = "numba-{:016x}".format
+    for i in range(8):  # name(0) newest ... name(7) oldest, all unused for days
+        d = parent / name(i)
         d.mkdir(parents=True)
         os.utime(d, (now - 86400 * (i + 2), now - 86400 * (i + 2)))
-    recent = parent / "numba-recent"  # in use by another process an hour ago at most
+    recent = parent / name(100)  # in use by another process ten minutes ago
     recent.mkdir()
     os.utime(recent, (now - 600, now - 600))
-    current = parent / "numba-current"
+    foreign = parent / "numba-otherproject"  # not a folder of ours: never touched
+    foreign.mkdir()
+    (foreign / "keep.txt").write_text("x")
+    os.utime(foreign, (now - 86400 * 30, now - 86400 * 30))
+    current = parent / name(200)
     current.mkdir()
     cc._prune(parent, current)
     left = sorted(p.name for p in parent.iterdir())
-    kept_old = [f"numba-{i}" for i in range(cc.KEEP - 1)]  # the recent one counts as newest
-    assert left == sorted(["numba-current", "numba-recent", *kept_old])
+    kept_old = [name(i) for i in range(cc.KEEP - 1)]  # the recent one counts as newest
+    assert left == sorted([name(200), name(100), "numba-otherproject", *kept_old])
+    assert (foreign / "keep.txt").read_text() == "x"
+
+
+def test_a_user_cache_folder_is_the_parent_and_a_child_inherits_it(tmp_path, monkeypatch):
+    cc, _ = _load_copy(tmp_path)
+    user = tmp_path / "numba-mycache"  # a user's folder, whatever its name
+    monkeypatch.setenv("NUMBA_CACHE_DIR", str(user))
+    monkeypatch.delenv("SLUNGLOAD_CACHE_FOLDER", raising=False)
+    monkeypatch.delenv("SLUNGLOAD_CACHE_PARENT", raising=False)
+    import numba.core.config
+
+    monkeypatch.setattr(numba.core.config, "CACHE_DIR", numba.core.config.CACHE_DIR)
+    sibling = tmp_path / "numba-otherproject1"
+    sibling.mkdir()
+    folder = cc.configure()
+    assert folder.parent == user and sibling.exists()
+    # a child process inherits NUMBA_CACHE_DIR = folder: it must use the same folder
+    assert cc.configure() == folder

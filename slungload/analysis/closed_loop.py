@@ -11,9 +11,10 @@ period is
    ``y_{k+1}``.
 
 :func:`closed_loop_step` is that map, compiled, built from the same pieces the simulator
-uses (:func:`slungload.sim._hold`, :func:`slungload.sim._saturate_into`, the controllers'
-update functions). :func:`closed_loop_modes` differentiates it at a hover (central finite
-differences), which gives the Jacobian ``Phi`` of the sampled closed loop, its eigenvalues
+uses (:func:`slungload.sim.kernels.hold`, :func:`slungload.sim.kernels.saturate_into`,
+the controllers' compiled updates through the dispatch).
+:func:`slungload.analysis.modes.closed_loop_modes` differentiates it at a hover (central
+finite differences), which gives the Jacobian ``Phi`` of the sampled closed loop, its eigenvalues
 ``z_i`` and their continuous-time equivalents ``s_i = log(z_i) / dt``. The swing of the load
 appears as the oscillatory mode dominated by the cable angles, one per vertical plane:
 alpha swings the load in the y-z plane, beta in the x-z plane.
@@ -47,11 +48,12 @@ from slungload import validation as check
 from slungload.control import registry as controllers
 from slungload.control.base import Controller, ReferenceSample
 from slungload.control.gains import Gains
-from slungload.environment.base import N_D, row_at
+from slungload.environment.base import ZERO_ROW
 from slungload.models import registry as models
 from slungload.models.state import N_STATE, TAUT_CABLE
 from slungload.params import Params, require_params
 from slungload.sim._dispatch import controller_update
+from slungload.sim.dispatch import require_current
 from slungload.sim.kernels import hold, saturate_into, work_arrays
 from slungload.validation import as_vector
 
@@ -108,10 +110,7 @@ def closed_loop_step(model: int, x: np.ndarray, t: float, ref: np.ndarray, kind:
     controller_update(kind, t, y, ref, gains, c, pm, dt, Uc)
     Ua = np.empty(4)
     saturate_into(Uc, p, Ua)
-    d = row_at(np.zeros((1, N_D)), 0)
-    n = y.shape[0]
-    work = (np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(n))
-    hold(model, t, y, Ua, d, p, dt / nsub, nsub, work, False)
+    hold(model, t, y, Ua, ZERO_ROW, p, dt / nsub, nsub, work_arrays(y.shape[0]), False)
     for i in range(N_STATE):
         x_next[i] = y[i]
     for i in range(nc):
@@ -195,6 +194,7 @@ def hover_map(params: Params, controller: str | Controller | object,
     HoverMap
         The map, its fixed point and the state names.
     """
+    require_current()
     require_params(params)
     mcode = models.model_code(models.model_class(model))
     dt = check.positive("dt", dt, "s")
@@ -228,7 +228,6 @@ def hover_map(params: Params, controller: str | Controller | object,
     # A Python controller: call it from Python on a fresh copy each time (memoryless).
     base = ctrl
     work = work_arrays(N_STATE)
-    d = (0.0,) * N_D
 
     def fn_py(x: np.ndarray) -> np.ndarray:
         c = copy.deepcopy(base)
@@ -240,7 +239,7 @@ def hover_map(params: Params, controller: str | Controller | object,
                              f"[U1..U4], got shape {Uc.shape}")
         Ua = np.empty(4)
         saturate_into(np.ascontiguousarray(Uc), p, Ua)
-        hold(mcode, 0.0, y, Ua, d, p, dt / nsub, nsub, work, False)
+        hold(mcode, 0.0, y, Ua, ZERO_ROW, p, dt / nsub, nsub, work, False)
         return y
 
     return HoverMap(fn_py, y0, STATE_NAMES, ctrl)

@@ -74,7 +74,9 @@ def run(args: argparse.Namespace) -> int:
     if args.cable_length is not None:
         params = params.replace(cable_length=args.cable_length)
     dt = check.positive("--dt", args.dt, "s")
-    ctrls = (args.controller,) if args.controller else tuple(CONTROLLERS)
+    # without --controller: every controller, or those that have the --gains preset
+    ctrls = ((args.controller,) if args.controller else
+             tuple(c for c in CONTROLLERS if args.gains is None or args.gains in presets(c)))
     if args.json:
         out = []
         for c in ctrls:

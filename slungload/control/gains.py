@@ -4,7 +4,9 @@ A controller's gains are a dataclass deriving from :class:`Gains`, in the contro
 module, with
 
 - its fields (a gain given as one number applies to the three axes; ``TRIPLES`` names
-  those fields), all checked to be finite and >= 0, and ``max_tilt_deg`` in (0, 90);
+  those fields), all checked to be finite and >= 0 (a field that may be negative needs
+  its own ``__post_init__`` check instead), and ``max_tilt_deg``, if it has one, in
+  (0, 90);
 - ``PRESETS``: preset name -> field values (``"tuned"``, the default, and ``"paper"``,
   Table 1 of the paper, for the paper's controllers);
 - ``to_array(params)``: the flat float64 array its compiled update reads, laid out by the
@@ -68,8 +70,9 @@ class Gains:
                 xf = check.real(label, x, error=GainError)
                 if xf < 0.0:
                     raise GainError(f"{label} = {x!r}: gains must be >= 0")
-        check.in_range("max_tilt_deg", self.max_tilt_deg, 0.0, 90.0, "deg",
-                       low_open=True, high_open=True, error=GainError)
+        if hasattr(self, "max_tilt_deg"):
+            check.in_range("max_tilt_deg", self.max_tilt_deg, 0.0, 90.0, "deg",
+                           low_open=True, high_open=True, error=GainError)
 
     @classmethod
     def preset(cls, name: str) -> Gains:

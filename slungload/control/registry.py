@@ -37,10 +37,7 @@ CONTROLLERS: dict[str, type[CompiledLoopController]] = load_classes({
 })
 
 #: Every compiled kind, in code order (code = position).
-COMPILED: tuple[type[CompiledKind], ...] = (
-    OpenLoopSchedule,
-    *(c for c in CONTROLLERS.values() if issubclass(c, CompiledKind)),
-)
+COMPILED: tuple[type[CompiledKind], ...] = (OpenLoopSchedule, *CONTROLLERS.values())
 
 
 def controller_class(name: str) -> type[CompiledLoopController]:
@@ -90,6 +87,9 @@ def make_gains(name: str, gains: str | dict | Gains = "tuned") -> Gains:
     """
     cls = controller_class(name).gains_class
     if isinstance(gains, str):
+        if gains not in cls.PRESETS:
+            raise GainError(f"gains preset {gains!r}: unknown for controller {name!r}; "
+                            "allowed are " + ", ".join(repr(k) for k in cls.PRESETS))
         return cls.preset(gains)
     if isinstance(gains, Gains):
         if not isinstance(gains, cls):

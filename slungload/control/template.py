@@ -34,14 +34,14 @@ from slungload.params import I_G, I_JX, I_JY, I_JZ, I_M, I_ML, Params
 from slungload.rotors import max_thrust
 from slungload.trajectories.base import R_ACC, R_POS, R_VEL, R_YAW, R_YAW_RATE
 
-__all__ = ["TemplateGains", "TemplateController", "template_update"]
+__all__ = ["TemplateGains", "TemplateController", "template_update"]  # CHANGE: your names
 
 # CHANGE: the layout of your gains array (to_array below and the update read it).
 G_KP_POS, G_KD_POS, G_KP_ATT, G_KD_ATT, G_MAX_TILT, G_U1_MAX = 0, 3, 6, 9, 12, 13
 
 
 @dataclass
-class TemplateGains(Gains):
+class TemplateGains(Gains):  # CHANGE: your gains class's name
     """Gains of the template controller.
 
     Parameters
@@ -81,6 +81,7 @@ class TemplateGains(Gains):
                          math.radians(self.max_tilt_deg), max_thrust(params)])
 
 
+# CHANGE: your update's name (the generated dispatch imports it by that name)
 @njit(cache=True, error_model="numpy", inline="always")
 def template_update(t: float, y: np.ndarray, ref: np.ndarray, gains: np.ndarray,
                     cstate: np.ndarray, pm: np.ndarray, dt: float, U: np.ndarray) -> None:
@@ -128,7 +129,7 @@ def template_update(t: float, y: np.ndarray, ref: np.ndarray, gains: np.ndarray,
                        + gains[G_KD_ATT + 2] * (ref[R_YAW_RATE] - y[PSI_DOT]))
 
 
-class TemplateController(CompiledLoopController):
+class TemplateController(CompiledLoopController):  # CHANGE: the class the registry names
     """The template controller: cascaded PD with gravity compensation (see the module).
 
     Parameters
@@ -141,7 +142,7 @@ class TemplateController(CompiledLoopController):
         Control period (s); :func:`slungload.simulate` sets it.
     """
 
-    name = "template"  # CHANGE: the registry name
+    name = "template"  # CHANGE: the registry key (checked when the registry loads)
     gains_class = TemplateGains
     state_size = 1  # CHANGE: the length of your memory (integrators, previous values)
     step = staticmethod(template_update)

@@ -28,8 +28,13 @@ environment element (a disturbance) must do:
 3. Hold each row over one control period, as the command is held: the simulator
    samples at ``t_k = k dt`` and integrates over ``[t_k, t_k + dt)`` with ``d_k``
    (:func:`row_at`; an array of one row is held over the whole run).
-4. Register in :mod:`slungload.environment.registry` (one line: name -> class), so that
-   a scenario file can name it; copy :mod:`slungload.environment.template` to start.
+4. Register in :mod:`slungload.environment.registry` (one line: name -> class); copy
+   :mod:`slungload.environment.template` to start.
+
+Not wired yet: no scenario section reads :data:`~slungload.environment.registry.DISTURBANCES`
+and :func:`slungload.simulate` takes no disturbances (every run is calm). The physics issue
+adds both (``[environment]``, ``[[disturbance]]``) and makes the models read the row; this
+contract is what they will call.
 """
 
 from __future__ import annotations
@@ -38,7 +43,7 @@ import numpy as np
 from numba import njit
 
 __all__ = ["Disturbance", "D_WIND", "D_FORCE_QUADROTOR", "D_FORCE_LOAD", "N_D", "D_NAMES",
-           "zero_rows", "row_at"]
+           "zero_rows", "row_at", "ZERO_ROW"]
 
 #: First index of each block of the external-input row.
 D_WIND = 0
@@ -46,6 +51,8 @@ D_FORCE_QUADROTOR = 3
 D_FORCE_LOAD = 6
 #: Width of the external-input row.
 N_D = 9
+#: The row of a calm run, as the tuple a model kernel takes.
+ZERO_ROW = (0.0,) * N_D
 #: Names of the row's entries, in order.
 D_NAMES = ("wind_x", "wind_y", "wind_z", "force_quadrotor_x", "force_quadrotor_y",
            "force_quadrotor_z", "force_load_x", "force_load_y", "force_load_z")

@@ -49,7 +49,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from slungload.environment.base import N_D
+from slungload.environment.base import ZERO_ROW
 from slungload.frames import cable_direction
 from slungload.models.state import TAUT_CABLE, StateLayout
 from slungload.params import Params, require_params
@@ -96,7 +96,7 @@ class Model:
         y[n:] = as_vector("qd", qd, n)
         dy = np.empty(2 * n)
         u = tuple(float(x) for x in as_vector("U", U, 4))
-        T = type(self).derivative(0.0, y, u, (0.0,) * N_D, self.p, dy)
+        T = type(self).derivative(0.0, y, u, ZERO_ROW, self.p, dy)
         return dy[n:], float(T)
 
     def accelerations(self, q: np.ndarray, qd: np.ndarray, U: np.ndarray) -> np.ndarray:

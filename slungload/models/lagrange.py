@@ -31,7 +31,7 @@ from slungload.models._lagrange_generated import (
     velocity_terms,
 )
 from slungload.models.base import Model
-from slungload.models.state import N_Q, N_STATE, TAUT_CABLE
+from slungload.models.state import ALPHA, BETA, N_Q, N_STATE, TAUT_CABLE
 from slungload.params import I_G, I_ML, I_R
 from slungload.validation import as_vector
 
@@ -99,8 +99,8 @@ def lagrange_cable_tension(q: np.ndarray, qd: np.ndarray, qdd: np.ndarray,
     float
         Tension (N).
     """
-    n = cable_direction(q[6], q[7])
-    nd = cable_direction_dot(q[6], q[7], qd[6], qd[7])
+    n = cable_direction(q[ALPHA], q[BETA])
+    nd = cable_direction_dot(q[ALPHA], q[BETA], qd[ALPHA], qd[BETA])
     n_pdd = n[0] * qdd[0] + n[1] * qdd[1] + n[2] * qdd[2]
     nd2 = nd[0] * nd[0] + nd[1] * nd[1] + nd[2] * nd[2]
     return p[I_ML] * (n_pdd + p[I_R] * nd2 + p[I_G] * n[2])

@@ -24,7 +24,7 @@ import math
 import numpy as np
 from numba import njit
 
-from slungload.environment.base import N_D, row_at
+from slungload.environment.base import ZERO_ROW
 from slungload.frames import (
     body_rate_matrix_dot_sc,
     body_rates_sc,
@@ -208,7 +208,7 @@ def ne_accelerations(q: np.ndarray, qd: np.ndarray, U: np.ndarray,
     y[:N_Q] = q
     y[N_Q:] = qd
     dy = np.empty(N_STATE)
-    T = ne_derivative(0.0, y, (U[0], U[1], U[2], U[3]), row_at(np.zeros((1, N_D)), 0), p, dy)
+    T = ne_derivative(0.0, y, (U[0], U[1], U[2], U[3]), ZERO_ROW, p, dy)
     return dy[N_Q:].copy(), T
 
 

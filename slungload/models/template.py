@@ -41,7 +41,7 @@ from slungload.models.state import (
 )
 from slungload.params import I_G, I_JX, I_JY, I_JZ, I_KL, I_KR, I_M, I_ML
 
-__all__ = ["RigidLoadModel", "rigid_load_derivative"]
+__all__ = ["RigidLoadModel", "rigid_load_derivative"]  # CHANGE: your names
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -93,7 +93,7 @@ def rigid_load_derivative(t: float, y: np.ndarray, u: tuple, d: tuple,
     return mL * (nx * ax + ny * ay + nz * (az + g))
 
 
-class RigidLoadModel(Model):
+class RigidLoadModel(Model):  # CHANGE: the class the registry names
     """The quadrotor with its load held rigidly below it (the template model).
 
     Parameters
@@ -102,6 +102,6 @@ class RigidLoadModel(Model):
         Physical parameters.
     """
 
-    name = "rigid_load"  # CHANGE: the registry name
+    name = "rigid_load"  # CHANGE: the registry key (checked when the registry loads)
     layout = TAUT_CABLE  # CHANGE: your state layout (slungload.models.state.StateLayout)
     derivative = staticmethod(rigid_load_derivative)

@@ -16,10 +16,11 @@ A test runs the check, as one does for the generated Lagrange code.
 from __future__ import annotations
 
 import argparse
+import functools
 import sys
 from pathlib import Path
 
-__all__ = ["generate_source", "main", "DEFAULT_OUT"]
+__all__ = ["generate_source", "main", "DEFAULT_OUT", "require_current"]
 
 #: Where the generated module lives.
 DEFAULT_OUT = Path(__file__).with_name("_dispatch.py")
@@ -93,6 +94,34 @@ def generate_source() -> str:
                   f"        _controller_{i}(t, y, ref, gains, cstate, pm, dt, U)"]
     lines += ["    else:", "        for i in range(4):", "            U[i] = math.nan", ""]
     return "\n".join(lines)
+
+
+@functools.cache
+def require_current() -> None:
+    """Check that the shipped dispatch matches the registries (once per process).
+
+    A registry line added without regenerating the dispatch would otherwise run the
+    wrong kernel, or none (a NaN command at t = 0).
+
+    Raises
+    ------
+    RuntimeError
+        If a registered model or compiled controller is missing from the dispatch, or
+        sits at another code.
+    """
+    from slungload.control.registry import COMPILED
+    from slungload.models.registry import MODELS
+    from slungload.sim import _dispatch
+
+    ok = (tuple(getattr(_dispatch, f"_model_{i}", None) for i in range(len(MODELS)))
+          == tuple(cls.derivative for cls in MODELS.values())
+          and len(_dispatch.MODEL_NAMES) == len(MODELS)
+          and tuple(getattr(_dispatch, f"_controller_{i}", None) for i in range(len(COMPILED)))
+          == tuple(cls.step for cls in COMPILED)
+          and len(_dispatch.CONTROLLER_NAMES) == len(COMPILED))
+    if not ok:
+        raise RuntimeError(f"{DEFAULT_OUT} does not match the registries of models and "
+                           "controllers: run python -m slungload.sim.dispatch")
 
 
 def main(argv: list[str] | None = None) -> int:

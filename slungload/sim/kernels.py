@@ -153,6 +153,7 @@ def hold(model: int, t: float, y: np.ndarray, Ua: np.ndarray, d: tuple, p: np.nd
         for i in range(n):
             y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
 
+@njit(cache=True, error_model="numpy")
 def work_arrays(n: int) -> tuple:
     """Scratch arrays for :func:`hold`: the four RK4 stages and a stage state.
 

@@ -130,7 +130,7 @@ def run_compiled(model: int, y0: np.ndarray, p: np.ndarray, dt: float, n_steps: 
     """
     n = y0.shape[0]
     y = y0.copy()
-    work = (np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(n))
+    work = work_arrays(n)
     Uc = np.empty(4)
     Ua = np.empty(4)
     j = 0

@@ -35,6 +35,7 @@ from slungload.models.registry import model_code
 from slungload.models.state import N_STATE, PSI
 from slungload.params import Params
 from slungload.results import SimResult
+from slungload.sim.dispatch import require_current
 from slungload.sim.loop import run_compiled, run_python
 from slungload.trajectories import Hover, Trajectory
 from slungload.validation import as_vector
@@ -123,6 +124,7 @@ def simulate(
     SimResult
         Samples up to the end or the first event.
     """
+    require_current()
     mdl = _as_model(model)
     ctrl = as_controller(controller)
     n_state = mdl.layout.size
