@@ -13,6 +13,7 @@ import numpy as np
 from numba import njit
 
 from slungload.params import I_ARM, I_KQ, I_KT, I_WMAX, I_WMIN, Params
+from slungload.validation import as_vector
 
 __all__ = [
     "inputs_from_rotor_speeds",
@@ -91,8 +92,6 @@ def inputs_from_rotor_speeds(w: np.ndarray, params: Params) -> np.ndarray:
     ndarray, shape (4,)
         ``[U1 (N), U2, U3, U4 (N m)]``.
     """
-    from slungload.validation import as_vector
-
     w = as_vector("rotor speeds", w, 4)
     s = w * w
     return np.array(_inputs_from_squares(s[0], s[1], s[2], s[3], _as_params_array(params)))
@@ -115,8 +114,6 @@ def rotor_speeds_from_inputs(U: np.ndarray, params: Params, *, clip: bool = True
     ndarray, shape (4,)
         Rotor speeds (rad/s), non-negative.
     """
-    from slungload.validation import as_vector
-
     U = as_vector("U", U, 4)
     p = _as_params_array(params)
     s = np.array(_squares_from_inputs(U[0], U[1], U[2], U[3], p))
@@ -144,8 +141,6 @@ def saturate_inputs(U: np.ndarray, params: Params) -> np.ndarray:
     -------
     ndarray, shape (4,)
     """
-    from slungload.validation import as_vector
-
     U = as_vector("U", U, 4)
     return np.array(saturate_tuple(U[0], U[1], U[2], U[3], _as_params_array(params)))
 

@@ -157,13 +157,8 @@ class HoverMap:
 
 def _make_controller(params: Params, controller: str | Controller | object,
                      gains: str | Gains) -> Controller:
-    if isinstance(controller, str):
-        name = controller.strip().lower()
-        if name not in controllers.CONTROLLERS:
-            raise ValueError(f"controller = {controller!r}: allowed are "
-                             + ", ".join(repr(c) for c in controllers.CONTROLLERS)
-                             + " or a Controller")
-        return controllers.make_controller(name, params, gains)
+    if isinstance(controller, str):  # the registry says what is allowed
+        return controllers.make_controller(controller.strip().lower(), params, gains)
     return controllers.as_controller(controller)
 
 

@@ -47,6 +47,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from slungload.models.state import N_STATE
+from slungload.params import require_params
 from slungload.trajectories.base import R_ACC, R_POS, R_VEL, R_YAW, R_YAW_ACC, R_YAW_RATE
 from slungload.validation import as_vector
 
@@ -329,8 +330,6 @@ class CompiledLoopController(CompiledKind):
     gains_class: type
 
     def __init__(self, params: object, gains: object = "tuned", dt: float = 1e-3) -> None:
-        from slungload.params import require_params
-
         require_params(params)
         if isinstance(gains, str):
             gains = self.gains_class.preset(gains)
