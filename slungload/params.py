@@ -42,6 +42,12 @@ UNITS = {
     "prop_radius": "m", "rotor_speed_min": "rad/s", "rotor_speed_max": "rad/s",
 }
 
+#: Scalar fields that must be > 0, and those that must be >= 0 (the scenario schema reads
+#: these too).
+POSITIVE = ("m", "m_load", "arm_length", "cable_length", "g", "C_T", "C_Q", "rho",
+            "prop_radius", "rotor_speed_max")
+NONNEGATIVE = ("k_l", "k_r", "rotor_speed_min")
+
 
 @dataclass(frozen=True)
 class Params:
@@ -92,11 +98,10 @@ class Params:
     rotor_speed_max: float = 1200.0
 
     def __post_init__(self) -> None:
-        for name in ("m", "m_load", "arm_length", "cable_length", "g", "C_T", "C_Q", "rho",
-                     "prop_radius", "rotor_speed_max"):
+        for name in POSITIVE:
             object.__setattr__(self, name, check.positive(name, getattr(self, name),
                                                           UNITS[name], error=ParamError))
-        for name in ("k_l", "k_r", "rotor_speed_min"):
+        for name in NONNEGATIVE:
             object.__setattr__(self, name, check.nonnegative(name, getattr(self, name),
                                                              UNITS[name], error=ParamError))
         if self.rotor_speed_min >= self.rotor_speed_max:
@@ -116,8 +121,29 @@ class Params:
                 "inequality (each at most the sum of the other two)"
             )
         object.__setattr__(self, "inertia", (jx, jy, jz))
+        self._check_derived()
+
+    def _check_derived(self) -> None:
+        """The derived constants are finite and > 0, and the rotors can lift the weight."""
+        try:
+            k_T, k_Q = self.k_T, self.k_Q
+        except OverflowError:
+            k_T = k_Q = math.inf
+        if not (0.0 < k_T < math.inf and 0.0 < k_Q < math.inf):
+            raise ParamError(
+                f"prop_radius = {self.prop_radius!r}: with C_T = {self.C_T!r}, "
+                f"C_Q = {self.C_Q!r} and rho = {self.rho!r} the rotor constants k_T = "
+                f"{k_T:.3g} and k_Q = {k_Q:.3g} (eq. 1) must be finite and > 0"
+            )
         hover = (self.m + self.m_load) * self.g
-        if 4.0 * self.k_T * self.rotor_speed_max**2 <= hover:
+        if not math.isfinite(hover):
+            raise ParamError(f"m = {self.m!r}, m_load = {self.m_load!r}, g = {self.g!r}: "
+                             "the weight (m + m_load) g must be a finite number of newtons")
+        w = self.rotor_speed_max
+        if not math.isfinite(4.0 * k_T * w * w):
+            raise ParamError(f"rotor_speed_max = {w!r}: the largest thrust 4 k_T w_max^2 "
+                             "must be a finite number of newtons")
+        if 4.0 * k_T * w * w <= hover:
             raise ParamError(
                 f"rotor_speed_max = {self.rotor_speed_max!r}: the four rotors must lift the "
                 f"weight (m + m_load) g = {hover:.4g} N; need more than "

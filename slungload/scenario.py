@@ -34,6 +34,7 @@ from typing import Any
 
 import numpy as np
 
+from slungload import schema
 from slungload import validation as check
 from slungload.control import registry as controllers
 from slungload.control.base import Controller
@@ -43,7 +44,8 @@ from slungload.models.state import ALPHA, BETA
 from slungload.params import ParamError, Params
 from slungload.results import SimResult
 from slungload.sim import initial_state, simulate
-from slungload.trajectories import TRAJECTORIES, Trajectory, make_trajectory
+from slungload.sim.limits import INITIAL_ANGLE_MAX, MIN_CONTROL_RATE
+from slungload.trajectories import Trajectory, make_trajectory
 
 __all__ = [
     "Scenario",
@@ -58,17 +60,6 @@ __all__ = [
 CONTROLLERS = tuple(controllers.CONTROLLERS)
 MODELS = tuple(models.MODELS)
 SHAPER_TUNINGS = ("pendulum", "closed-loop")
-
-_SECTIONS: dict[str, dict[str, type | tuple]] = {
-    "scenario": {"name": str, "description": str, "duration": float, "control_rate": float,
-                 "substeps": int, "model": str},
-    "params": {},  # checked by Params itself
-    "initial": {"position": list, "yaw": float, "alpha": float, "beta": float},
-    "trajectory": {},  # checked by the trajectory class
-    "controller": {"kind": str, "gains": (str, dict)},
-    "shaper": {"kind": str, "damping": float, "frequency": float},
-}
-
 
 class ScenarioError(ValueError):
     """A scenario file or argument is malformed; the message names the file and field."""
@@ -141,36 +132,6 @@ def _err(src: str, msg: str) -> ScenarioError:
     return ScenarioError(f"{src}: {msg}")
 
 
-def _check_types(src: str, data: dict) -> None:
-    for section, value in data.items():
-        if section not in _SECTIONS:
-            raise _err(src, f"unknown section [{section}]; allowed are "
-                            + ", ".join(f"[{s}]" for s in _SECTIONS))
-        if not isinstance(value, dict):
-            raise _err(src, f"{section} must be a [{section}] table")
-        schema = _SECTIONS[section]
-        if not schema:
-            continue
-        for key, v in value.items():
-            if key not in schema:
-                raise _err(src, f"[{section}] unknown key {key!r}; allowed are "
-                                + ", ".join(sorted(schema)))
-            want = schema[key]
-            ok = isinstance(v, want) if isinstance(want, tuple) else (
-                (want is float and check.is_number(v))
-                or (want is int and isinstance(v, int) and not isinstance(v, bool))
-                or (want not in (float, int) and isinstance(v, want))
-            )
-            if not ok:
-                names = {float: "a number", int: "an integer", str: "a string",
-                         list: "an array", dict: "a table"}
-                if isinstance(want, tuple):
-                    desc = " or ".join(names[w] for w in want)
-                else:
-                    desc = names[want]
-                raise _err(src, f"[{section}] {key} = {v!r}: must be {desc}")
-
-
 def load_scenario(scenario: str | Path) -> Scenario:
     """Read and validate a scenario.
 
@@ -185,74 +146,86 @@ def load_scenario(scenario: str | Path) -> Scenario:
     """
     text, src = _read(scenario)
     try:
-        data = tomllib.loads(text)
+        data = tomllib.loads(text.removeprefix("\ufeff"))  # a UTF-8 byte-order mark is fine
     except tomllib.TOMLDecodeError as exc:
         raise _err(src, f"malformed TOML: {exc}") from None
-    _check_types(src, data)
-    meta = data.get("scenario", {})
-    for key in ("trajectory", "controller"):
-        if key not in data:
-            raise _err(src, f"missing section [{key}]")
+    except RecursionError:
+        raise _err(src, "malformed TOML: arrays or tables nested too deeply") from None
+    try:
+        doc = schema.validate(data, src)
+    except schema.SchemaError as exc:
+        raise ScenarioError(str(exc)) from None
+    meta = doc.scenario
     try:
         params = Params.sadr2014(**data.get("params", {}))
-    except (ParamError, TypeError) as exc:
+    except ParamError as exc:
         raise _err(src, f"[params] {exc}") from None
     tspec = dict(data["trajectory"])
-    kind = tspec.pop("kind", None)
-    if kind is None:
-        raise _err(src, "[trajectory] missing key 'kind'; allowed are " + ", ".join(TRAJECTORIES))
+    kind = tspec.pop("kind")
     try:
         traj = make_trajectory(kind, **tspec)
-    except (ValueError, TypeError) as exc:
+    except ValueError as exc:
         raise _err(src, f"[trajectory] {exc}") from None
-    ctrl = data["controller"]
-    ckind = ctrl.get("kind")
-    if ckind not in CONTROLLERS:
-        raise _err(src, f"[controller] kind = {ckind!r}: allowed are " + ", ".join(CONTROLLERS))
-    gains = ctrl.get("gains", "tuned")
+    ckind = _controller_name(f"{src}: [controller] kind", doc.controller.kind)
+    gains = data["controller"].get("gains", "tuned")
     _make_gains(ckind, gains, src)  # validate now
-    rate = check.positive(f"{src}: [scenario] control_rate", meta.get("control_rate", 1000.0),
-                          "Hz", error=ScenarioError)
-    duration = meta.get("duration")
-    if duration is not None:
-        duration = check.positive(f"{src}: [scenario] duration", duration, "s",
-                                  error=ScenarioError)
-    substeps = check.integer(f"{src}: [scenario] substeps", meta.get("substeps", 1), 1,
-                             error=ScenarioError)
-    model = meta.get("model", "newton_euler")
-    if model not in MODELS:
-        raise _err(src, f"[scenario] model = {model!r}: allowed are " + ", ".join(MODELS))
-    initial = dict(data.get("initial", {}))
-    if "position" in initial:
-        pos = initial["position"]
-        if len(pos) != 3 or not all(check.is_number(v) for v in pos):
-            raise _err(src, f"[initial] position = {pos!r}: must be three numbers (m)")
     shaper = data.get("shaper")
-    if shaper is not None and "kind" not in shaper:
-        raise _err(src, "[shaper] missing key 'kind'")
+    if shaper is not None:
+        _shaper_check(sc_src=src, table=shaper, params=params)
     return Scenario(
-        name=meta.get("name", Path(src).stem), description=meta.get("description", ""),
+        name=meta.name or Path(src).stem, description=meta.description,
         source=src, params=params, trajectory=traj, trajectory_spec=dict(data["trajectory"]),
-        controller=ckind, gains=gains, shaper=shaper, duration=duration, dt=1.0 / rate,
-        substeps=substeps, model=model, initial=initial,
+        controller=ckind, gains=gains, shaper=shaper, duration=meta.duration,
+        dt=1.0 / meta.control_rate, substeps=meta.substeps, model=meta.model,
+        initial=data.get("initial", {}),
     )
 
 
+def _controller_name(field: str, value: Any) -> str:
+    return check.lookup(field, value, CONTROLLERS, error=ScenarioError)
+
+
+def _shaper_check(sc_src: str, table: dict, params: Params) -> None:
+    """Design the [shaper] once now, so that a bad one is reported with the file's name."""
+    if isinstance(table["kind"], str) and table["kind"].strip().lower() == "none":
+        return
+    try:
+        _design(table["kind"], params, table.get("damping", 0.0), table.get("frequency"))
+    except ValueError as exc:
+        raise _err(sc_src, f"[shaper] {exc}") from None
+
+
+#: Largest scenario file read (bytes); a scenario is a few hundred bytes.
+MAX_FILE_BYTES = 1 << 24
+
+
 def _read(scenario: str | Path) -> tuple[str, str]:
-    if isinstance(scenario, str) and scenario in builtin_scenarios():
-        res = resources.files("slungload.scenarios").joinpath(f"{scenario}.toml")
-        return res.read_text(encoding="utf-8"), scenario
+    if not isinstance(scenario, str | Path):
+        raise ScenarioError(f"scenario = {check.show(scenario)}: expected a built-in name, "
+                            "the path of a .toml file or a Scenario")
+    names = builtin_scenarios()
+    if isinstance(scenario, str) and check.name_key(scenario) in names:
+        name = check.name_key(scenario)
+        res = resources.files("slungload.scenarios").joinpath(f"{name}.toml")
+        return res.read_text(encoding="utf-8"), name
     path = Path(scenario)
+    shown = check.show(str(path), 240)
+    if path.is_dir():
+        raise ScenarioError(f"scenario file {shown}: is a folder, not a file")
     if path.suffix == ".toml" or path.exists():
         if not path.is_file():
-            raise ScenarioError(f"scenario file {str(path)!r}: not found")
+            raise ScenarioError(f"scenario file {shown}: not found")
         try:
+            if path.stat().st_size > MAX_FILE_BYTES:
+                raise ScenarioError(f"scenario file {shown}: {path.stat().st_size} bytes; a "
+                                    f"scenario file is at most {MAX_FILE_BYTES} bytes")
             return path.read_text(encoding="utf-8"), str(path)
         except (OSError, UnicodeDecodeError) as exc:
-            raise ScenarioError(f"scenario file {str(path)!r}: cannot be read ({exc})") from None
+            raise ScenarioError(f"scenario file {shown}: cannot be read "
+                                f"({check.show(str(exc))})") from None
     raise ScenarioError(
-        f"scenario {str(scenario)!r}: unknown; built-in scenarios are "
-        + ", ".join(builtin_scenarios()) + ", or give the path of a .toml file"
+        f"scenario {shown}: unknown; built-in scenarios are "
+        + ", ".join(names) + ", or give the path of a .toml file"
     )
 
 
@@ -280,10 +253,12 @@ def run_scenario(
     ----------
     scenario : str, Path or Scenario
         A built-in name (``"circle"``, ``"square"``, ...), a TOML path, or a loaded scenario.
-    controller : str or Controller, optional
+    controller : str, Controller, callable or array_like (4,), optional
         A registered name (``"mba"``, ``"pid"``, see
-        :data:`slungload.control.registry.CONTROLLERS`) or a Controller instance.
-        Overrides the scenario's controller; an instance plugs in your own.
+        :data:`slungload.control.registry.CONTROLLERS`), a Controller instance, a
+        function ``f(t, state, ref) -> U`` or a constant command ``[U1..U4]`` (N, N m), as
+        :func:`~slungload.simulate` takes. Overrides the scenario's controller; anything
+        but a name plugs in your own (and then carries its own gains).
     shaper : str, Shaper or None, optional
         Input shaper for the reference: a name with options (``"zvd"``,
         ``"ei(v_tol=0.02)"``, designed for sqrt(g / r) of the plant's cable length unless
@@ -313,18 +288,19 @@ def run_scenario(
     p = sc.params if params is None else params
     if not isinstance(p, Params):
         raise ScenarioError(f"params: expected a slungload.Params, got {type(p).__name__}")
-    mname = model or sc.model
-    if mname not in MODELS:
-        raise ScenarioError(f"model = {mname!r}: allowed are " + ", ".join(MODELS))
+    if sc.dt > 1.0 / MIN_CONTROL_RATE:
+        raise ScenarioError(f"control_rate = {1.0 / sc.dt:g} Hz: must be >= "
+                            f"{MIN_CONTROL_RATE:g} Hz (slungload.sim.limits says why)")
+    mname = check.lookup("model", sc.model if model is None else model, MODELS,
+                         error=ScenarioError)
     plant = models.model_class(mname)(p)
 
+    gains_used: Any = None
     if isinstance(controller, Controller):
         ctrl = controller
-        gains_used: Any = None
-    else:
-        ckind = sc.controller if controller is None else controller
-        if ckind not in CONTROLLERS:
-            raise ScenarioError(f"controller = {ckind!r}: allowed are " + ", ".join(CONTROLLERS))
+    elif controller is None or isinstance(controller, str):
+        ckind = sc.controller if controller is None else check.lookup(
+            "controller", controller, CONTROLLERS, error=ScenarioError)
         if gains is not None:
             g = gains
         else:  # the scenario's gains belong to the scenario's controller
@@ -332,6 +308,15 @@ def run_scenario(
         gobj = _make_gains(ckind, g)
         gains_used = gobj.as_dict()
         ctrl = controllers.controller_class(ckind)(p, gobj, dt=sc.dt)
+    elif callable(controller) or check.is_sequence(controller):
+        ctrl = controllers.as_controller(controller)
+    else:
+        raise ScenarioError(f"controller = {check.show(controller)}: allowed are a name ("
+                            + ", ".join(CONTROLLERS) + "), a Controller, a function "
+                            "f(t, state, ref) -> U or a constant command [U1..U4]")
+    if gains is not None and gains_used is None:
+        raise ScenarioError("gains: only for a controller given by name; a Controller "
+                            "instance or a function carries its own")
 
     if shaper_tuning not in SHAPER_TUNINGS:
         raise ScenarioError(f"shaper_tuning = {shaper_tuning!r}: allowed are "
@@ -342,9 +327,10 @@ def run_scenario(
 
         mode = swing_mode(p, ctrl, dt=sc.dt, model=mname)
     traj, shaper_obj = _shaped(sc, p, shaper, mode)
-    dur = duration if duration is not None else sc.duration
-    if dur is None:
-        dur = traj.duration
+    if duration is not None:
+        dur = check.positive("duration", duration, "s", error=ScenarioError)
+    else:
+        dur = sc.duration if sc.duration is not None else traj.duration
     if not math.isfinite(dur):
         raise ScenarioError(f"scenario {sc.name!r}: give a duration (the trajectory has none)")
     start = traj.evaluate(0.0)
@@ -352,6 +338,9 @@ def run_scenario(
     x0 = initial_state(p, pos0, float(sc.initial.get("yaw", start.yaw[0])))
     x0[ALPHA] = float(sc.initial.get("alpha", 0.0))
     x0[BETA] = float(sc.initial.get("beta", 0.0))
+    if max(abs(x0[ALPHA]), abs(x0[BETA])) >= INITIAL_ANGLE_MAX:
+        raise ScenarioError(f"initial alpha, beta = {x0[ALPHA]:g}, {x0[BETA]:g} rad: each must "
+                            f"be in (-{INITIAL_ANGLE_MAX:.4g}, {INITIAL_ANGLE_MAX:.4g}) rad")
     res = simulate(plant, ctrl, traj, dur, x0=x0, dt=sc.dt, substeps=sc.substeps)
     res.info.update({
         "scenario": sc.name,
@@ -386,9 +375,13 @@ def _shaped(sc: Scenario, p: Params, shaper: Any,
         table = sc.shaper or {}
         sh = _design(spec, p, table.get("damping", 0.0), table.get("frequency"))
     elif isinstance(spec, dict):
+        if "kind" not in spec or set(spec) - {"kind", "damping", "frequency"}:
+            raise ScenarioError(f"shaper = {check.show(spec)}: a shaper table has a 'kind' "
+                                "and optionally 'damping' and 'frequency' (rad/s)")
         sh = _design(spec["kind"], p, spec.get("damping", 0.0), spec.get("frequency"))
     else:
-        raise ScenarioError(f"shaper = {spec!r}: expected a shaper name, a Shaper or 'none'")
+        raise ScenarioError(f"shaper = {check.show(spec)}: expected a shaper name, a table "
+                            "with a 'kind', a Shaper or 'none'")
     return shape(sc.trajectory, sh), sh
 
 

@@ -15,6 +15,7 @@ from __future__ import annotations
 import importlib
 import math
 import numbers
+import re
 from collections.abc import Iterable, Mapping
 from typing import Any
 
@@ -31,6 +32,9 @@ __all__ = [
     "as_vector",
     "array",
     "choice",
+    "is_sequence",
+    "name_key",
+    "lookup",
     "load_classes",
 ]
 
@@ -107,7 +111,11 @@ def real(name: str, value: Any, unit: str = "", *, error: type[ValueError] = Val
     """
     if not is_number(value):
         raise error(f"{name} = {show(value)}: must be a real number{_unit(unit)}")
-    v = float(value)
+    try:
+        v = float(value)
+    except OverflowError:  # an int beyond the float range (TOML and Python allow them)
+        raise error(f"{name} = {show(value)}: too large for a float (|x| < 1.8e308)"
+                    f"{_unit(unit)}") from None
     if not math.isfinite(v):
         raise error(f"{name} = {show(value)}: must be a finite number{_unit(unit)}")
     return v
@@ -255,7 +263,8 @@ def as_vector(name: str, value: object, size: int, *,
     name : str
         Argument name used in the error message.
     value : array_like
-        Real numbers: a numpy array, a list or a tuple (integers and booleans are converted).
+        Real numbers: a numpy array, a list or a tuple of ints and floats (booleans and
+        strings are refused).
     size : int
         Required length.
     error : type
@@ -271,14 +280,15 @@ def as_vector(name: str, value: object, size: int, *,
     ValueError
         If ``value`` is not numeric, not real, not of shape ``(size,)`` or not finite.
     """
+    if isinstance(value, list | tuple) and not _leaves_are_numbers(value):
+        raise error(f"{name}: expected {size} real numbers, got {show(value)}")
     try:
         arr = np.asarray(value)
-    except (TypeError, ValueError) as exc:  # ragged nested sequences, odd objects
-        raise error(f"{name}: expected {size} real numbers, got {value!r} ({exc})") from None
-    if arr.dtype.kind not in "biuf":
-        raise error(
-            f"{name}: expected real numbers, got an array of dtype {arr.dtype} ({value!r:.60})"
-        )
+    except (TypeError, ValueError, OverflowError):  # ragged sequences, huge ints
+        raise error(f"{name}: expected {size} real numbers, got {show(value)}") from None
+    if arr.dtype.kind not in "iuf":
+        raise error(f"{name}: expected real numbers, got an array of dtype {arr.dtype} "
+                    f"({show(value, 60)})")
     if arr.shape != (size,):
         raise error(f"{name}: expected shape ({size},), got {arr.shape}")
     arr = np.ascontiguousarray(arr, dtype=np.float64)
@@ -318,11 +328,15 @@ def array(name: str, value: Any, shape: tuple[int | None, ...], what: str, *,
     ValueError
         (of class ``error``) if ``value`` is not numbers of that shape, all finite.
     """
-    if isinstance(value, str) or value is None:
+    if isinstance(value, np.ndarray):
+        ok = value.dtype.kind in "iuf"
+    else:
+        ok = _all_numbers(value, len(shape))
+    if not ok:
         raise error(f"{name} = {show(value)}: must be {what}")
     try:
         a = np.array(value, dtype=float)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):  # ragged nesting, huge ints
         raise error(f"{name} = {show(value)}: must be {what}") from None
     ok = a.ndim == len(shape) and all(
         (n is None and m >= 1) or m == n for m, n in zip(a.shape, shape, strict=False)
@@ -332,6 +346,94 @@ def array(name: str, value: Any, shape: tuple[int | None, ...], what: str, *,
     if not np.all(np.isfinite(a)):
         raise error(f"{name} = {show(value)}: must contain only finite numbers")
     return a
+
+
+def name_key(text: str) -> str:
+    """The form in which names are compared: lower case, spaces and hyphens as ``_``.
+
+    ``"2-hump EI"``, ``"2_hump_ei"`` and ``" 2-hump-ei "`` all give ``"2_hump_ei"``;
+    ``"Line-Curve-Line"`` gives ``"line_curve_line"``. Every registry of names
+    (scenarios, trajectories, controllers, models, shapers) looks names up this way.
+
+    Parameters
+    ----------
+    text : str
+        A name as a user typed it.
+
+    Returns
+    -------
+    str
+        Stripped, lower case, each run of spaces, hyphens and underscores one ``_``.
+    """
+    return re.sub(r"[\s_\-]+", "_", text.strip().lower())
+
+
+def lookup(name: str, value: Any, table: Iterable[str], *,
+           error: type[ValueError] = ValueError) -> str:
+    """The entry of ``table`` that ``value`` names, compared by :func:`name_key`.
+
+    Parameters
+    ----------
+    name : str
+        The field's name, for the message.
+    value : object
+        The name given.
+    table : iterable of str
+        The names allowed (their canonical spelling, listed in the message).
+    error : type
+        The ``ValueError`` subclass to raise.
+
+    Returns
+    -------
+    str
+        The canonical name from ``table``.
+
+    Raises
+    ------
+    ValueError
+        (of class ``error``) if ``value`` is not a string naming an entry of ``table``.
+    """
+    names = tuple(table)
+    if isinstance(value, str):
+        keys = {name_key(n): n for n in names}
+        key = name_key(value)
+        if key in keys:
+            return keys[key]
+    raise error(f"{name} = {show(value)}: allowed are " + ", ".join(names))
+
+
+def is_sequence(value: Any) -> bool:
+    """True for a list, a tuple or a 1-d numpy array (not a string or a mapping).
+
+    Parameters
+    ----------
+    value : object
+        What to test.
+
+    Returns
+    -------
+    bool
+        Whether ``value`` is a sequence of items that may be numbers.
+    """
+    if isinstance(value, np.ndarray):
+        return value.ndim == 1
+    return isinstance(value, list | tuple)
+
+
+def _all_numbers(value: Any, depth: int) -> bool:
+    """Whether ``value`` is nested sequences ``depth`` deep with numbers at the bottom."""
+    if depth == 0:
+        return is_number(value)
+    if isinstance(value, str | bytes | Mapping) or not isinstance(value, Iterable):
+        return False
+    return all(_all_numbers(v, depth - 1) for v in value)
+
+
+def _leaves_are_numbers(value: Any, depth: int = 8) -> bool:
+    """Whether nested lists and tuples (any shape, at most ``depth`` deep) hold only numbers."""
+    if isinstance(value, list | tuple):
+        return depth > 0 and all(_leaves_are_numbers(v, depth - 1) for v in value)
+    return is_number(value) or (isinstance(value, np.ndarray) and value.dtype.kind in "iuf")
 
 
 def choice(name: str, value: Any, allowed: Iterable[str], *,

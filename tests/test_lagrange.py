@@ -414,9 +414,12 @@ def test_bad_input_raises_value_error(call, match):
 
 
 def test_as_vector():
-    v = as_vector("w", [1, 2, True], 3)
+    v = as_vector("w", [1, 2, 3.5], 3)
     assert v.dtype == np.float64 and v.flags.c_contiguous
-    np.testing.assert_array_equal(v, [1.0, 2.0, 1.0])
+    np.testing.assert_array_equal(v, [1.0, 2.0, 3.5])
+    for bad in ([1, 2, True], [1, "2", 3], np.array([True, False, True])):  # not numbers
+        with pytest.raises(ValueError, match=r"^w: expected"):
+            as_vector("w", bad, 3)
     strided = np.arange(6.0)[::2]
     assert as_vector("w", strided, 3).flags.c_contiguous
     with pytest.raises(ValueError, match=r"^w: contains NaN or inf at index 1"):

@@ -378,37 +378,53 @@ def test_help_exits_0(argv: list[str], capsys: pytest.CaptureFixture[str]) -> No
 # --------------------------------------------------------------------- 8. run ending on event
 EVENT_TOML = """\
 [scenario]
-name = "near_horizontal"
-duration = 1.0
+name = "paper_pid_linear"
+duration = 2.0
 
 [initial]
-position = [0.0, 0.0, 2.0]
-alpha = 1.54  # rad, 88 deg: past the 85 deg cable-angle limit
+position = [0.0, 0.0, 2.0]  # m, 1.7 m from the path's start
 
 [trajectory]
-kind = "hover"
-position = [0.0, 0.0, 2.0]
+kind = "linear"
+duration = 2.0
 
 [controller]
-kind = "mba"
+kind = "pid"
+gains = "paper"  # Table 1's PID gains go slack at 0.73 s on this path (README)
 """
+
+INITIAL_LIMIT_TOML = EVENT_TOML.replace("[initial]\n", "[initial]\nalpha = 1.54  # rad, 88 deg\n")
 
 
 def test_event_run_scenario(tmp_path: Path) -> None:
-    path = tmp_path / "near_horizontal.toml"
+    path = tmp_path / "paper_pid_linear.toml"
     path.write_text(EVENT_TOML, encoding="utf-8")
     res = run_scenario(path)
     assert not res.completed
     assert res.event is not None
-    assert res.event.name == "cable_angle_singularity"
-    assert res.event.time == pytest.approx(0.0)
+    assert res.event.name == "slack_cable"
+    assert 0.5 < res.event.time < 1.0
     m = res.metrics()
     assert m["completed"] is False
-    assert m["event"]["name"] == "cable_angle_singularity"
+    assert m["event"]["name"] == "slack_cable"
+
+
+def test_initial_cable_angle_past_the_limit_is_an_input_error(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    path = tmp_path / "steep.toml"
+    path.write_text(INITIAL_LIMIT_TOML, encoding="utf-8")
+    out = tmp_path / "out"
+    rc, stdout, err = cli(["run", str(path), "--out", str(out)], capsys)
+    assert_one_error_line(rc, stdout, err, "[initial] alpha = 1.54", "< 1.48353 (rad)")
+    assert not out.exists()
+    alpha = 2.0  # the issue's case: the load above the quadrotor
+    path.write_text(INITIAL_LIMIT_TOML.replace("1.54", str(alpha)), encoding="utf-8")
+    with pytest.raises(ScenarioError, match=r"\[initial\] alpha = 2.0: must be > -1.48353"):
+        run_scenario(path)
 
 
 def test_event_run_cli(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    path = tmp_path / "near_horizontal.toml"
+    path = tmp_path / "paper_pid_linear.toml"
     path.write_text(EVENT_TOML, encoding="utf-8")
     out = tmp_path / "out"
     rc, _, err = cli(["run", str(path), "--out", str(out)], capsys)
@@ -416,7 +432,7 @@ def test_event_run_cli(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> No
     assert "Traceback" not in err
     metrics = json.loads((out / "metrics.json").read_text(encoding="utf-8"))
     assert metrics["completed"] is False
-    assert metrics["event"]["name"] == "cable_angle_singularity"
+    assert metrics["event"]["name"] == "slack_cable"
     events = [ln for ln in err.splitlines() if ln.startswith("slungload: event:")]
     assert len(events) == 1
-    assert "cable angle" in events[0]
+    assert "slack" in events[0]

@@ -127,8 +127,10 @@ def test_bad_simulate_arguments(params, kwargs, match):
 
 
 def test_bad_controller_output_is_reported(params):
-    with pytest.raises(ValueError, match="4 numbers"):
-        sl.simulate(params, lambda t, y, r: [1.0, 2.0], None, 0.1)
+    for bad in ([1.0, 2.0], ["a", "b", "c", "d"], [9.3 + 1j, 0, 0, 0], "9.3"):
+        with pytest.raises(ValueError, match=r"update\(\) at t = 0 s returned .*; it must "
+                                             r"return 4 real numbers"):
+            sl.simulate(params, lambda t, y, r, bad=bad: bad, None, 0.1)
 
 
 def test_lagrange_model_simulates_the_same_flight(params):

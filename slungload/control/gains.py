@@ -4,7 +4,8 @@ A controller's gains are a dataclass deriving from :class:`Gains`, in the contro
 module, with
 
 - its fields (a gain given as one number applies to the three axes; ``TRIPLES`` names
-  those fields), all checked to be finite and >= 0 (a field that may be negative needs
+  those fields; a field whose default is a boolean is a switch and takes only a
+  boolean), all numbers checked to be finite and >= 0 (a field that may be negative needs
   its own ``__post_init__`` check instead), and ``max_tilt_deg``, if it has one, in
   (0, 90);
 - ``PRESETS``: preset name -> field values (``"tuned"``, the default, and ``"paper"``,
@@ -35,14 +36,12 @@ class GainError(ValueError):
 
 def _triple(name: str, v: object) -> tuple[float, float, float]:
     if check.is_number(v):
-        return (float(v),) * 3
-    try:
-        t = tuple(v)  # type: ignore[arg-type]
-    except TypeError:
-        raise GainError(f"{name} = {v!r}: must be a number or three numbers") from None
-    if len(t) != 3 or not all(check.is_number(x) for x in t):
-        raise GainError(f"{name} = {v!r}: must be a number or three numbers (x, y, z)")
-    return tuple(float(x) for x in t)  # type: ignore[return-value]
+        return (check.real(name, v, error=GainError),) * 3
+    if isinstance(v, str | bytes) or not check.is_sequence(v) or len(v) != 3:
+        raise GainError(f"{name} = {check.show(v)}: must be a number or three numbers "
+                        "(x, y, z)")
+    return tuple(check.real(f"{name}[{i}]", x, error=GainError)  # type: ignore[return-value]
+                 for i, x in enumerate(v))
 
 
 class Gains:
@@ -62,7 +61,9 @@ class Gains:
             setattr(self, name, _triple(name, getattr(self, name)))
         for f in fields(self):  # type: ignore[arg-type]
             v = getattr(self, f.name)
-            if isinstance(v, bool):
+            if isinstance(f.default, bool):  # a switch: true or false, nothing else
+                if not isinstance(v, bool):
+                    raise GainError(f"{f.name} = {check.show(v)}: must be true or false")
                 continue
             vals = v if isinstance(v, tuple) else (v,)
             for i, x in enumerate(vals):

@@ -159,10 +159,6 @@ class PIDGains(Gains):
                       kd_att=(8.0, 8.0, 6.0), torque_scaled=False),
     }
 
-    def __post_init__(self) -> None:
-        self.torque_scaled = bool(self.torque_scaled)
-        super().__post_init__()
-
     def to_array(self, params: Params) -> np.ndarray:
         """The array :func:`pid_update` reads (indices ``G_*`` of this module).
 

@@ -20,6 +20,7 @@ from slungload import validation
 from slungload.shaping import ei_family, zv_family
 from slungload.shaping.base import G_STANDARD, Shaper, ShaperError, ShaperKind
 from slungload.shaping.ei_family import V_TOL_MIN_DAMPED
+from slungload.validation import name_key, show
 
 __all__ = [
     "REGISTRY",
@@ -48,10 +49,10 @@ REGISTRY: dict[str, ShaperKind] = {
 #: Canonical kind names, in the order listings show them.
 KINDS: tuple[str, ...] = tuple(REGISTRY)
 
-#: Every accepted name (lower case) -> canonical name.
+#: Every accepted name (compared by :func:`slungload.validation.name_key`) -> canonical name.
 _ALIASES: dict[str, str] = {
-    **{k: k for k in REGISTRY},
-    **{a: k.name for k in REGISTRY.values() for a in k.aliases},
+    **{name_key(k): k for k in REGISTRY},
+    **{name_key(a): k.name for k in REGISTRY.values() for a in k.aliases},
 }
 
 
@@ -61,7 +62,8 @@ def canonical_kind(kind: str) -> str:
     Parameters
     ----------
     kind : str
-        A kind name or alias, any case, surrounding spaces ignored.
+        A kind name or alias, any case, spaces, hyphens and underscores alike
+        (``"2-hump ei"``, ``"2hump_ei"``).
 
     Returns
     -------
@@ -73,9 +75,10 @@ def canonical_kind(kind: str) -> str:
     ShaperError
         For an unknown kind; the message lists the known ones.
     """
-    key = str(kind).strip().lower()
+    key = name_key(kind) if isinstance(kind, str) else None
     if key not in _ALIASES:
-        raise ShaperError(f"shaper kind {kind!r} is unknown: known kinds are {', '.join(KINDS)}")
+        raise ShaperError(f"shaper kind {show(kind)} is unknown: known kinds are "
+                          f"{', '.join(KINDS)}")
     return _ALIASES[key]
 
 
@@ -177,7 +180,7 @@ def design(kind: str, cable_length: float | None = None, frequency: float | None
                   damping=zeta, options=opts)
 
 
-_SPEC_RE = re.compile(r"^\s*([A-Za-z0-9_\-]+)\s*(?:\((.*)\))?\s*$")
+_SPEC_RE = re.compile(r"^\s*([A-Za-z0-9_\- ]+?)\s*(?:\((.*)\))?\s*$")
 _OPT_RE = re.compile(r"^\s*([A-Za-z_][A-Za-z0-9_]*)\s*=\s*([^=,\s]+)\s*$")
 
 

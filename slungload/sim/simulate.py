@@ -36,6 +36,12 @@ from slungload.models.state import N_STATE, PSI
 from slungload.params import Params
 from slungload.results import SimResult
 from slungload.sim.dispatch import require_current
+from slungload.sim.limits import (
+    MAX_RK4_STEPS,
+    MAX_SUBSTEPS,
+    SINGULARITY_MARGIN_DEG,
+    check_memory,
+)
 from slungload.sim.loop import run_compiled, run_python
 from slungload.trajectories import Hover, Trajectory
 from slungload.validation import as_vector
@@ -66,6 +72,12 @@ def initial_state(params: Params, position: np.ndarray, yaw: float = 0.0) -> np.
     return y
 
 
+def _bytes_needed(n_steps: int, n_out: int, n_state: int) -> float:
+    """Bytes the run allocates: the time grid and packed reference at every control
+    instant, and the recorded samples (state, two commands, tension, index)."""
+    return 8.0 * ((n_steps + 1) * 13 + n_out * (n_state + 10))
+
+
 def _as_model(model: object) -> Model:
     if model is None:
         return NewtonEulerModel(Params.sadr2014())
@@ -88,7 +100,7 @@ def simulate(
     x0: np.ndarray | None = None,
     dt: float = 1e-3,
     substeps: int = 1,
-    singularity_margin_deg: float = 5.0,
+    singularity_margin_deg: float = SINGULARITY_MARGIN_DEG,
     record_every: int = 1,
 ) -> SimResult:
     """Fly a controller along a reference.
@@ -131,6 +143,9 @@ def simulate(
     duration = check.positive("duration", duration, "s")
     dt = check.positive("dt", dt, "s")
     substeps = check.integer("substeps", substeps, 1)
+    if substeps > MAX_SUBSTEPS:
+        raise ValueError(f"substeps = {substeps}: must be at most {MAX_SUBSTEPS} RK4 steps per "
+                         "control period (shorten dt instead)")
     every = check.integer("record_every", record_every, 1)
     margin = check.in_range("singularity_margin_deg", singularity_margin_deg, 0.0, 90.0, "deg",
                             low_open=True, high_open=True)
@@ -138,6 +153,13 @@ def simulate(
     if n_steps < 1:
         raise ValueError(f"duration = {duration!r}: must cover at least one control period "
                          f"dt = {dt!r}")
+    if n_steps * substeps > MAX_RK4_STEPS:
+        raise ValueError(f"duration = {duration!r} s: {n_steps:.3g} control periods of "
+                         f"{substeps} RK4 steps each exceed the limit of {MAX_RK4_STEPS:.0e} "
+                         "RK4 steps per run; shorten the duration or lengthen dt")
+    n_out = n_steps // every + 2
+    check_memory(f"duration = {duration!r} s", _bytes_needed(n_steps, n_out, n_state),
+                 "shorten the duration, lengthen dt or keep fewer samples (record_every)")
     if reference is None:
         pos0 = (0.0, 0.0, 2.0) if x0 is None else as_vector("x0", x0, n_state)[:3]
         reference = Hover(position=pos0, duration=duration)
@@ -154,7 +176,6 @@ def simulate(
     p = mdl.p
     mcode = model_code(mdl)
     d = zero_rows(1)  # a calm run: one row of zeros, held (slungload.environment)
-    n_out = n_steps // every + 2
     out_k = np.empty(n_out, dtype=np.int64)
     out_y = np.empty((n_out, n_state))
     out_Uc = np.empty((n_out, 4))
@@ -173,12 +194,14 @@ def simulate(
         )
     else:
         def command(k: int, tk: float, y: np.ndarray) -> np.ndarray:
-            Uc = np.asarray(ctrl.update(tk, y, ReferenceSample(tk, ref_packed[k])),
-                            dtype=float)
-            if Uc.shape != (4,):
+            out = ctrl.update(tk, y, ReferenceSample(tk, ref_packed[k]))
+            real = (out.dtype.kind in "iuf" if isinstance(out, np.ndarray)
+                    else check.is_sequence(out) and all(check.is_number(u) for u in out))
+            Uc = np.asarray(out, dtype=float) if real else None
+            if Uc is None or Uc.shape != (4,):
                 raise ValueError(
-                    f"controller {ctrl.name!r}: update() must return 4 numbers [U1..U4], "
-                    f"got shape {Uc.shape}"
+                    f"controller {ctrl.name!r}: update() at t = {tk:g} s returned "
+                    f"{check.show(out)}; it must return 4 real numbers [U1..U4] (N, N m)"
                 )
             return Uc
 

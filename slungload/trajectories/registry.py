@@ -36,7 +36,8 @@ def make_trajectory(kind: str, **kwargs: Any) -> Trajectory:
     Parameters
     ----------
     kind : str
-        A key of :data:`TRAJECTORIES` (case-insensitive; ``-`` is read as ``_``).
+        A key of :data:`TRAJECTORIES` (compared by :func:`slungload.validation.name_key`:
+        case, spaces and hyphens do not matter).
     **kwargs
         Constructor arguments of that class (SI units, see each class).
 
@@ -56,9 +57,9 @@ def make_trajectory(kind: str, **kwargs: Any) -> Trajectory:
         raise TrajectoryError(
             f"kind = {check.show(kind)}: must be a trajectory name, one of {known}"
         )
-    key = kind.strip().lower().replace("-", "_")
+    key = check.name_key(kind)
     if key not in TRAJECTORIES:
-        raise TrajectoryError(f"kind = {kind!r}: unknown trajectory; known are {known}")
+        raise TrajectoryError(f"kind = {check.show(kind)}: unknown trajectory; known are {known}")
     cls = TRAJECTORIES[key]
     sig = inspect.signature(cls)
     allowed = list(sig.parameters)

@@ -1,0 +1,352 @@
+"""The scenario file's schema: its sections, keys, types and ranges, and a JSON Schema of it.
+
+A scenario file (:mod:`slungload.scenario`) is read in two steps. First the whole TOML
+document is checked against the tables below (pydantic in strict mode): no unknown section
+or key, a number where a number belongs (an integer or a float; never a boolean or a
+string), finite, within the range the field allows. Then each section is built by its
+owner (:class:`~slungload.params.Params`, the trajectory, the gains, the shaper), which
+checks what depends on the kind (a trajectory's own arguments, a controller's gains).
+
+The first problem found is reported on one line naming the file, the section, the key,
+the value (cut to 80 characters) and what is allowed::
+
+    circle.toml: [params] cable_length = true: must be a number (m)
+
+:func:`json_schema` gives the same rules as a JSON Schema (``docs/scenario.schema.json``),
+which editors that read JSON Schema for TOML (Taplo, "Even Better TOML") use to check a
+scenario as it is typed.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import fields
+from typing import Annotated, Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, create_model
+
+from slungload import validation as check
+from slungload.control import registry as controllers
+from slungload.models import registry as models
+from slungload.params import NONNEGATIVE, POSITIVE, UNITS, Params
+from slungload.shaping.registry import KINDS as SHAPER_KINDS
+from slungload.sim.limits import (
+    INITIAL_ANGLE_MAX,
+    MAX_SUBSTEPS,
+    MIN_CONTROL_RATE,
+)
+from slungload.trajectories import TRAJECTORIES
+
+__all__ = ["ScenarioFile", "SchemaError", "validate", "json_schema"]
+
+
+class SchemaError(ValueError):
+    """A scenario document breaks the schema; the message is one line."""
+
+
+def _num(unit: str, doc: str, default: Any = None, **bounds: float) -> Any:
+    """A number field: its default, description, unit and bounds."""
+    return Field(default, description=f"{doc} ({unit})" if unit else doc,
+                 json_schema_extra={"unit": unit} if unit else None, **bounds)
+
+
+class _Table(BaseModel):
+    model_config = ConfigDict(strict=True, extra="forbid", allow_inf_nan=False)
+
+
+class ScenarioTable(_Table):
+    """``[scenario]``: name, description, timing and the plant model."""
+
+    name: str | None = Field(None, description="Name of the run (default the file's stem)")
+    description: str = Field("", description="One line on what the scenario shows")
+    duration: float | None = _num("s", "Simulated time; default the trajectory's own", gt=0)
+    control_rate: float = Field(
+        1000.0, ge=MIN_CONTROL_RATE, description="Control rate (Hz)",
+        json_schema_extra={"unit": "Hz", "why": "slower, the tuned loops go unstable "
+                                                "(slungload.sim.limits)"})
+    substeps: Annotated[int, Field(ge=1, le=MAX_SUBSTEPS,
+                                   description="RK4 steps per control period")] = 1
+    model: Literal[tuple(models.MODELS)] = Field(  # type: ignore[valid-type]
+        "newton_euler", description="Plant model")
+
+
+def _params_table() -> type[_Table]:
+    specs: dict[str, Any] = {}
+    for f in fields(Params):
+        if f.name == "inertia":
+            specs[f.name] = (
+                Annotated[list[float], Field(min_length=3, max_length=3, description=(
+                    "Principal moments of inertia [Jx, Jy, Jz] (kg m^2)"))] | None, None)
+            continue
+        bound = {"gt": 0.0} if f.name in POSITIVE else {"ge": 0.0} if f.name in NONNEGATIVE \
+            else {}
+        specs[f.name] = (float | None, _num(UNITS[f.name], f.name, **bound))
+    model = create_model("ParamsTable", __base__=_Table, **specs)
+    model.__doc__ = "``[params]``: overrides of Params.sadr2014 (SI units)."
+    return model
+
+
+ParamsTable = _params_table()
+
+class InitialTable(_Table):
+    """``[initial]``: the start, at rest."""
+
+    position: Annotated[list[float], Field(min_length=3, max_length=3, description=(
+        "Quadrotor position [x, y, z] (m); default the trajectory's start"))] | None = None
+    yaw: float | None = _num("rad", "Initial yaw")
+    alpha: float | None = _num("rad", "Initial cable angle alpha (y-z plane), at rest",
+                               gt=-INITIAL_ANGLE_MAX, lt=INITIAL_ANGLE_MAX)
+    beta: float | None = _num("rad", "Initial cable angle beta (x-z plane), at rest",
+                              gt=-INITIAL_ANGLE_MAX, lt=INITIAL_ANGLE_MAX)
+
+
+class TrajectoryTable(BaseModel):
+    """``[trajectory]``: ``kind`` and that kind's own arguments (checked by the kind)."""
+
+    model_config = ConfigDict(strict=True, extra="allow", allow_inf_nan=False)
+    kind: str = Field(description="One of " + ", ".join(TRAJECTORIES))
+
+
+class ControllerTable(_Table):
+    """``[controller]``: the kind and its gains."""
+
+    kind: str = Field(description="One of " + ", ".join(controllers.CONTROLLERS))
+    gains: str | dict[str, Any] = Field(
+        "tuned", description="A preset name (tuned, paper) or a table of gain values "
+                             "(checked by the controller's gains class)")
+
+
+class ShaperTable(_Table):
+    """``[shaper]``: an input shaper for the reference."""
+
+    kind: str = Field(description="none or one of " + ", ".join(SHAPER_KINDS)
+                      + "; options allowed as in ei(v_tol=0.02)")
+    damping: float = _num("", "Design damping ratio", 0.0, ge=0.0, lt=1.0)
+    frequency: float | None = _num("rad/s", "Design frequency; default sqrt(g / r)", gt=0.0)
+
+
+class ScenarioFile(_Table):
+    """A whole scenario file, one attribute per section.
+
+    Parameters
+    ----------
+    scenario : ScenarioTable
+        ``[scenario]``: name, description, duration (s), control_rate (Hz), substeps, model.
+    params : ParamsTable
+        ``[params]``: overrides of :meth:`~slungload.Params.sadr2014` (SI units).
+    initial : InitialTable
+        ``[initial]``: position (m), yaw, alpha, beta (rad), at rest.
+    trajectory : TrajectoryTable
+        ``[trajectory]``: ``kind`` and its arguments.
+    controller : ControllerTable
+        ``[controller]``: ``kind`` and ``gains``.
+    shaper : ShaperTable or None
+        ``[shaper]``: ``kind``, ``damping``, ``frequency`` (rad/s).
+    """
+
+    model_config = ConfigDict(strict=True, extra="forbid", allow_inf_nan=False,
+                              title="slungload scenario")
+    scenario: ScenarioTable = Field(default_factory=ScenarioTable)
+    params: ParamsTable = Field(default_factory=ParamsTable)  # type: ignore[valid-type]
+    initial: InitialTable = Field(default_factory=InitialTable)
+    trajectory: TrajectoryTable
+    controller: ControllerTable
+    shaper: ShaperTable | None = None
+
+
+#: What each kind of pydantic error says is allowed.
+_WANTS = {
+    "float_type": "a number", "int_type": "an integer", "string_type": "a string",
+    "bool_type": "true or false", "list_type": "an array", "dict_type": "a table",
+    "model_type": "a table", "model_attributes_type": "a table",
+    "finite_number": "a finite number", "literal_error": None,
+}
+
+
+def validate(data: dict, src: str) -> ScenarioFile:
+    """Check a parsed TOML document against the schema.
+
+    Parameters
+    ----------
+    data : dict
+        The document as :func:`tomllib.loads` gives it.
+    src : str
+        The file's name, for the message.
+
+    Returns
+    -------
+    ScenarioFile
+        The validated tables.
+
+    Raises
+    ------
+    SchemaError
+        On the first problem, one line: file, section, key, value, what is allowed.
+    """
+    try:
+        return ScenarioFile.model_validate(data)
+    except ValidationError as exc:
+        raise SchemaError(f"{src}: {_message(exc.errors(include_url=False), data)}") from None
+
+
+def _message(errors: list[dict], data: dict) -> str:
+    first = errors[0]
+    path, value = _data_path(first["loc"], data)
+    same = [e for e in errors if _data_path(e["loc"], data)[0] == path]
+    label = _label(path)
+    kind = first["type"]
+    if kind == "extra_forbidden":
+        if len(path) == 1:
+            return (f"unknown section [{check.show(path[0], 40)[1:-1]}]; allowed are "
+                    + ", ".join(f"[{s}]" for s in ScenarioFile.model_fields))
+        table = _table_of(path[:-1])
+        allowed = ", ".join(table.model_fields) if table is not None else ""
+        return (f"[{path[0]}] unknown key {check.show(path[-1], 40)}"
+                + (f"; allowed are {allowed}" if allowed else ""))
+    if kind == "missing":
+        if len(path) < len(first["loc"]) and len(first["loc"]) == 1:
+            return f"missing section [{first['loc'][0]}]"
+        return f"[{path[0]}] missing key {first['loc'][len(path)]!r}"
+    unit = _unit(path)
+    if kind == "float_type" and check.is_number(value) and not math.isfinite(
+            _safe_float(value)):
+        want = "a number that fits a float (|x| < 1.8e308)"
+    elif kind in ("greater_than", "greater_than_equal", "less_than", "less_than_equal"):
+        want = _bounds(path, unit)
+        unit = ""
+    elif kind in ("too_short", "too_long"):
+        n = first["ctx"].get("min_length", first["ctx"].get("max_length"))
+        want = f"an array of {n} numbers"
+    elif kind == "literal_error":
+        want = "one of " + first["ctx"]["expected"].replace("'", "")
+    else:
+        wants = []
+        for e in same:
+            w = _WANTS.get(e["type"], e["msg"].lower())
+            if w and w not in wants:
+                wants.append(w)
+        want = " or ".join(wants)
+    if len(path) == 1:
+        return f"[{path[0]}] must be {want}"
+    why = _extra(path).get("why")
+    return (f"{label} = {_toml(value)}: must be {want}{f' ({unit})' if unit else ''}"
+            + (f": {why}" if why else ""))
+
+
+def _safe_float(value: Any) -> float:
+    try:
+        return float(value)
+    except OverflowError:
+        return math.inf
+
+
+def _data_path(loc: tuple, data: Any) -> tuple[tuple, Any]:
+    """The part of a pydantic location that exists in the document, and the value there."""
+    path: list = []
+    node = data
+    for part in loc:
+        if isinstance(node, dict) and part in node:
+            node = node[part]
+        elif isinstance(node, list) and isinstance(part, int) and 0 <= part < len(node):
+            node = node[part]
+        else:
+            break
+        path.append(part)
+    return tuple(path), node
+
+
+def _label(path: tuple) -> str:
+    if not path:
+        return "the document"
+    head = f"[{path[0]}]"
+    rest = ""
+    for part in path[1:]:
+        rest += f"[{part}]" if isinstance(part, int) else (f".{part}" if rest else f" {part}")
+    return head + rest
+
+
+def _table_of(path: tuple) -> type[BaseModel] | None:
+    table: type[BaseModel] | None = ScenarioFile
+    for part in path:
+        field = table.model_fields.get(part) if table is not None else None
+        if field is None:
+            return None
+        ann = field.annotation
+        cands = [a for a in getattr(ann, "__args__", (ann,))
+                 if isinstance(a, type) and issubclass(a, BaseModel)]
+        table = cands[0] if cands else None
+    return table
+
+
+def _field(path: tuple) -> Any:
+    table = _table_of(path[:1])
+    if table is None or len(path) < 2:
+        return None
+    return table.model_fields.get(path[1])
+
+
+def _extra(path: tuple) -> dict:
+    field = _field(path)
+    extra = getattr(field, "json_schema_extra", None) if field is not None else None
+    return extra if isinstance(extra, dict) else {}
+
+
+def _unit(path: tuple) -> str:
+    if path[:2] == ("params", "inertia"):
+        return "kg m^2"
+    if path[:2] == ("initial", "position"):
+        return "m"
+    return str(_extra(path).get("unit", ""))
+
+
+def _bounds(path: tuple, unit: str) -> str:
+    field = _field(path)
+    parts = []
+    for m in getattr(field, "metadata", []) if field is not None else []:
+        for attr, sym in (("gt", ">"), ("ge", ">="), ("lt", "<"), ("le", "<=")):
+            v = getattr(m, attr, None)
+            if v is not None:
+                parts.append(f"{sym} {v:g}")
+    text = " and ".join(parts) or "in range"
+    return text + (f" ({unit})" if unit else "")
+
+
+def _toml(value: Any) -> str:
+    """A value as TOML writes it (``true``, not ``True``), cut for a message."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, float) and not math.isfinite(value):
+        return "nan" if math.isnan(value) else ("inf" if value > 0 else "-inf")
+    if isinstance(value, str):
+        return check.show(json.dumps(value))[1:-1]
+    return check.show(value)
+
+
+def json_schema() -> str:
+    """The scenario file's JSON Schema, as text (the content of ``docs/scenario.schema.json``).
+
+    Returns
+    -------
+    str
+        Indented JSON, ending in a newline.
+    """
+    schema = ScenarioFile.model_json_schema()
+    schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
+    schema["description"] = ("A slungload scenario file (TOML). Generated by "
+                             "`python -m slungload.schema`; see docs/scenarios.md.")
+    return json.dumps(schema, indent=2) + "\n"
+
+
+if __name__ == "__main__":  # pragma: no cover
+    import sys
+
+    path = "docs/scenario.schema.json"
+    if sys.argv[1:] == ["--check"]:
+        with open(path, encoding="utf-8") as fh:
+            ok = fh.read() == json_schema()
+        print(f"{path}: {'up to date' if ok else 'out of date; run python -m slungload.schema'}")
+        sys.exit(0 if ok else 1)
+    with open(path, "w", encoding="utf-8") as fh:
+        fh.write(json_schema())
+    print(f"wrote {path}")
