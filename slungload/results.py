@@ -10,6 +10,7 @@ import json
 import math
 import os
 import tempfile
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -20,8 +21,11 @@ from slungload.models.state import ALPHA, BETA, PHI, TAUT_CABLE, THETA, StateLay
 from slungload.params import Params
 from slungload.trajectories.base import R_POS, R_YAW
 
-__all__ = ["SimResult", "Event", "event_from_code", "write_atomic", "EVENT_NONE", "CSV_COLUMNS",
-           "csv_columns"]
+__all__ = ["SimResult", "Event", "event_from_code", "write_atomic", "write_files", "EVENT_NONE",
+           "CSV_COLUMNS", "csv_columns"]
+
+#: Rows of trajectory.csv formatted at a time (bounds the memory a long run's file needs).
+_CSV_CHUNK = 100_000
 
 #: Columns of trajectory.csv after the state's: reference, swing, tension, commands.
 _CSV_TAIL = ("x_ref", "y_ref", "z_ref", "yaw_ref", "swing_deg", "tension_N",
@@ -69,6 +73,68 @@ def write_atomic(path: str | os.PathLike, text: str) -> None:
         if os.path.exists(tmp):
             os.unlink(tmp)
         raise
+
+
+def write_files(out_dir: str | os.PathLike,
+                writers: dict[str, Callable[[Path], object]]) -> list[Path]:
+    """Write a group of files into a folder: all of them, or none.
+
+    Each writer writes its file at the temporary path it is given (same folder, same
+    suffix, so that e.g. matplotlib picks the format from it). Only when every writer has
+    succeeded are the files moved into place; if any fails, the temporary files are
+    removed, and so is ``out_dir`` (and its parents) if this call created it.
+
+    Parameters
+    ----------
+    out_dir : str or os.PathLike
+        The folder; created with its parents if missing.
+    writers : dict of str to callable
+        File name -> function writing that file at a given path.
+
+    Returns
+    -------
+    list of Path
+        The files written, in the order of ``writers``.
+
+    Raises
+    ------
+    ValueError
+        If ``out_dir`` exists and is not a folder, cannot be created, or a target is a
+        folder; the message names it. (A writer's own error propagates.)
+    """
+    out = Path(out_dir)
+    if out.exists() and not out.is_dir():
+        raise ValueError(f"--out {str(out)!r}: exists and is not a folder")
+    for name in writers:
+        if (out / name).is_dir():
+            raise ValueError(f"{str(out / name)!r}: is a folder; cannot write the file there")
+    created = [p for p in (out, *out.parents) if not p.exists()]
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise ValueError(f"--out {str(out)!r}: cannot create the folder ({exc.strerror})") \
+            from None
+    temps: dict[str, Path] = {}
+    try:
+        for name, write in writers.items():
+            fd, tmp = tempfile.mkstemp(dir=out, prefix=".tmp-", suffix=f"-{name}")
+            os.close(fd)
+            temps[name] = Path(tmp)
+            write(Path(tmp))
+            os.chmod(tmp, 0o666 & ~_umask())
+        for name, tmp in temps.items():
+            os.replace(tmp, out / name)
+    except BaseException:
+        for tmp in temps.values():
+            if tmp.exists():
+                tmp.unlink()
+        for p in created:  # innermost first
+            try:
+                p.rmdir()
+            except OSError:
+                break
+        raise
+    return [out / name for name in writers]
 
 
 def _umask() -> int:
@@ -157,8 +223,12 @@ class SimResult:
     @property
     def swing(self) -> np.ndarray:
         """Cable angle from the downward vertical (N,) (rad)."""
-        c = np.clip(np.cos(self.state[:, ALPHA]) * np.cos(self.state[:, BETA]), -1.0, 1.0)
-        return np.arccos(c)
+        return _swing(self.state[:, ALPHA], self.state[:, BETA])
+
+    @property
+    def swing_period(self) -> float:
+        """The pendulum's period 2 pi sqrt(r / g) (s): the window a residual swing needs."""
+        return 2.0 * math.pi / self.params.pendulum_frequency
 
     @property
     def swing_deg(self) -> np.ndarray:
@@ -215,7 +285,8 @@ class SimResult:
         dict
             ``rms_position_error_m``, ``max_position_error_m``, ``final_position_error_m``,
             ``max_swing_deg``, ``residual_swing_deg`` (largest swing once the reference
-            has come to rest; None if it never does within the run),
+            has come to rest; None unless the run goes on for at least one pendulum period
+            2 pi sqrt(r / g) after that, so that the amplitude is seen),
             ``residual_swing_settled_deg`` (the same from ``settle_time`` later, once the
             vehicle itself has stopped: the swing left for good), ``rms_swing_deg``,
             ``reach_time_s`` (from when the error stays below ``reach_tolerance``; None
@@ -227,6 +298,8 @@ class SimResult:
         phi, theta = self.state[:, PHI], self.state[:, THETA]
         tilt = np.degrees(np.arccos(np.clip(np.cos(phi) * np.cos(theta), -1.0, 1.0)))
         rest = self.t >= self.rest_time - 1e-12
+        if self.t.size and self.t[-1] - self.rest_time < self.swing_period - 1e-12:
+            rest[:] = False  # rested too briefly (or never) to show the swing left over
         settled = self.t >= self.rest_time + settle_time - 1e-12
         above = np.nonzero(err >= reach_tolerance)[0]
         if above.size == 0:
@@ -257,8 +330,13 @@ class SimResult:
         }
 
     # ------------------------------------------------------------------ files
-    def table(self) -> np.ndarray:
+    def table(self, rows: np.ndarray | slice | None = None) -> np.ndarray:
         """The rows of trajectory.csv, shape (N, len(columns)).
+
+        Parameters
+        ----------
+        rows : index array or slice, optional
+            Which samples; default all.
 
         Returns
         -------
@@ -266,9 +344,11 @@ class SimResult:
             One row per sample, in the order of :func:`csv_columns`; units as in
             :meth:`to_csv`.
         """
+        k = slice(None) if rows is None else rows
+        st = self.state[k]
         return np.column_stack([
-            self.t, self.state, self.ref_pos, self.reference[:, R_YAW], self.swing_deg,
-            self.tension, self.U,
+            self.t[k], st, self.reference[k][:, R_POS:R_POS + 3], self.reference[k][:, R_YAW],
+            np.degrees(_swing(st[:, ALPHA], st[:, BETA])), self.tension[k], self.U[k],
         ])
 
     def to_csv(self, path: str | os.PathLike, every: int = 1) -> None:
@@ -285,14 +365,23 @@ class SimResult:
         every : int
             Keep every ``every``-th sample (1: all, at the control rate).
         """
-        import io
-
-        if not isinstance(every, int) or every < 1:
+        if not isinstance(every, int) or isinstance(every, bool) or every < 1:
             raise ValueError(f"every = {every!r}: must be an integer >= 1")
-        buf = io.StringIO()
-        np.savetxt(buf, self.table()[::every], delimiter=",",
-                   header=",".join(csv_columns(self.layout)), comments="", fmt="%.10g")
-        write_atomic(path, buf.getvalue())
+        path = Path(path)
+        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=".tmp-", suffix=f"-{path.name}")
+        try:
+            with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as fh:
+                fh.write(",".join(csv_columns(self.layout)) + "\n")
+                rows = np.arange(0, self.t.size, every)
+                for start in range(0, rows.size, _CSV_CHUNK):  # memory stays flat
+                    np.savetxt(fh, self.table(rows[start:start + _CSV_CHUNK]),
+                               delimiter=",", fmt="%.10g")
+            os.chmod(tmp, 0o666 & ~_umask())
+            os.replace(tmp, path)
+        except BaseException:
+            if os.path.exists(tmp):
+                os.unlink(tmp)
+            raise
 
     def metrics_json(self, **kwargs: float) -> str:
         """metrics() as JSON text.
@@ -317,10 +406,13 @@ class SimResult:
         out_dir : str or os.PathLike
             Directory to write into; created with its parents if missing.
         """
-        out = Path(out_dir)
-        out.mkdir(parents=True, exist_ok=True)
-        self.to_csv(out / "trajectory.csv")
-        write_atomic(out / "metrics.json", self.metrics_json())
+        write_files(out_dir, {"trajectory.csv": self.to_csv,
+                              "metrics.json": lambda p: write_atomic(p, self.metrics_json())})
+
+
+def _swing(alpha: np.ndarray, beta: np.ndarray) -> np.ndarray:
+    """The cable's angle from the downward vertical (rad): arccos(cos alpha cos beta)."""
+    return np.arccos(np.clip(np.cos(alpha) * np.cos(beta), -1.0, 1.0))
 
 
 def _f(x: float) -> float | None:

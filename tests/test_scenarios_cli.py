@@ -280,10 +280,10 @@ def test_bad_toml_exit_2(case: str, tmp_path: Path, capsys: pytest.CaptureFixtur
 @pytest.mark.parametrize(("argv", "needles"), [
     (["run", "no_such_scenario"], ("no_such_scenario", "scenario")),
     (["run", "circle", "--controller", "lqr"], ("--controller", "lqr")),
-    (["run", "hover", "--cable-length", "0"], ("cable",)),
+    (["run", "hover", "--cable-length", "0"], ("--cable-length = 0.0: must be > 0 (m)",)),
     (["run", "hover", "--shaper", "foo"], ("shaper", "foo")),
     (["run", "hover", "--gains", "fast"], ("gains", "fast")),
-    (["run", "hover", "--duration", "-1"], ("duration",)),
+    (["run", "hover", "--duration", "-1"], ("--duration = -1.0",)),
 ], ids=["unknown_scenario", "unknown_controller", "zero_cable", "unknown_shaper",
         "unknown_gains", "negative_duration"])
 def test_bad_arguments_exit_2(argv: list[str], needles: tuple[str, ...], tmp_path: Path,
@@ -317,9 +317,9 @@ def test_shaper_zvd_json(capsys: pytest.CaptureFixture[str]) -> None:
 
 
 @pytest.mark.parametrize(("argv", "needle"), [
-    (["shaper", "zvd", "--frequency", "-1"], "frequency"),
-    (["shaper", "zvd", "--frequency", "3", "--damping", "1.5"], "damping"),
-    (["shaper", "zvd", "--cable-length", "0"], "cable_length"),
+    (["shaper", "zvd", "--frequency", "-1"], "--frequency = -1.0: must be > 0 (rad/s)"),
+    (["shaper", "zvd", "--frequency", "3", "--damping", "1.5"], "--damping = 1.5"),
+    (["shaper", "zvd", "--cable-length", "0"], "--cable-length = 0.0: must be > 0 (m)"),
     (["shaper", "foo", "--cable-length", "1"], "foo"),
 ], ids=["negative_frequency", "damping_1.5", "zero_cable", "unknown_kind"])
 def test_shaper_bad_input_exit_2(argv: list[str], needle: str,

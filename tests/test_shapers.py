@@ -469,7 +469,7 @@ def test_cli_table(capsys):
     (["shaper", "zvd", "--frequency", "-1"], ["frequency", "-1"]),
     (["shaper", "zvd", "--frequency", "1", "--damping", "1.5"], ["damping", "1.5"]),
     (["shaper", "ei3", "--frequency", "1", "--damping", "0.5"], ["damping", "0.5"]),
-    (["shaper", "zvd", "--cable-length", "0"], ["cable_length"]),
+    (["shaper", "zvd", "--cable-length", "0"], ["--cable-length = 0.0"]),
     (["shaper", "ei(v_tol=", "--frequency", "1"], ["malformed"]),
     (["shaper", "zvd"], ["--frequency", "--cable-length"]),
     (["shaper", "zvd", "--frequency", "1", "--cable-length", "1"], ["not allowed"]),

@@ -9,6 +9,7 @@ import numpy as np
 
 from slungload import validation as check
 from slungload.analysis.modes_report import analyse, presets, report
+from slungload.cli.options import as_option, registry_name
 from slungload.control.registry import CONTROLLERS
 from slungload.models.registry import MODELS
 from slungload.params import Params
@@ -37,12 +38,12 @@ def register(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
                     "the load's swing mode (natural frequency in rad/s, damping ratio) "
                     "against sqrt(g / r), and the loops' designed poles (1/s).",
     )
-    p.add_argument("--controller", choices=tuple(CONTROLLERS), default=None,
+    p.add_argument("--controller", choices=tuple(CONTROLLERS), default=None, type=registry_name,
                    help="controller (default: all)")
     p.add_argument("--gains", choices=sorted({g for c in CONTROLLERS for g in presets(c)}),
                    default=None,
                    help="gain preset (default: every preset of each controller)")
-    p.add_argument("--model", choices=tuple(MODELS), default="newton_euler",
+    p.add_argument("--model", choices=tuple(MODELS), default="newton_euler", type=registry_name,
                    help="plant model (default newton_euler)")
     p.add_argument("--dt", type=float, default=1e-3, metavar="S",
                    help="control period in s (default 0.001)")
@@ -72,7 +73,8 @@ def run(args: argparse.Namespace) -> int:
     """
     params = Params.sadr2014()
     if args.cable_length is not None:
-        params = params.replace(cable_length=args.cable_length)
+        with as_option("--cable-length", "cable_length"):
+            params = params.replace(cable_length=args.cable_length)
     dt = check.positive("--dt", args.dt, "s")
     # without --controller: every controller, or those that have the --gains preset
     ctrls = ((args.controller,) if args.controller else

@@ -4,16 +4,20 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
+import shutil
 import sys
 from pathlib import Path
 
 from slungload import validation as check
+from slungload.cli.options import as_option, registry_name
 from slungload.control.registry import controller_class
-from slungload.results import write_atomic
+from slungload.results import csv_columns, write_atomic, write_files
 from slungload.scenario import (
     CONTROLLERS,
     MODELS,
     SHAPER_TUNINGS,
+    Scenario,
     ScenarioError,
     builtin_scenarios,
     load_scenario,
@@ -21,7 +25,7 @@ from slungload.scenario import (
 )
 from slungload.shaping.registry import KINDS
 
-__all__ = ["register", "run"]
+__all__ = ["register", "run", "summary_line"]
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -46,7 +50,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         ),
     )
     p.add_argument("scenario", metavar="SCENARIO", help="built-in name or path of a .toml file")
-    p.add_argument("--controller", choices=CONTROLLERS, default=None,
+    p.add_argument("--controller", choices=CONTROLLERS, default=None, type=registry_name,
                    help="controller (default: the scenario's)")
     p.add_argument("--gains", default=None, metavar="PRESET",
                    help="gain preset: tuned (default) or paper (Table 1, for mba and pid)")
@@ -58,7 +62,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="design the shaper for the pendulum sqrt(g / r) (default, the paper's "
                         "choice) or for the swing mode identified from the linearised closed "
                         "loop (frequency and damping)")
-    p.add_argument("--model", choices=MODELS, default=None,
+    p.add_argument("--model", choices=MODELS, default=None, type=registry_name,
                    help="plant model (default newton_euler)")
     p.add_argument("--duration", type=float, default=None, metavar="S",
                    help="simulated time in s (default: the scenario's)")
@@ -89,18 +93,18 @@ def run(args: argparse.Namespace) -> int:
         check.positive("--duration", args.duration, "s", error=ScenarioError)
     params = None
     if args.cable_length is not None:
-        params = sc.params.replace(cable_length=args.cable_length)
+        with as_option("--cable-length", "cable_length"):
+            params = sc.params.replace(cable_length=args.cable_length)
     gains = args.gains
     if gains is not None:
         presets = controller_class(args.controller or sc.controller).gains_class.PRESETS
         check.choice("--gains", gains, presets, error=ScenarioError)
+    ctrl_name = args.controller or sc.controller
+    out = Path(args.out) if args.out else Path("out") / f"{sc.name}_{ctrl_name}"
+    _check_out(out, sc, args.duration)  # before the flight: nothing is written on bad input
     res = run_scenario(sc, controller=args.controller, shaper=args.shaper, params=params,
                        gains=gains, duration=args.duration, model=args.model,
                        shaper_tuning=args.shaper_tuning)
-    out = Path(args.out) if args.out else Path("out") / f"{sc.name}_{res.controller}"
-    if out.exists() and not out.is_dir():
-        raise ScenarioError(f"--out {str(out)!r}: exists and is not a folder")
-    out.mkdir(parents=True, exist_ok=True)
     metrics = res.metrics()
     metrics["scenario"] = res.info.get("scenario")
     metrics["shaper"] = res.info.get("shaper")
@@ -109,16 +113,65 @@ def run(args: argparse.Namespace) -> int:
     metrics["identified_swing_mode"] = res.info.get("identified_swing_mode")
     metrics["params"] = res.info.get("params")  # everything needed to fly it again
     metrics["trajectory"] = res.info.get("trajectory")
-    res.to_csv(out / "trajectory.csv")
-    write_atomic(out / "metrics.json", json.dumps(metrics, indent=2) + "\n")
-    print(f"{sc.name} / {res.controller}: {res.t[-1] if res.t.size else 0:.3f} s simulated, "
-          f"RMS position error {_fmt(metrics['rms_position_error_m'], '.4g')} m, "
-          f"max swing {_fmt(metrics['max_swing_deg'])} deg, "
-          f"residual swing {_fmt(metrics['residual_swing_deg'])} deg -> {out}")
+    text = json.dumps(metrics, indent=2) + "\n"
+    write_files(out, {"trajectory.csv": res.to_csv,
+                      "metrics.json": lambda path: write_atomic(path, text)})
+    print(summary_line(metrics, out))
     if res.event is not None:
         print(f"slungload: event: {res.event.message}", file=sys.stderr)
         return 1
     return 0
+
+
+def summary_line(metrics: dict, out: Path) -> str:
+    """The line ``run`` prints: every number from ``metrics`` (so it agrees with metrics.json).
+
+    Parameters
+    ----------
+    metrics : dict
+        The run's metrics.json content.
+    out : Path
+        The output folder.
+
+    Returns
+    -------
+    str
+        ``SCENARIO / CONTROLLER: ... -> OUT``.
+    """
+    ev = metrics["event"]
+    span = (f"{metrics['duration_s']:.3f} s simulated" if ev is None else
+            f"stopped at t = {ev['time_s']:.4g} s ({ev['name']}), last sample at "
+            f"{metrics['duration_s']:.3f} s")
+    return (f"{metrics['scenario']} / {metrics['controller']}: {span}, "
+            f"RMS position error {_fmt(metrics['rms_position_error_m'], '.4g')} m, "
+            f"max swing {_fmt(metrics['max_swing_deg'])} deg, "
+            f"residual swing {_fmt(metrics['residual_swing_deg'])} deg -> {out}")
+
+
+#: Bytes per value in trajectory.csv (``%.10g`` and a separator), for the size estimate.
+_CSV_BYTES_PER_VALUE = 18
+
+
+def _check_out(out: Path, sc: Scenario, duration: float | None) -> None:
+    """Refuse an output folder that is a file, and a file the disk cannot hold."""
+    if out.exists() and not out.is_dir():
+        raise ScenarioError(f"--out {str(out)!r}: exists and is not a folder")
+    for name in ("trajectory.csv", "metrics.json"):
+        if (out / name).is_dir():
+            raise ScenarioError(f"--out {str(out)!r}: {name} there is a folder")
+    dur = duration if duration is not None else sc.duration
+    if dur is None:
+        dur = sc.trajectory.duration
+    if not math.isfinite(dur):
+        return  # run_scenario refuses it
+    rows = dur / sc.dt + 1
+    need = rows * len(csv_columns()) * _CSV_BYTES_PER_VALUE
+    base = next(p for p in (out, *out.parents) if p.exists())
+    free = shutil.disk_usage(base).free
+    if need > free:
+        raise ScenarioError(f"duration = {dur:g} s: trajectory.csv would take about "
+                            f"{need / 1e9:.3g} GB and {free / 1e9:.3g} GB are free under "
+                            f"{str(base)!r}; shorten the duration")
 
 
 def _fmt(x: float | None, spec: str = ".3g") -> str:

@@ -12,6 +12,8 @@ from __future__ import annotations
 import argparse
 import json
 
+from slungload import validation as check
+from slungload.cli.options import as_option
 from slungload.report.shaper_figures import TOL, format_insensitivity, write_sensitivity_plot
 from slungload.shaping.base import G_STANDARD, Shaper, insensitivity
 from slungload.shaping.registry import KINDS, REGISTRY, design_from_spec
@@ -94,11 +96,17 @@ def run(args: argparse.Namespace) -> int:
     int
         0 on success.
     """
-    shapers = [
-        (spec, design_from_spec(spec, cable_length=args.cable_length, frequency=args.frequency,
-                                damping=args.damping, g=args.gravity))
-        for spec in args.kinds
-    ]
+    for option, value, unit in (("--cable-length", args.cable_length, "m"),
+                                ("--frequency", args.frequency, "rad/s"),
+                                ("--gravity", args.gravity, "m/s^2")):
+        if value is not None:
+            check.positive(option, value, unit)
+    shapers = []
+    for spec in args.kinds:
+        with as_option("--damping", "damping"):
+            shapers.append((spec, design_from_spec(
+                spec, cable_length=args.cable_length, frequency=args.frequency,
+                damping=args.damping, g=args.gravity)))
     if args.plot:
         write_sensitivity_plot(args.plot, shapers)
     if args.json:

@@ -29,7 +29,7 @@ from __future__ import annotations
 import json
 import math
 import os
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -43,7 +43,7 @@ from slungload.models.lagrange import LagrangeModel, lagrange_inverse_dynamics
 from slungload.models.newton_euler import NewtonEulerModel
 from slungload.models.state import PSI
 from slungload.params import Params, require_params
-from slungload.results import SimResult, write_atomic
+from slungload.results import SimResult, write_atomic, write_files
 from slungload.sim import simulate
 from slungload.trajectories import Circle, Hover, TakeOff, Trajectory
 
@@ -539,8 +539,8 @@ def run_verification(
 def write_outputs(results: Sequence[VerifyResult], out_dir: str | os.PathLike) -> list[Path]:
     """Write figure 3 (if hover ran), figure 4 (if take-off ran) and ``verify.json``.
 
-    Every file is written atomically (a temporary file in the same folder, then
-    ``os.replace``), so a failure leaves no half-written file.
+    All files or none are written (:func:`slungload.results.write_files`): a failure
+    leaves no file, half-written or whole, of this call.
 
     Parameters
     ----------
@@ -556,23 +556,19 @@ def write_outputs(results: Sequence[VerifyResult], out_dir: str | os.PathLike) -
     """
     from slungload.report import figures as plots
 
-    out = _prepare_out_dir(out_dir)
     by_name = {r.name: r for r in results}
-    written: list[Path] = []
+    writers: dict[str, Callable[[Path], object]] = {}
     if "hover" in by_name:
-        plots.plot_hover_position(by_name["hover"], out / FIG3_NAME)
-        written.append(out / FIG3_NAME)
+        writers[FIG3_NAME] = lambda p: plots.plot_hover_position(by_name["hover"], p)
     if "takeoff" in by_name:
-        plots.plot_takeoff_error(by_name["takeoff"], out / FIG4_NAME)
-        written.append(out / FIG4_NAME)
+        writers[FIG4_NAME] = lambda p: plots.plot_takeoff_error(by_name["takeoff"], p)
     doc = {
         "paper": "Sadr, Moosavian and Zarafshan 2014, section 2.2.4 (model verification)",
         "passed": all(r.passed for r in results),
         "cases": [r.to_dict() for r in results],
     }
-    write_atomic(out / JSON_NAME, json.dumps(doc, indent=2) + "\n")
-    written.append(out / JSON_NAME)
-    return written
+    writers[JSON_NAME] = lambda p: write_atomic(p, json.dumps(doc, indent=2) + "\n")
+    return write_files(out_dir, writers)
 
 
 def check_out_dir(out_dir: str | os.PathLike) -> Path:
@@ -593,14 +589,4 @@ def check_out_dir(out_dir: str | os.PathLike) -> Path:
     out = Path(out_dir)
     if out.exists() and not out.is_dir():
         raise ValueError(f"--out {str(out)!r}: exists and is not a directory")
-    return out
-
-
-def _prepare_out_dir(out_dir: str | os.PathLike) -> Path:
-    out = check_out_dir(out_dir)
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise ValueError(f"--out {str(out)!r}: cannot create the directory ({exc.strerror})") \
-            from None
     return out
