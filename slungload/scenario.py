@@ -21,6 +21,11 @@ user's own TOML file works the same way. Sections and keys:
 ``[shaper]`` (optional)
     ``kind`` (a shaper name, options allowed: ``"ei(v_tol=0.02)"``), ``damping``,
     ``frequency`` (rad/s; default sqrt(g / r) from the cable length).
+
+Types and ranges are checked by the schema (:mod:`slungload.schema`, published as JSON
+Schema in ``docs/scenario.schema.json``; ``docs/scenarios.md`` lists them with their
+reasons), then each section by its owner. Every error is one line naming the file, the
+section and the key.
 """
 
 from __future__ import annotations

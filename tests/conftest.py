@@ -1,9 +1,12 @@
-"""Shared fixtures."""
+"""Shared fixtures and helpers."""
+
+import re
 
 import numpy as np
 import pytest
 
 import slungload as sl
+from slungload.cli.main import main
 
 
 @pytest.fixture(scope="session")
@@ -25,3 +28,26 @@ def random_state(rng: np.random.Generator, angle: float = 1.2) -> tuple[np.ndarr
     q[6:8] = rng.uniform(-angle, angle, 2)
     qd = rng.uniform(-3.0, 3.0, 8)
     return q, qd
+
+
+def cli(argv: list[str], capsys: pytest.CaptureFixture[str]) -> tuple[int, str, str]:
+    """Run ``slungload ARGV``: exit status (returned or raised by argparse), stdout, stderr."""
+    try:
+        rc = main(argv)
+    except SystemExit as exc:
+        rc = exc.code
+    cap = capsys.readouterr()
+    return rc, cap.out, cap.err
+
+
+def assert_one_error_line(rc: int, out: str, err: str, *needles: str) -> str:
+    """Exit 2, exactly one 'slungload[ CMD]: error: ...' line on stderr naming the field."""
+    assert rc == 2, (rc, err)
+    assert "Traceback" not in err and "Traceback" not in out
+    lines = err.splitlines()
+    assert len(lines) == 1, err
+    line = lines[0]
+    assert re.match(r"^slungload( [a-z]+)?: error: \S", line), line
+    for needle in needles:
+        assert needle in line, (needle, line)
+    return line

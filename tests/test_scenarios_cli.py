@@ -16,6 +16,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import assert_one_error_line, cli
 
 import slungload as sl
 from slungload.cli import main
@@ -49,34 +50,11 @@ def zvd_times(cable_length: float, g: float = G) -> np.ndarray:
     return np.array([0.0, 0.5 * period, period])
 
 
-def cli(argv: list[str], capsys: pytest.CaptureFixture[str]) -> tuple[int, str, str]:
-    """Run ``slungload ARGV``: exit status (returned or raised by argparse), stdout, stderr."""
-    try:
-        rc = main(argv)
-    except SystemExit as exc:
-        rc = exc.code
-    cap = capsys.readouterr()
-    return rc, cap.out, cap.err
-
-
 def read_csv(path: Path) -> tuple[list[str], np.ndarray]:
     with open(path, encoding="utf-8") as fh:
         header = fh.readline().strip().split(",")
     data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
     return header, data
-
-
-def assert_one_error_line(rc: int, out: str, err: str, *needles: str) -> str:
-    """Exit 2, exactly one 'slungload[ CMD]: error: ...' line on stderr naming the field."""
-    assert rc == 2, (rc, err)
-    assert "Traceback" not in err and "Traceback" not in out
-    lines = err.splitlines()
-    assert len(lines) == 1, err
-    line = lines[0]
-    assert re.match(r"^slungload( [a-z]+)?: error: \S", line), line
-    for needle in needles:
-        assert needle in line, (needle, line)
-    return line
 
 
 # --------------------------------------------------------------------- 1. built-in scenarios

@@ -154,11 +154,11 @@ def simulate(
         raise ValueError(f"duration = {duration!r}: must cover at least one control period "
                          f"dt = {dt!r}")
     if n_steps * substeps > MAX_RK4_STEPS:
-        raise ValueError(f"duration = {duration!r} s: {n_steps:.3g} control periods of "
+        raise ValueError(f"duration = {duration:g} s: {n_steps:.3g} control periods of "
                          f"{substeps} RK4 steps each exceed the limit of {MAX_RK4_STEPS:.0e} "
                          "RK4 steps per run; shorten the duration or lengthen dt")
     n_out = n_steps // every + 2
-    check_memory(f"duration = {duration!r} s", _bytes_needed(n_steps, n_out, n_state),
+    check_memory(f"duration = {duration:g} s", _bytes_needed(n_steps, n_out, n_state),
                  "shorten the duration, lengthen dt or keep fewer samples (record_every)")
     if reference is None:
         pos0 = (0.0, 0.0, 2.0) if x0 is None else as_vector("x0", x0, n_state)[:3]

@@ -1,0 +1,78 @@
+"""The scenario schema: the published JSON Schema is the one the reader enforces.
+
+``docs/scenario.schema.json`` is generated from :mod:`slungload.schema`; here it is checked
+to be up to date, to accept every built-in scenario and to refuse what the reader refuses,
+with an independent JSON Schema validator (jsonschema).
+"""
+
+from __future__ import annotations
+
+import json
+import tomllib
+from importlib import resources
+from pathlib import Path
+
+import jsonschema
+import pytest
+
+from slungload import schema
+from slungload.scenario import ScenarioError, builtin_scenarios, load_scenario
+
+DOC = Path(__file__).resolve().parents[1] / "docs" / "scenario.schema.json"
+
+
+@pytest.fixture(scope="module")
+def validator() -> jsonschema.Draft202012Validator:
+    doc = json.loads(DOC.read_text(encoding="utf-8"))
+    jsonschema.Draft202012Validator.check_schema(doc)
+    return jsonschema.Draft202012Validator(doc)
+
+
+def test_published_schema_is_up_to_date():
+    assert DOC.read_text(encoding="utf-8") == schema.json_schema(), (
+        "docs/scenario.schema.json is out of date: run python -m slungload.schema")
+
+
+@pytest.mark.parametrize("name", builtin_scenarios())
+def test_builtin_scenarios_follow_the_schema(validator, name):
+    text = resources.files("slungload.scenarios").joinpath(f"{name}.toml").read_text("utf-8")
+    validator.validate(tomllib.loads(text))
+
+
+BASE = {"trajectory": {"kind": "hover"}, "controller": {"kind": "mba"}}
+
+
+@pytest.mark.parametrize(("doc", "needle"), [
+    ({**BASE, "params": {"cable_length": True}}, "[params] cable_length = true: must be a number"),
+    ({**BASE, "params": {"cable_length": "1.5"}}, '[params] cable_length = "1.5"'),
+    ({**BASE, "params": {"cable_length": 0.0}}, "cable_length = 0.0: must be > 0 (m)"),
+    ({**BASE, "params": {"inertia": [1.0, 2.0]}}, "[params] inertia = [1.0, 2.0]: must be an "
+                                                  "array of 3 numbers"),
+    ({**BASE, "scenario": {"control_rate": 10.0}}, "control_rate = 10.0: must be >= 50 (Hz)"),
+    ({**BASE, "scenario": {"substeps": 1.5}}, "[scenario] substeps = 1.5: must be an integer"),
+    ({**BASE, "scenario": {"model": "euler"}}, "model = \"euler\": must be one of "),
+    ({**BASE, "initial": {"alpha": 1.6}}, "[initial] alpha = 1.6"),
+    ({**BASE, "shaper": {"kind": "zvd", "damping": 1.0}}, "[shaper] damping = 1.0: must be"),
+    ({**BASE, "wind": {}}, "unknown section [wind]; allowed are [scenario], [params]"),
+    ({**BASE, "params": {"mass": 1.0}}, "[params] unknown key 'mass'; allowed are m, m_load"),
+    ({"controller": {"kind": "mba"}}, "missing section [trajectory]"),
+    ({**BASE, "controller": {"gains": "tuned"}}, "[controller] missing key 'kind'"),
+    ({**BASE, "controller": {"kind": "mba", "gains": 5}}, "gains = 5: must be a string or a "
+                                                         "table"),
+    ({**BASE, "params": 3}, "[params] must be a table"),
+])
+def test_the_reader_and_the_json_schema_refuse_the_same(validator, doc, needle):
+    with pytest.raises(schema.SchemaError) as exc:
+        schema.validate(doc, "f.toml")
+    msg = str(exc.value)
+    assert msg.startswith("f.toml: ") and "\n" not in msg
+    assert needle in msg, msg
+    assert not validator.is_valid(doc), doc
+
+
+def test_a_schema_error_reaches_the_user_as_a_scenario_error(tmp_path):
+    path = tmp_path / "bad.toml"
+    path.write_text('[trajectory]\nkind = "hover"\n[controller]\nkind = "mba"\n'
+                    "[params]\ncable_length = true\n", encoding="utf-8")
+    with pytest.raises(ScenarioError, match=r"bad.toml: \[params\] cable_length = true"):
+        load_scenario(path)
