@@ -324,7 +324,7 @@ def run_scenario(
                             "instance or a function carries its own")
 
     if shaper_tuning not in SHAPER_TUNINGS:
-        raise ScenarioError(f"shaper_tuning = {shaper_tuning!r}: allowed are "
+        raise ScenarioError(f"shaper_tuning = {check.show(shaper_tuning)}: allowed are "
                             + ", ".join(SHAPER_TUNINGS))
     mode = None
     if shaper_tuning == "closed-loop":
@@ -337,7 +337,8 @@ def run_scenario(
     else:
         dur = sc.duration if sc.duration is not None else traj.duration
     if not math.isfinite(dur):
-        raise ScenarioError(f"scenario {sc.name!r}: give a duration (the trajectory has none)")
+        raise ScenarioError(f"scenario {check.show(sc.name)}: give a duration (the trajectory "
+                            "has none)")
     start = traj.evaluate(0.0)
     pos0 = np.asarray(sc.initial.get("position", start.pos[0]), dtype=float)
     x0 = initial_state(p, pos0, float(sc.initial.get("yaw", start.yaw[0])))

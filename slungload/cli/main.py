@@ -27,6 +27,8 @@ COMMANDS = (
 )
 
 EXIT_BAD_INPUT = 2
+#: Longest error line printed (characters).
+MAX_MESSAGE = 400
 
 
 class UsageError(ValueError):
@@ -79,6 +81,8 @@ def main(argv: list[str] | None = None) -> int:
         return int(args.func(args) or 0)
     except (ValueError, OSError) as exc:
         msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        if len(msg) > MAX_MESSAGE:  # a safety net: the checks cut what they echo already
+            msg = msg[:MAX_MESSAGE - 3] + "..."
         print(f"slungload: error: {msg}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except KeyboardInterrupt:

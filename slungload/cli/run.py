@@ -155,10 +155,10 @@ _CSV_BYTES_PER_VALUE = 18
 def _check_out(out: Path, sc: Scenario, duration: float | None) -> None:
     """Refuse an output folder that is a file, and a file the disk cannot hold."""
     if out.exists() and not out.is_dir():
-        raise ScenarioError(f"--out {str(out)!r}: exists and is not a folder")
+        raise ScenarioError(f"--out {check.show(str(out), 240)}: exists and is not a folder")
     for name in ("trajectory.csv", "metrics.json"):
         if (out / name).is_dir():
-            raise ScenarioError(f"--out {str(out)!r}: {name} there is a folder")
+            raise ScenarioError(f"--out {check.show(str(out), 240)}: {name} there is a folder")
     dur = duration if duration is not None else sc.duration
     if dur is None:
         dur = sc.trajectory.duration
@@ -171,7 +171,7 @@ def _check_out(out: Path, sc: Scenario, duration: float | None) -> None:
     if need > free:
         raise ScenarioError(f"duration = {dur:g} s: trajectory.csv would take about "
                             f"{need / 1e9:.3g} GB and {free / 1e9:.3g} GB are free under "
-                            f"{str(base)!r}; shorten the duration")
+                            f"{check.show(str(base), 240)}; shorten the duration")
 
 
 def _fmt(x: float | None, spec: str = ".3g") -> str:

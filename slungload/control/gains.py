@@ -95,7 +95,7 @@ class Gains:
             For an unknown preset, listing the known ones.
         """
         if not isinstance(name, str) or name not in cls.PRESETS:
-            raise GainError(f"gains preset {name!r}: unknown; allowed are "
+            raise GainError(f"gains preset {check.show(name)}: unknown; allowed are "
                             + ", ".join(repr(k) for k in cls.PRESETS))
         return cls(**cls.PRESETS[name])
 

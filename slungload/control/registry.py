@@ -25,7 +25,7 @@ from slungload.control.base import (
 from slungload.control.gains import GainError, Gains
 from slungload.control.open_loop import ConstantCommand, OpenLoopSchedule
 from slungload.params import Params
-from slungload.validation import load_classes
+from slungload.validation import load_classes, lookup, show
 
 __all__ = ["CONTROLLERS", "COMPILED", "controller_class", "make_controller", "make_gains",
            "compiled_code", "compiled_form", "as_controller"]
@@ -58,9 +58,7 @@ def controller_class(name: str) -> type[CompiledLoopController]:
     ValueError
         For an unknown name, listing the known ones.
     """
-    if not isinstance(name, str) or name not in CONTROLLERS:
-        raise ValueError(f"controller = {name!r}: allowed are " + ", ".join(CONTROLLERS))
-    return CONTROLLERS[name]
+    return CONTROLLERS[lookup("controller", name, CONTROLLERS)]
 
 
 def make_gains(name: str, gains: str | dict | Gains = "tuned") -> Gains:
@@ -88,7 +86,7 @@ def make_gains(name: str, gains: str | dict | Gains = "tuned") -> Gains:
     cls = controller_class(name).gains_class
     if isinstance(gains, str):
         if gains not in cls.PRESETS:
-            raise GainError(f"gains preset {gains!r}: unknown for controller {name!r}; "
+            raise GainError(f"gains preset {show(gains)}: unknown for controller {name!r}; "
                             "allowed are " + ", ".join(repr(k) for k in cls.PRESETS))
         return cls.preset(gains)
     if isinstance(gains, Gains):
@@ -96,12 +94,12 @@ def make_gains(name: str, gains: str | dict | Gains = "tuned") -> Gains:
             raise GainError(f"{type(gains).__name__} given for controller {name!r}")
         return gains
     if not isinstance(gains, dict):
-        raise GainError(f"gains = {gains!r}: expected a preset name, a table of gains or "
+        raise GainError(f"gains = {show(gains)}: expected a preset name, a table of gains or "
                         f"{cls.__name__}")
     allowed = [f.name for f in dataclasses.fields(cls)]
     for key in gains:
         if key not in allowed:
-            raise GainError(f"unknown gain {key!r} for {name}; allowed are "
+            raise GainError(f"unknown gain {show(key)} for {name}; allowed are "
                             + ", ".join(allowed))
     return cls(**gains)
 

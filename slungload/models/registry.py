@@ -8,7 +8,7 @@ fixes each model's integer code in the compiled loop; append, never reorder.
 from __future__ import annotations
 
 from slungload.models.base import Model
-from slungload.validation import load_classes
+from slungload.validation import load_classes, lookup
 
 __all__ = ["MODELS", "model_class", "model_code"]
 
@@ -37,9 +37,7 @@ def model_class(name: str) -> type[Model]:
     ValueError
         For an unknown name, listing the known ones.
     """
-    if not isinstance(name, str) or name not in MODELS:
-        raise ValueError(f"model = {name!r}: allowed are " + ", ".join(MODELS))
-    return MODELS[name]
+    return MODELS[lookup("model", name, MODELS)]
 
 
 def model_code(model: Model | type[Model]) -> int:

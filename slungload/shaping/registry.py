@@ -156,7 +156,8 @@ def design(kind: str, cable_length: float | None = None, frequency: float | None
         if key not in spec.options:
             takes = (f"it takes {', '.join(spec.options)}" if spec.options
                      else "it takes no options")
-            raise ShaperError(f"option {key!r} = {value!r} is unknown for shaper '{name}': {takes}")
+            raise ShaperError(f"option {show(key)} = {show(value)} is unknown for shaper "
+                              f"'{name}': {takes}")
         opts[key] = spec.options[key].check(name, key, value)
     for key, o in spec.options.items():
         opts.setdefault(key, o.default)
@@ -205,10 +206,12 @@ def parse_spec(text: str) -> tuple[str, dict[str, float]]:
         Malformed text, an unknown kind, a repeated or non-numeric option.
     """
     if not isinstance(text, str):
-        raise ShaperError(f"shaper spec {text!r}: must be a string like 'zvd' or 'ei(v_tol=0.05)'")
+        raise ShaperError(f"shaper spec {show(text)}: must be a string like 'zvd' or "
+                          "'ei(v_tol=0.05)'")
     m = _SPEC_RE.match(text)
     if not m:
-        raise ShaperError(f"shaper spec {text!r} is malformed: write KIND or KIND(name=value, ...)")
+        raise ShaperError(f"shaper spec {show(text)} is malformed: write KIND or "
+                          "KIND(name=value, ...)")
     kind = canonical_kind(m.group(1))
     options: dict[str, float] = {}
     body = m.group(2)
@@ -217,16 +220,17 @@ def parse_spec(text: str) -> tuple[str, dict[str, float]]:
             om = _OPT_RE.match(part)
             if not om:
                 raise ShaperError(
-                    f"shaper spec {text!r} is malformed: option {part.strip()!r} is not name=value"
+                    f"shaper spec {show(text)} is malformed: option {show(part.strip())} is "
+                    "not name=value"
                 )
             key, raw = om.group(1), om.group(2)
             if key in options:
-                raise ShaperError(f"shaper spec {text!r}: option {key!r} is given twice")
+                raise ShaperError(f"shaper spec {show(text)}: option {show(key)} is given twice")
             try:
                 options[key] = float(raw)
             except ValueError:
                 raise ShaperError(
-                    f"shaper spec {text!r}: option {key} = {raw!r} is not a number"
+                    f"shaper spec {show(text)}: option {show(key)} = {show(raw)} is not a number"
                 ) from None
     return kind, options
 

@@ -66,7 +66,7 @@ def make_trajectory(kind: str, **kwargs: Any) -> Trajectory:
     for name in kwargs:
         if name not in sig.parameters:
             raise TrajectoryError(
-                f"{key}: unknown keyword {name!r}; allowed are {', '.join(allowed)}"
+                f"{key}: unknown keyword {check.show(name)}; allowed are {', '.join(allowed)}"
             )
     try:
         sig.bind(**kwargs)
