@@ -180,7 +180,9 @@ def write_summary(rep: Report, seconds: float) -> Path:
         "(`metrics.json`, and `trajectory.csv` at 100 Hz). Presets: `tuned` is the "
         "default, `paper` is Table 1. Errors are the quadrotor's distance to the "
         "reference; swing is the cable's angle from the downward vertical; the residual "
-        "swing is the largest swing once the (shaped) reference has come to rest.",
+        "swing is the largest swing once the (shaped) reference has come to rest (n/a "
+        "where it rests for less than a pendulum period before the run ends, as on the "
+        "linear path and the circle).",
         "",
         "| " + " | ".join(c[0] for c in _COLUMNS) + " |",
         "|" + "---|" * len(_COLUMNS),
