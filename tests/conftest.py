@@ -25,3 +25,10 @@ def random_state(rng: np.random.Generator, angle: float = 1.2) -> tuple[np.ndarr
     q[6:8] = rng.uniform(-angle, angle, 2)
     qd = rng.uniform(-3.0, 3.0, 8)
     return q, qd
+
+
+def pytest_configure(config: pytest.Config) -> None:
+    config.addinivalue_line(
+        "markers", "fuzz: property-based fuzzing of the input contract (tests/test_fuzz.py); "
+                   "SLUNGLOAD_FUZZ_EXAMPLES sets its budget"
+    )
