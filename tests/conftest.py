@@ -51,3 +51,10 @@ def assert_one_error_line(rc: int, out: str, err: str, *needles: str) -> str:
     for needle in needles:
         assert needle in line, (needle, line)
     return line
+
+
+def pytest_configure(config: pytest.Config) -> None:
+    config.addinivalue_line(
+        "markers", "fuzz: property-based fuzzing of the input contract (tests/test_fuzz.py); "
+                   "SLUNGLOAD_FUZZ_EXAMPLES sets its budget"
+    )
