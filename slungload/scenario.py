@@ -49,7 +49,7 @@ from slungload.models.state import ALPHA, BETA
 from slungload.params import ParamError, Params
 from slungload.results import SimResult
 from slungload.sim import initial_state, simulate
-from slungload.sim.limits import INITIAL_ANGLE_MAX, MIN_CONTROL_RATE
+from slungload.sim.limits import INITIAL_ANGLE_MAX, MAX_CONTROL_RATE, MIN_CONTROL_RATE
 from slungload.trajectories import Trajectory, make_trajectory
 
 __all__ = [
@@ -293,9 +293,10 @@ def run_scenario(
     p = sc.params if params is None else params
     if not isinstance(p, Params):
         raise ScenarioError(f"params: expected a slungload.Params, got {type(p).__name__}")
-    if sc.dt > 1.0 / MIN_CONTROL_RATE:
-        raise ScenarioError(f"control_rate = {1.0 / sc.dt:g} Hz: must be >= "
-                            f"{MIN_CONTROL_RATE:g} Hz (slungload.sim.limits says why)")
+    if not MIN_CONTROL_RATE <= 1.0 / sc.dt <= MAX_CONTROL_RATE:
+        raise ScenarioError(f"control_rate = {1.0 / sc.dt:g} Hz: must be in "
+                            f"[{MIN_CONTROL_RATE:g}, {MAX_CONTROL_RATE:g}] Hz "
+                            "(slungload.sim.limits says why)")
     mname = check.lookup("model", sc.model if model is None else model, MODELS,
                          error=ScenarioError)
     plant = models.model_class(mname)(p)

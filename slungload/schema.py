@@ -33,6 +33,7 @@ from slungload.params import NONNEGATIVE, POSITIVE, UNITS, Params
 from slungload.shaping.registry import KINDS as SHAPER_KINDS
 from slungload.sim.limits import (
     INITIAL_ANGLE_MAX,
+    MAX_CONTROL_RATE,
     MAX_SUBSTEPS,
     MIN_CONTROL_RATE,
 )
@@ -62,8 +63,8 @@ class ScenarioTable(_Table):
     description: str = Field("", description="One line on what the scenario shows")
     duration: float | None = _num("s", "Simulated time; default the trajectory's own", gt=0)
     control_rate: float = Field(
-        1000.0, ge=MIN_CONTROL_RATE, description="Control rate (Hz)",
-        json_schema_extra={"unit": "Hz", "why": "slower, the tuned loops go unstable "
+        1000.0, ge=MIN_CONTROL_RATE, le=MAX_CONTROL_RATE, description="Control rate (Hz)",
+        json_schema_extra={"unit": "Hz", "why": "below 50 Hz the tuned loops go unstable "
                                                 "(slungload.sim.limits)"})
     substeps: Annotated[int, Field(ge=1, le=MAX_SUBSTEPS,
                                    description="RK4 steps per control period")] = 1

@@ -599,7 +599,7 @@ def corrupted_scenario(draw: st.DrawFn) -> Case:
             data = text.encode("utf-16")
         return Case(text=None, data=data, expect=REFUSE, why=f"{name}: not UTF-8 ({op})")
     try:
-        tomllib.loads(text)
+        tomllib.loads(text.removeprefix("\ufeff"))  # a byte-order mark first is fine
     except (tomllib.TOMLDecodeError, ValueError):
         expect = REFUSE
     else:

@@ -433,10 +433,14 @@ def test_scenario_huge_refused(sandbox_root, what):
 
 
 def test_scenario_huge_valid_accepted(sandbox_root):
-    """A valid file of 10 MB (a long description and a long comment) runs."""
+    """A valid file of 10 MB (a long description and a long comment) runs; one beyond
+    the 16 MiB a scenario file may have is refused in one line."""
     base = BUILTIN_TEXT["hover"].replace('description = "', 'description = "' + "d" * MB10, 1)
     with Sandbox(sandbox_root) as box:
-        _explicit(box, (base + "#" + "c" * MB10 + "\n").encode(), ACCEPT, "10 MB valid file")
+        _explicit(box, (base + "#" + "c" * (MB10 // 2) + "\n").encode(), ACCEPT,
+                  "15 MB valid file")
+    with Sandbox(sandbox_root) as box:
+        _explicit(box, (base + "#" + "c" * MB10 + "\n").encode(), REFUSE, "20 MB valid file")
 
 
 @pytest.mark.parametrize("depth", [50, 1000, 100_000])
@@ -515,7 +519,7 @@ OUTS = [("o", A), ("o/sub/dir", A), ("adir", A), ("afile", R), ("afile/sub", R)]
 EXTRAS = [("--bogus", R), ("-x", R), ("--duration", R), ("--shaper=zv", A)]
 RUN_SPECS = [
     ("--duration", RUN_DURATION, 0),
-    ("--controller", [("mba", A), ("pid", A), ("MBA", R), ("lqr", R), ("", R)], 1),
+    ("--controller", [("mba", A), ("pid", A), ("MBA", A), ("Pid", A), ("lqr", R), ("", R)], 1),
     ("--gains", [("tuned", A), ("paper", A), ("Tuned", R), ("bogus", R), ("", R)], 2),
     ("--shaper", SHAPERS, 3),
     ("--shaper-tuning", [("pendulum", A), ("closed-loop", A), ("closed_loop", R), ("", R)], 2),
@@ -540,6 +544,8 @@ def run_argv(draw):
     extra: list[str] = []
     if draw(st.integers(0, 7)) == 0:
         token, e = draw(st.sampled_from(EXTRAS))
+        if token.startswith("--shaper=") and "--shaper" in given_:  # the last one counts
+            expect = combine(*(x for n, _, x in items if n != "--shaper"))
         extra, expect = [token], combine(expect, e)
     return ["run", scen] + argv + extra, combine(s_exp, expect), given_.get("--out")
 
@@ -953,7 +959,7 @@ RS_TABLE: dict[str, list[tuple[str, Any, str]]] = {
     "controller": [("None", lambda: None, A), ("'mba'", lambda: "mba", A),
                    ("'pid'", lambda: "pid", A),
                    ("ModelBasedController(p)", lambda: sl.ModelBasedController(P), A),
-                   ("'MBA'", lambda: "MBA", R), ("1", lambda: 1, R), ("True", lambda: True, R)],
+                   ("'MBA'", lambda: "MBA", A), ("1", lambda: 1, R), ("True", lambda: True, R)],
     "shaper": [("None", lambda: None, A), ("'none'", lambda: "none", A),
                ("'zvd'", lambda: "zvd", A), ("'ei(v_tol=0.02)'", lambda: "ei(v_tol=0.02)", A),
                ("design('zv', cable_length=1.0)",
@@ -1004,6 +1010,9 @@ def test_api_run_scenario(sandbox_root, chosen):
     case = ("sl.run_scenario(" + ", ".join(f"{k}={lab}" for k, (lab, _, _) in chosen.items())
             + ")")
     expect = combine(*(e for _, _, e in chosen.values()))
+    ctrl = chosen.get("controller", ("None",))[0]
+    if chosen.get("gains", ("None",))[0] != "None" and ctrl != "None" and not ctrl.startswith("'"):
+        expect = REFUSE  # gains belong to a controller given by name, not to an instance
 
     def call():
         kwargs = {k: f() for k, (_, f, _) in chosen.items()}

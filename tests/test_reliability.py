@@ -171,7 +171,8 @@ def test_run_scenario_raises_value_errors(kwargs, match):
 # ------------------------------------------------------------------ ranges and limits
 def test_a_control_rate_too_low_is_refused_with_the_reason(tmp_path, capsys):
     text = hover_toml().replace("duration = 0.2", "duration = 1.0\ncontrol_rate = 3.0")
-    refused(tmp_path, capsys, text, "[scenario] control_rate = 3.0", ">= 50 (Hz)", "unstable")
+    refused(tmp_path, capsys, text, "[scenario] control_rate = 3.0", ">= 50 and <= 100000 (Hz)",
+            "unstable")
 
 
 @pytest.mark.parametrize(("dt", "stable"), [(1.0 / MIN_CONTROL_RATE, True),

@@ -11,6 +11,8 @@
   still stable at 50 Hz (dt = 0.02 s, 30 dt = 0.6) and unstable at 25 Hz (``slungload
   modes --dt 0.04``); a slower rate cannot fly them. (The paper's gains need faster
   still: its PID's attitude poles reach -1057 rad/s.)
+- ``MAX_CONTROL_RATE`` (Hz): the fastest, 100 kHz, a hundred times the default and beyond
+  any flight controller; finer integration is what ``substeps`` is for.
 - ``MAX_SUBSTEPS``: RK4 steps per control period (1000 is far finer than any stiffness
   of the plant needs; the default, 1, is verified in the tests).
 - ``MAX_RK4_STEPS``: RK4 steps per run (about a quarter of an hour of wall time).
@@ -27,6 +29,7 @@ __all__ = [
     "SINGULARITY_MARGIN_DEG",
     "INITIAL_ANGLE_MAX",
     "MIN_CONTROL_RATE",
+    "MAX_CONTROL_RATE",
     "MAX_SUBSTEPS",
     "MAX_RK4_STEPS",
     "available_memory",
@@ -36,6 +39,7 @@ __all__ = [
 SINGULARITY_MARGIN_DEG = 5.0
 INITIAL_ANGLE_MAX = math.radians(90.0 - SINGULARITY_MARGIN_DEG)
 MIN_CONTROL_RATE = 50.0
+MAX_CONTROL_RATE = 100_000.0
 MAX_SUBSTEPS = 1000
 MAX_RK4_STEPS = 10**9
 
@@ -49,19 +53,31 @@ def available_memory() -> int | None:
     -------
     int or None
         ``MemAvailable`` of ``/proc/meminfo`` where there is one, else the physical
-        memory; None if neither can be read.
+        memory, and at most the process's address-space limit (``ulimit -v``); None if
+        none of these can be read.
     """
+    found: list[int] = []
     try:
         with open("/proc/meminfo", encoding="ascii") as fh:
             for line in fh:
                 if line.startswith("MemAvailable:"):
-                    return int(line.split()[1]) * 1024
+                    found.append(int(line.split()[1]) * 1024)
     except (OSError, ValueError, IndexError):
         pass
+    if not found:
+        try:
+            found.append(int(os.sysconf("SC_PHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")))
+        except (ValueError, OSError, AttributeError):
+            pass
     try:
-        return int(os.sysconf("SC_PHYS_PAGES") * os.sysconf("SC_PAGE_SIZE"))
-    except (ValueError, OSError, AttributeError):
-        return None
+        import resource
+
+        soft, _ = resource.getrlimit(resource.RLIMIT_AS)
+        if soft != resource.RLIM_INFINITY:
+            found.append(int(soft))
+    except (ImportError, OSError, ValueError):
+        pass
+    return min(found) if found else None
 
 
 def check_memory(what: str, n_bytes: float, hint: str) -> None:

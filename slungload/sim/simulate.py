@@ -144,8 +144,8 @@ def simulate(
     dt = check.positive("dt", dt, "s")
     substeps = check.integer("substeps", substeps, 1)
     if substeps > MAX_SUBSTEPS:
-        raise ValueError(f"substeps = {substeps}: must be at most {MAX_SUBSTEPS} RK4 steps per "
-                         "control period (shorten dt instead)")
+        raise ValueError(f"substeps = {check.show(substeps)}: must be at most {MAX_SUBSTEPS} "
+                         "RK4 steps per control period (shorten dt instead)")
     every = check.integer("record_every", record_every, 1)
     margin = check.in_range("singularity_margin_deg", singularity_margin_deg, 0.0, 90.0, "deg",
                             low_open=True, high_open=True)
@@ -157,6 +157,7 @@ def simulate(
         raise ValueError(f"duration = {duration:g} s: {n_steps:.3g} control periods of "
                          f"{substeps} RK4 steps each exceed the limit of {MAX_RK4_STEPS:.0e} "
                          "RK4 steps per run; shorten the duration or lengthen dt")
+    every = min(every, n_steps + 1)  # beyond that it keeps the first and last samples alike
     n_out = n_steps // every + 2
     check_memory(f"duration = {duration:g} s", _bytes_needed(n_steps, n_out, n_state),
                  "shorten the duration, lengthen dt or keep fewer samples (record_every)")
