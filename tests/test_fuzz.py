@@ -595,20 +595,28 @@ def shaper_argv(draw):
             combine(expect, *(e for _, e in kinds)), given_)
 
 
+def check_printed(res: Any, expect: str, given_: dict, command: str) -> bool:
+    """The checks of a command that prints its result (exit 0 or 2, never 1); True if it
+    succeeded, for the caller's checks of its files."""
+    check_common(res, expect)
+    if res.rc == 1:
+        fail("bad-exit", f"{command} exited 1", res.case)
+    if res.rc != 0:
+        return False
+    if not res.stdout.strip():
+        fail("partial-output", "exit 0 with nothing printed", res.case)
+    if "--json" in given_:
+        strict_json(res.stdout, f"{command} --json output", res.case)
+    return True
+
+
 @fuzz_settings(2.0)
 @given(args=shaper_argv())
 def test_cli_shaper(sandbox_root, args):
     argv, expect, given_ = args
     with Sandbox(sandbox_root) as box:
         res = run_cli(argv, box, f"{show_argv(argv)}   # expected: {expect}")
-        check_common(res, expect)
-        if res.rc == 1:
-            fail("bad-exit", "shaper exited 1", res.case)
-        if res.rc == 0:
-            if not res.stdout.strip():
-                fail("partial-output", "exit 0 with nothing printed", res.case)
-            if "--json" in given_:
-                strict_json(res.stdout, "shaper --json output", res.case)
+        if check_printed(res, expect, given_, "shaper"):
             plot = given_.get("--plot")
             want = [plot] if plot else []
             if sorted(res.new_files) != want:
@@ -643,14 +651,7 @@ def test_cli_modes(sandbox_root, args):
     argv, expect, given_ = args
     with Sandbox(sandbox_root) as box:
         res = run_cli(argv, box, f"{show_argv(argv)}   # expected: {expect}")
-        check_common(res, expect)
-        if res.rc == 1:
-            fail("bad-exit", "modes exited 1", res.case)
-        if res.rc == 0:
-            if not res.stdout.strip():
-                fail("partial-output", "exit 0 with nothing printed", res.case)
-            if "--json" in given_:
-                strict_json(res.stdout, "modes --json output", res.case)
+        if check_printed(res, expect, given_, "modes"):
             if res.new_files:
                 fail("partial-output", f"modes wrote files {res.new_files}", res.case)
 
@@ -902,10 +903,11 @@ SIM_TABLE: dict[str, list[tuple[str, Any, str]]] = {
         ("0", lambda: 0, R), ("90", lambda: 90, R), ("-1", lambda: -1, R),
         ("nan", lambda: math.nan, R), ("True", lambda: True, R), ("'5'", lambda: "5", R),
         ("1e300", lambda: 1e300, R)],
+    # a record_every past the run keeps the first and last samples
     "record_every": [("1", lambda: 1, A), ("2", lambda: 2, A), ("10", lambda: 10, A),
                      ("0", lambda: 0, R), ("-1", lambda: -1, R), ("1.5", lambda: 1.5, R),
                      ("True", lambda: True, R), ("'1'", lambda: "1", R),
-                     ("10**400", lambda: 10**400, R), ("2**63", lambda: 2**63, ANY)],
+                     ("10**400", lambda: 10**400, A), ("2**63", lambda: 2**63, A)],
     "x0": [("None", lambda: None, A),
            ("hover state", lambda: sl.initial_state(P, [0.0, 0.0, 2.0]), A),
            ("zeros(15)", lambda: np.zeros(15), R),
