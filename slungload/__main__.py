@@ -1,7 +1,3 @@
-"""``python -m slungload``: the ``slungload`` command."""
+"""``python -m slungload``: the ``slungload`` command (as ``python -m slungload.cli``)."""
 
-import sys
-
-from slungload.cli.main import main
-
-sys.exit(main())
+import slungload.cli.__main__  # noqa: F401  (runs the command and exits)

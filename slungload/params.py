@@ -15,7 +15,7 @@ import numpy as np
 
 from slungload import validation as check
 
-__all__ = ["Params", "ParamError", "P_INDEX", "N_PARAM_ARRAY", "require_params"]
+__all__ = ["Params", "ParamError", "P_INDEX", "N_PARAM_ARRAY", "require_params", "RANGES"]
 
 #: Standard gravity (m/s^2), the default of ``Params.g``.
 G_STANDARD = 9.80665
@@ -47,6 +47,17 @@ UNITS = {
 POSITIVE = ("m", "m_load", "arm_length", "cable_length", "g", "C_T", "C_Q", "rho",
             "prop_radius", "rotor_speed_max")
 NONNEGATIVE = ("k_l", "k_r", "rotor_speed_min")
+#: The range of each scalar field and of the principal moments of inertia (closed
+#: intervals, the field's unit): far beyond any multirotor, from a 1 mg insect-scale
+#: vehicle to a 10 t lifter, but no wider, so that every derived number (rotor constants,
+#: frequencies, the linearisation) stays a meaningful float.
+RANGES = {
+    "m": (1e-6, 1e4), "m_load": (1e-6, 1e4), "arm_length": (1e-4, 100.0),
+    "cable_length": (1e-4, 1e4), "g": (1e-3, 1e3), "k_l": (0.0, 1e6), "k_r": (0.0, 1e6),
+    "C_T": (1e-9, 100.0), "C_Q": (1e-9, 100.0), "rho": (1e-6, 1e4),
+    "prop_radius": (1e-4, 100.0), "rotor_speed_min": (0.0, 1e6),
+    "rotor_speed_max": (1e-3, 1e6), "inertia": (1e-12, 1e6),
+}
 
 
 @dataclass(frozen=True)
@@ -98,12 +109,10 @@ class Params:
     rotor_speed_max: float = 1200.0
 
     def __post_init__(self) -> None:
-        for name in POSITIVE:
-            object.__setattr__(self, name, check.positive(name, getattr(self, name),
-                                                          UNITS[name], error=ParamError))
-        for name in NONNEGATIVE:
-            object.__setattr__(self, name, check.nonnegative(name, getattr(self, name),
-                                                             UNITS[name], error=ParamError))
+        for name in (*POSITIVE, *NONNEGATIVE):
+            low, high = RANGES[name]
+            object.__setattr__(self, name, check.in_range(
+                name, getattr(self, name), low, high, UNITS[name], error=ParamError))
         if self.rotor_speed_min >= self.rotor_speed_max:
             raise ParamError(
                 f"rotor_speed_min = {self.rotor_speed_min!r}: must be < rotor_speed_max "
@@ -112,7 +121,8 @@ class Params:
         inertia = check.array("inertia", self.inertia, (3,),
                               "three numbers [Jx, Jy, Jz] (kg m^2)", error=ParamError)
         for i, axis in enumerate("xyz"):
-            check.positive(f"inertia[{i}] (J{axis})", inertia[i], "kg m^2", error=ParamError)
+            check.in_range(f"inertia[{i}] (J{axis})", inertia[i], *RANGES["inertia"], "kg m^2",
+                           error=ParamError)
         jx, jy, jz = (float(v) for v in inertia)
         # A rigid body's principal moments obey the triangle inequality.
         if jx + jy < jz or jy + jz < jx or jz + jx < jy:
@@ -124,30 +134,15 @@ class Params:
         self._check_derived()
 
     def _check_derived(self) -> None:
-        """The derived constants are finite and > 0, and the rotors can lift the weight."""
-        try:
-            k_T, k_Q = self.k_T, self.k_Q
-        except OverflowError:
-            k_T = k_Q = math.inf
-        if not (0.0 < k_T < math.inf and 0.0 < k_Q < math.inf):
-            raise ParamError(
-                f"prop_radius = {self.prop_radius!r}: with C_T = {self.C_T!r}, "
-                f"C_Q = {self.C_Q!r} and rho = {self.rho!r} the rotor constants k_T = "
-                f"{k_T:.3g} and k_Q = {k_Q:.3g} (eq. 1) must be finite and > 0"
-            )
+        """The rotors can lift the weight (the ranges keep every product finite)."""
+        k_T, w = self.k_T, self.rotor_speed_max
         hover = (self.m + self.m_load) * self.g
-        if not math.isfinite(hover):
-            raise ParamError(f"m = {self.m!r}, m_load = {self.m_load!r}, g = {self.g!r}: "
-                             "the weight (m + m_load) g must be a finite number of newtons")
-        w = self.rotor_speed_max
-        if not math.isfinite(4.0 * k_T * w * w):
-            raise ParamError(f"rotor_speed_max = {w!r}: the largest thrust 4 k_T w_max^2 "
-                             "must be a finite number of newtons")
         if 4.0 * k_T * w * w <= hover:
             raise ParamError(
-                f"rotor_speed_max = {self.rotor_speed_max!r}: the four rotors must lift the "
-                f"weight (m + m_load) g = {hover:.4g} N; need more than "
-                f"{math.sqrt(hover / (4.0 * self.k_T)):.4g} rad/s"
+                f"rotor_speed_max = {self.rotor_speed_max!r}: the four rotors lift at most "
+                f"4 k_T w_max^2 = {4.0 * k_T * w * w:.4g} N, not the weight (m + m_load) g = "
+                f"{hover:.4g} N; lighten m ({self.m!r} kg) or m_load ({self.m_load!r} kg), "
+                f"or raise rotor_speed_max above {math.sqrt(hover / (4.0 * k_T)):.4g} rad/s"
             )
 
     # ------------------------------------------------------------------ presets
@@ -195,7 +190,8 @@ class Params:
         for key in overrides:
             if key not in allowed:
                 raise ParamError(
-                    f"unknown parameter {key!r}: allowed are {', '.join(sorted(allowed))}"
+                    f"unknown parameter {check.show(key)}: allowed are "
+                    f"{', '.join(sorted(allowed))}"
                 )
         base.update(overrides)
         return cls(**base)
@@ -214,6 +210,11 @@ class Params:
         Params
             The new, validated parameter set; ``self`` is unchanged.
         """
+        allowed = {f.name for f in fields(self)}
+        for key in changes:
+            if key not in allowed:
+                raise ParamError(f"unknown parameter {check.show(key)}: allowed are "
+                                 + ", ".join(sorted(allowed)))
         return replace(self, **changes)
 
     # ------------------------------------------------------------------ derived

@@ -10,18 +10,20 @@ import json
 import math
 import os
 import tempfile
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
+from slungload import validation as check
 from slungload.events import EVENT_NONE, Event, event_from_code
 from slungload.models.state import ALPHA, BETA, PHI, TAUT_CABLE, THETA, StateLayout
 from slungload.params import Params
 from slungload.trajectories.base import R_POS, R_YAW
 
-__all__ = ["SimResult", "Event", "event_from_code", "write_atomic", "write_files", "EVENT_NONE",
+__all__ = ["SimResult", "Event", "event_from_code", "write_atomic", "write_files", "check_folder",
+           "EVENT_NONE",
            "CSV_COLUMNS", "csv_columns"]
 
 #: Rows of trajectory.csv formatted at a time (bounds the memory a long run's file needs).
@@ -75,6 +77,38 @@ def write_atomic(path: str | os.PathLike, text: str) -> None:
         raise
 
 
+def check_folder(out_dir: str | os.PathLike, names: Iterable[str] = ()) -> Path:
+    """An output folder that files can be written into, checked before any work.
+
+    Parameters
+    ----------
+    out_dir : str or os.PathLike
+        The folder (it need not exist yet).
+    names : iterable of str
+        The files that will be written there.
+
+    Returns
+    -------
+    Path
+        ``Path(out_dir)``.
+
+    Raises
+    ------
+    ValueError
+        If ``out_dir`` is empty, exists and is not a folder, or one of ``names`` there is
+        a folder.
+    """
+    if not str(out_dir):
+        raise ValueError("output folder '': must name a folder")
+    out = Path(out_dir)
+    if out.exists() and not out.is_dir():
+        raise ValueError(f"output folder {_shown(out)}: exists and is not a folder")
+    for name in names:
+        if (out / name).is_dir():
+            raise ValueError(f"output folder {_shown(out)}: {name} there is a folder")
+    return out
+
+
 def write_files(out_dir: str | os.PathLike,
                 writers: dict[str, Callable[[Path], object]]) -> list[Path]:
     """Write a group of files into a folder: all of them, or none.
@@ -102,17 +136,12 @@ def write_files(out_dir: str | os.PathLike,
         If ``out_dir`` exists and is not a folder, cannot be created, or a target is a
         folder; the message names it. (A writer's own error propagates.)
     """
-    out = Path(out_dir)
-    if out.exists() and not out.is_dir():
-        raise ValueError(f"--out {str(out)!r}: exists and is not a folder")
-    for name in writers:
-        if (out / name).is_dir():
-            raise ValueError(f"{str(out / name)!r}: is a folder; cannot write the file there")
+    out = check_folder(out_dir, writers)
     created = [p for p in (out, *out.parents) if not p.exists()]
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
-        raise ValueError(f"--out {str(out)!r}: cannot create the folder ({exc.strerror})") \
+        raise ValueError(f"output folder {_shown(out)}: cannot create it ({exc.strerror})") \
             from None
     temps: dict[str, Path] = {}
     try:
@@ -135,6 +164,10 @@ def write_files(out_dir: str | os.PathLike,
                 break
         raise
     return [out / name for name in writers]
+
+
+def _shown(path: Path) -> str:
+    return repr(str(path)) if len(str(path)) <= 240 else repr(str(path)[:237] + "...")
 
 
 def _umask() -> int:
@@ -288,19 +321,23 @@ class SimResult:
             has come to rest; None unless the run goes on for at least one pendulum period
             2 pi sqrt(r / g) after that, so that the amplitude is seen),
             ``residual_swing_settled_deg`` (the same from ``settle_time`` later, once the
-            vehicle itself has stopped: the swing left for good), ``rms_swing_deg``,
+            vehicle itself has stopped: the swing left for good; None under the same
+            rule), ``rms_swing_deg``,
             ``reach_time_s`` (from when the error stays below ``reach_tolerance``; None
             if it never does), ``max_tilt_deg``, ``min_tension_N``, ``duration_s``,
             ``completed`` and ``event``.
         """
+        reach_tolerance = check.positive("reach_tolerance", reach_tolerance, "m")
+        settle_time = check.nonnegative("settle_time", settle_time, "s")
         err = np.linalg.norm(self.position_error, axis=1)
         sw = self.swing_deg
         phi, theta = self.state[:, PHI], self.state[:, THETA]
         tilt = np.degrees(np.arccos(np.clip(np.cos(phi) * np.cos(theta), -1.0, 1.0)))
         rest = self.t >= self.rest_time - 1e-12
-        if self.t.size and self.t[-1] - self.rest_time < self.swing_period - 1e-12:
-            rest[:] = False  # rested too briefly (or never) to show the swing left over
         settled = self.t >= self.rest_time + settle_time - 1e-12
+        for window, start in ((rest, self.rest_time), (settled, self.rest_time + settle_time)):
+            if self.t.size and self.t[-1] - start < self.swing_period - 1e-12:
+                window[:] = False  # too short (or never) to show the swing left over
         above = np.nonzero(err >= reach_tolerance)[0]
         if above.size == 0:
             reach = 0.0
@@ -368,6 +405,8 @@ class SimResult:
         if not isinstance(every, int) or isinstance(every, bool) or every < 1:
             raise ValueError(f"every = {every!r}: must be an integer >= 1")
         path = Path(path)
+        if not path.parent.is_dir():
+            raise ValueError(f"path {_shown(path)}: its folder does not exist")
         fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=".tmp-", suffix=f"-{path.name}")
         try:
             with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as fh:

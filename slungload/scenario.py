@@ -177,11 +177,16 @@ def load_scenario(scenario: str | Path) -> Scenario:
     shaper = data.get("shaper")
     if shaper is not None:
         _shaper_check(sc_src=src, table=shaper, params=params)
+    dt = 1.0 / meta.control_rate
+    if meta.duration is not None and meta.duration < dt:
+        raise _err(src, f"[scenario] duration = {meta.duration:g}: must be at least one "
+                        f"control period, 1 / control_rate = {dt:g} s")
     return Scenario(
         name=meta.name or Path(src).stem, description=meta.description,
         source=src, params=params, trajectory=traj, trajectory_spec=dict(data["trajectory"]),
         controller=ckind, gains=gains, shaper=shaper, duration=meta.duration,
-        dt=1.0 / meta.control_rate, substeps=meta.substeps, model=meta.model,
+        dt=dt, substeps=meta.substeps,
+        model=check.lookup(f"{src}: [scenario] model", meta.model, MODELS, error=ScenarioError),
         initial=data.get("initial", {}),
     )
 
@@ -190,9 +195,14 @@ def _controller_name(field: str, value: Any) -> str:
     return check.lookup(field, value, CONTROLLERS, error=ScenarioError)
 
 
+def _no_shaper(spec: Any) -> bool:
+    """Whether a shaper spec says "no shaper" (``"none"``, any case)."""
+    return isinstance(spec, str) and check.name_key(spec) == "none"
+
+
 def _shaper_check(sc_src: str, table: dict, params: Params) -> None:
     """Design the [shaper] once now, so that a bad one is reported with the file's name."""
-    if isinstance(table["kind"], str) and table["kind"].strip().lower() == "none":
+    if _no_shaper(table["kind"]):
         return
     try:
         _design(table["kind"], params, table.get("damping", 0.0), table.get("frequency"))
@@ -234,11 +244,13 @@ def _read(scenario: str | Path) -> tuple[str, str]:
     )
 
 
-def _make_gains(kind: str, gains: str | dict | Gains, src: str = "gains") -> Gains:
+def _make_gains(kind: str, gains: str | dict | Gains, src: str | None = None) -> Gains:
     try:
         return controllers.make_gains(kind, gains)
     except GainError as exc:
-        raise _err(src, f"[controller] {exc}") from None
+        if src is None:
+            raise ScenarioError(str(exc)) from None
+        raise _err(src, f"[controller] gains: {exc}") from None
 
 
 def run_scenario(
@@ -324,9 +336,8 @@ def run_scenario(
         raise ScenarioError("gains: only for a controller given by name; a Controller "
                             "instance or a function carries its own")
 
-    if shaper_tuning not in SHAPER_TUNINGS:
-        raise ScenarioError(f"shaper_tuning = {check.show(shaper_tuning)}: allowed are "
-                            + ", ".join(SHAPER_TUNINGS))
+    shaper_tuning = check.lookup("shaper_tuning", shaper_tuning, SHAPER_TUNINGS,
+                                 error=ScenarioError)
     mode = None
     if shaper_tuning == "closed-loop":
         from slungload.analysis import swing_mode
@@ -345,10 +356,19 @@ def run_scenario(
     x0 = initial_state(p, pos0, float(sc.initial.get("yaw", start.yaw[0])))
     x0[ALPHA] = float(sc.initial.get("alpha", 0.0))
     x0[BETA] = float(sc.initial.get("beta", 0.0))
-    if max(abs(x0[ALPHA]), abs(x0[BETA])) >= INITIAL_ANGLE_MAX:
-        raise ScenarioError(f"initial alpha, beta = {x0[ALPHA]:g}, {x0[BETA]:g} rad: each must "
-                            f"be in (-{INITIAL_ANGLE_MAX:.4g}, {INITIAL_ANGLE_MAX:.4g}) rad")
-    res = simulate(plant, ctrl, traj, dur, x0=x0, dt=sc.dt, substeps=sc.substeps)
+    swing = math.acos(min(1.0, math.cos(x0[ALPHA]) * math.cos(x0[BETA])))
+    if swing >= INITIAL_ANGLE_MAX:
+        raise ScenarioError(
+            f"initial alpha, beta = {x0[ALPHA]:g}, {x0[BETA]:g} rad: the swing arccos(cos alpha "
+            f"cos beta) = {math.degrees(swing):.4g} deg must be < "
+            f"{math.degrees(INITIAL_ANGLE_MAX):g} deg (the load below the quadrotor)")
+    try:
+        res = simulate(plant, ctrl, traj, dur, x0=x0, dt=sc.dt, substeps=sc.substeps)
+    except ValueError as exc:
+        if duration is None and sc.duration is None and str(exc).startswith("duration ="):
+            raise ScenarioError(f"the trajectory's own {exc}; give [scenario] duration or "
+                                "--duration") from None
+        raise
     res.info.update({
         "scenario": sc.name,
         "source": sc.source,
@@ -366,7 +386,9 @@ def run_scenario(
 def _shaped(sc: Scenario, p: Params, shaper: Any,
             mode: tuple[float, float] | None = None) -> tuple[Trajectory, Any]:
     spec = sc.shaper if shaper is None else shaper
-    if spec is None or (isinstance(spec, str) and spec.strip().lower() == "none"):
+    if isinstance(spec, dict) and _no_shaper(spec.get("kind")):
+        spec = None
+    if spec is None or _no_shaper(spec):
         return sc.trajectory, None
     from slungload.shaping.apply import shape
     from slungload.shaping.base import Shaper

@@ -22,14 +22,14 @@ from __future__ import annotations
 import json
 import math
 from dataclasses import fields
-from typing import Annotated, Any, Literal
+from typing import Annotated, Any
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, create_model
 
 from slungload import validation as check
 from slungload.control import registry as controllers
 from slungload.models import registry as models
-from slungload.params import NONNEGATIVE, POSITIVE, UNITS, Params
+from slungload.params import RANGES, UNITS, Params
 from slungload.shaping.registry import KINDS as SHAPER_KINDS
 from slungload.sim.limits import (
     INITIAL_ANGLE_MAX,
@@ -40,6 +40,10 @@ from slungload.sim.limits import (
 from slungload.trajectories import TRAJECTORIES
 
 __all__ = ["ScenarioFile", "SchemaError", "validate", "json_schema"]
+
+
+#: What a scenario's name may be: it names the default output folder ``out/NAME_CONTROLLER``.
+NAME_PATTERN = r"^[A-Za-z0-9][A-Za-z0-9_.\-]{0,63}$"
 
 
 class SchemaError(ValueError):
@@ -59,30 +63,36 @@ class _Table(BaseModel):
 class ScenarioTable(_Table):
     """``[scenario]``: name, description, timing and the plant model."""
 
-    name: str | None = Field(None, description="Name of the run (default the file's stem)")
+    name: str | None = Field(None, pattern=NAME_PATTERN, description=(
+        "Name of the run (default the file's stem); it names the default output folder, so "
+        "letters, digits, '_', '-' and '.', at most 64, starting with a letter or a digit"))
     description: str = Field("", description="One line on what the scenario shows")
     duration: float | None = _num("s", "Simulated time; default the trajectory's own", gt=0)
     control_rate: float = Field(
         1000.0, ge=MIN_CONTROL_RATE, le=MAX_CONTROL_RATE, description="Control rate (Hz)",
-        json_schema_extra={"unit": "Hz", "why": "below 50 Hz the tuned loops go unstable "
-                                                "(slungload.sim.limits)"})
+        json_schema_extra={"unit": "Hz", "why": {
+            "low": "slower, the tuned loops go unstable (slungload.sim.limits)",
+            "high": "faster is beyond any flight controller; use substeps "
+                    "(slungload.sim.limits)"}})
     substeps: Annotated[int, Field(ge=1, le=MAX_SUBSTEPS,
                                    description="RK4 steps per control period")] = 1
-    model: Literal[tuple(models.MODELS)] = Field(  # type: ignore[valid-type]
-        "newton_euler", description="Plant model")
+    model: str = Field("newton_euler", description="Plant model: one of "
+                       + ", ".join(models.MODELS) + " (case, spaces and hyphens aside)")
 
 
 def _params_table() -> type[_Table]:
     specs: dict[str, Any] = {}
     for f in fields(Params):
         if f.name == "inertia":
+            low, high = RANGES["inertia"]
             specs[f.name] = (
-                Annotated[list[float], Field(min_length=3, max_length=3, description=(
-                    "Principal moments of inertia [Jx, Jy, Jz] (kg m^2)"))] | None, None)
+                Annotated[list[Annotated[float, Field(ge=low, le=high)]],
+                          Field(min_length=3, max_length=3, description=(
+                              "Principal moments of inertia [Jx, Jy, Jz] (kg m^2)"))] | None,
+                None)
             continue
-        bound = {"gt": 0.0} if f.name in POSITIVE else {"ge": 0.0} if f.name in NONNEGATIVE \
-            else {}
-        specs[f.name] = (float | None, _num(UNITS[f.name], f.name, **bound))
+        low, high = RANGES[f.name]
+        specs[f.name] = (float | None, _num(UNITS[f.name], f.name, ge=low, le=high))
     model = create_model("ParamsTable", __base__=_Table, **specs)
     model.__doc__ = "``[params]``: overrides of Params.sadr2014 (SI units)."
     return model
@@ -162,6 +172,8 @@ _WANTS = {
     "bool_type": "true or false", "list_type": "an array", "dict_type": "a table",
     "model_type": "a table", "model_attributes_type": "a table",
     "finite_number": "a finite number", "literal_error": None,
+    "string_pattern_mismatch": "letters, digits, '_', '-' or '.' (at most 64, starting "
+                               "with a letter or a digit: it names the output folder)",
 }
 
 
@@ -192,7 +204,8 @@ def validate(data: dict, src: str) -> ScenarioFile:
 
 
 def _message(errors: list[dict], data: dict) -> str:
-    first = errors[0]
+    # an unknown key first: a misspelt key also makes the key it meant "missing"
+    first = next((e for e in errors if e["type"] == "extra_forbidden"), errors[0])
     path, value = _data_path(first["loc"], data)
     same = [e for e in errors if _data_path(e["loc"], data)[0] == path]
     label = _label(path)
@@ -231,6 +244,8 @@ def _message(errors: list[dict], data: dict) -> str:
     if len(path) == 1:
         return f"[{path[0]}] must be {want}"
     why = _extra(path).get("why")
+    if isinstance(why, dict):  # a reason for each side of the range
+        why = why["low"] if kind.startswith("greater") else why["high"]
     return (f"{label} = {_toml(value)}: must be {want}{f' ({unit})' if unit else ''}"
             + (f": {why}" if why else ""))
 
@@ -302,15 +317,30 @@ def _unit(path: tuple) -> str:
 
 
 def _bounds(path: tuple, unit: str) -> str:
+    """What a range-checked field allows, written as :func:`validation.in_range` writes it."""
     field = _field(path)
-    parts = []
+    low = high = None
+    low_open = high_open = False
     for m in getattr(field, "metadata", []) if field is not None else []:
-        for attr, sym in (("gt", ">"), ("ge", ">="), ("lt", "<"), ("le", "<=")):
+        for attr in ("gt", "ge", "lt", "le"):
             v = getattr(m, attr, None)
-            if v is not None:
-                parts.append(f"{sym} {v:g}")
-    text = " and ".join(parts) or "in range"
-    return text + (f" ({unit})" if unit else "")
+            if v is None:
+                continue
+            if attr in ("gt", "ge"):
+                low, low_open = v, attr == "gt"
+            else:
+                high, high_open = v, attr == "lt"
+    if path[:2] == ("params", "inertia"):
+        low, high = RANGES["inertia"]
+    u = f" ({unit})" if unit else ""
+    if low is not None and high is not None:
+        return (f"in {'(' if low_open else '['}{low:.10g}, {high:.10g}"
+                f"{')' if high_open else ']'}{u}")
+    if low is not None:
+        return f"{'>' if low_open else '>='} {low:.10g}{u}"
+    if high is not None:
+        return f"{'<' if high_open else '<='} {high:.10g}{u}"
+    return "in range" + u
 
 
 def _toml(value: Any) -> str:

@@ -217,7 +217,7 @@ def in_range(name: str, value: Any, low: float, high: float, unit: str = "", *,
     ok_low = v > low if low_open else v >= low
     ok_high = v < high if high_open else v <= high
     if not (ok_low and ok_high):
-        interval = f"{'(' if low_open else '['}{low:g}, {high:g}{')' if high_open else ']'}"
+        interval = f"{'(' if low_open else '['}{low:.10g}, {high:.10g}{')' if high_open else ']'}"
         raise error(f"{name} = {show(value)}: must be in {interval}{_unit(unit)}")
     return v
 

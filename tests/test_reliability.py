@@ -171,8 +171,8 @@ def test_run_scenario_raises_value_errors(kwargs, match):
 # ------------------------------------------------------------------ ranges and limits
 def test_a_control_rate_too_low_is_refused_with_the_reason(tmp_path, capsys):
     text = hover_toml().replace("duration = 0.2", "duration = 1.0\ncontrol_rate = 3.0")
-    refused(tmp_path, capsys, text, "[scenario] control_rate = 3.0", ">= 50 and <= 100000 (Hz)",
-            "unstable")
+    refused(tmp_path, capsys, text, "[scenario] control_rate = 3.0", "must be in [50, 100000] (Hz)",
+            "slower, the tuned loops go unstable")
 
 
 @pytest.mark.parametrize(("dt", "stable"), [(1.0 / MIN_CONTROL_RATE, True),
@@ -189,16 +189,21 @@ def test_the_control_rate_limit_is_where_the_tuned_loops_stop_being_stable(param
 
 def test_initial_cable_angles_are_checked_with_their_range(tmp_path, capsys):
     line = refused(tmp_path, capsys, hover_toml(initial="alpha = 2.0"),
-                   "[initial] alpha = 2.0", f"< {INITIAL_ANGLE_MAX:g} (rad)")
+                   "[initial] alpha = 2.0", f"{INITIAL_ANGLE_MAX:.10g}) (rad)")
     assert "slack" not in line
     refused(tmp_path, capsys, hover_toml(initial="beta = -1.5"), "[initial] beta = -1.5")
     res = run_scenario(_write(tmp_path, hover_toml(initial="beta = 1.4")))
     assert res.completed  # 80 deg is inside the range and flies
+    # each angle inside, but together a swing of 89.6 deg: the load nearly level
+    with pytest.raises(ScenarioError, match=r"the swing arccos\(cos alpha cos beta\) = 89.56 deg "
+                                            "must be < 85 deg"):
+        run_scenario(_write(tmp_path, hover_toml(initial="alpha = 1.4835\nbeta = -1.4835")))
 
 
 def test_substeps_have_a_cap(tmp_path, capsys, params):
     text = hover_toml().replace("duration = 0.2", "duration = 0.2\nsubsteps = 10000000")
-    refused(tmp_path, capsys, text, "[scenario] substeps = 10000000", f"<= {MAX_SUBSTEPS}")
+    refused(tmp_path, capsys, text, "[scenario] substeps = 10000000",
+            f"must be in [1, {MAX_SUBSTEPS}]")
     with pytest.raises(ValueError, match="substeps = 10000000: must be at most 1000"):
         sl.simulate(params, [params.hover_thrust, 0, 0, 0], None, 0.01, substeps=10**7)
 
@@ -223,11 +228,33 @@ def test_a_run_too_long_for_the_machine_is_refused_up_front(tmp_path, capsys):
             sl.simulate(p, [p.hover_thrust, 0, 0, 0], None, duration)
 
 
-def test_parameters_that_overflow_are_refused():
-    with pytest.raises(sl.ParamError, match="^prop_radius = 1e-300: .* must be finite and > 0"):
-        sl.Params.sadr2014(prop_radius=1e-300)
-    with pytest.raises(sl.ParamError, match="^rotor_speed_max = 1e[+]300: the largest thrust"):
-        sl.Params.sadr2014(rotor_speed_max=1e300)
+def test_parameters_beyond_their_ranges_are_refused(tmp_path, capsys):
+    """Absurd magnitudes that would overflow or underflow the derived constants."""
+    for field, value in (("prop_radius", 1e-300), ("rotor_speed_max", 1e300), ("C_T", 1e-320),
+                         ("g", 1e308), ("cable_length", 1e-300)):
+        low, high = sl.params.RANGES[field]
+        with pytest.raises(sl.ParamError, match=rf"^{field} = .*: must be in \[{low:g}, "):
+            sl.Params.sadr2014(**{field: value})
+        refused(tmp_path, capsys, hover_toml(params=f"{field} = {value!r}"),
+                f"[params] {field} = ", f"must be in [{low:.10g}, {high:.10g}]")
+
+
+def test_a_weight_the_rotors_cannot_lift_names_the_masses():
+    with pytest.raises(sl.ParamError, match=r"not the weight .* lighten m \(650.0 kg\)"):
+        sl.Params.sadr2014(m=650)  # grams typed as kilograms
+
+
+def test_model_names_in_a_file_are_loose(tmp_path, capsys):
+    text = hover_toml().replace('duration = 0.2', 'duration = 0.2\nmodel = "Lagrange"')
+    assert load_scenario(_write(tmp_path, text)).model == "lagrange"
+    refused(tmp_path, capsys, text.replace("Lagrange", "euler"),
+            '[scenario] model = \'euler\': allowed are newton_euler, lagrange')
+
+
+def test_scenario_names_cannot_leave_the_output_folder(tmp_path, capsys):
+    for name in ("../escape", "/abs", "a\\nb", "x" * 65):
+        text = hover_toml().replace('name = "h"', f'name = "{name}"')
+        refused(tmp_path, capsys, text, "[scenario] name = ", "it names the output folder")
 
 
 # ------------------------------------------------------------------ files and messages

@@ -258,7 +258,8 @@ def test_bad_toml_exit_2(case: str, tmp_path: Path, capsys: pytest.CaptureFixtur
 @pytest.mark.parametrize(("argv", "needles"), [
     (["run", "no_such_scenario"], ("no_such_scenario", "scenario")),
     (["run", "circle", "--controller", "lqr"], ("--controller", "lqr")),
-    (["run", "hover", "--cable-length", "0"], ("--cable-length = 0.0: must be > 0 (m)",)),
+    (["run", "hover", "--cable-length", "0"],
+     ("--cable-length = 0.0: must be in [0.0001, 10000] (m)",)),
     (["run", "hover", "--shaper", "foo"], ("shaper", "foo")),
     (["run", "hover", "--gains", "fast"], ("gains", "fast")),
     (["run", "hover", "--duration", "-1"], ("--duration = -1.0",)),
@@ -393,11 +394,13 @@ def test_initial_cable_angle_past_the_limit_is_an_input_error(
     path.write_text(INITIAL_LIMIT_TOML, encoding="utf-8")
     out = tmp_path / "out"
     rc, stdout, err = cli(["run", str(path), "--out", str(out)], capsys)
-    assert_one_error_line(rc, stdout, err, "[initial] alpha = 1.54", "< 1.48353 (rad)")
+    assert_one_error_line(rc, stdout, err, "[initial] alpha = 1.54",
+                          "must be in (-1.483529864, 1.483529864) (rad)")
     assert not out.exists()
     alpha = 2.0  # the case: the load above the quadrotor
     path.write_text(INITIAL_LIMIT_TOML.replace("1.54", str(alpha)), encoding="utf-8")
-    with pytest.raises(ScenarioError, match=r"\[initial\] alpha = 2.0: must be > -1.48353"):
+    with pytest.raises(ScenarioError,
+                       match=r"\[initial\] alpha = 2.0: must be in \(-1.483529864, "):
         run_scenario(path)
 
 

@@ -45,14 +45,14 @@ BASE = {"trajectory": {"kind": "hover"}, "controller": {"kind": "mba"}}
 @pytest.mark.parametrize(("doc", "needle"), [
     ({**BASE, "params": {"cable_length": True}}, "[params] cable_length = true: must be a number"),
     ({**BASE, "params": {"cable_length": "1.5"}}, '[params] cable_length = "1.5"'),
-    ({**BASE, "params": {"cable_length": 0.0}}, "cable_length = 0.0: must be > 0 (m)"),
+    ({**BASE, "params": {"cable_length": 0.0}},
+     "cable_length = 0.0: must be in [0.0001, 10000] (m)"),
     ({**BASE, "params": {"inertia": [1.0, 2.0]}}, "[params] inertia = [1.0, 2.0]: must be an "
                                                   "array of 3 numbers"),
     ({**BASE, "scenario": {"control_rate": 10.0}},
-     "control_rate = 10.0: must be >= 50 and <= 100000 (Hz)"),
+     "control_rate = 10.0: must be in [50, 100000] (Hz): slower, the tuned loops go"),
     ({**BASE, "scenario": {"control_rate": 1e9}}, "control_rate = 1000000000.0: must be "),
     ({**BASE, "scenario": {"substeps": 1.5}}, "[scenario] substeps = 1.5: must be an integer"),
-    ({**BASE, "scenario": {"model": "euler"}}, "model = \"euler\": must be one of "),
     ({**BASE, "initial": {"alpha": 1.6}}, "[initial] alpha = 1.6"),
     ({**BASE, "shaper": {"kind": "zvd", "damping": 1.0}}, "[shaper] damping = 1.0: must be"),
     ({**BASE, "wind": {}}, "unknown section [wind]; allowed are [scenario], [params]"),

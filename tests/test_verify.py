@@ -197,7 +197,7 @@ def test_cli_out_must_be_a_directory(tmp_path, capsys):
     f = tmp_path / "file"
     f.write_text("x")
     assert main(["verify", "--case", "hover", "--duration", "0.1", "--out", str(f)]) == 2
-    assert "not a directory" in capsys.readouterr().err
+    assert "not a folder" in capsys.readouterr().err
     assert f.read_text() == "x"
 
 

@@ -9,7 +9,7 @@ import numpy as np
 
 from slungload import validation as check
 from slungload.analysis.modes_report import analyse, presets, report
-from slungload.cli.options import as_option, registry_name
+from slungload.cli.options import as_option, loose
 from slungload.control.registry import CONTROLLERS
 from slungload.models.registry import MODELS
 from slungload.params import Params
@@ -38,12 +38,13 @@ def register(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
                     "the load's swing mode (natural frequency in rad/s, damping ratio) "
                     "against sqrt(g / r), and the loops' designed poles (1/s).",
     )
-    p.add_argument("--controller", choices=tuple(CONTROLLERS), default=None, type=registry_name,
+    p.add_argument("--controller", choices=tuple(CONTROLLERS), default=None,
+                   type=loose(CONTROLLERS),
                    help="controller (default: all)")
-    p.add_argument("--gains", choices=sorted({g for c in CONTROLLERS for g in presets(c)}),
-                   default=None,
+    gains = sorted({g for c in CONTROLLERS for g in presets(c)})
+    p.add_argument("--gains", choices=gains, default=None, type=loose(gains),
                    help="gain preset (default: every preset of each controller)")
-    p.add_argument("--model", choices=tuple(MODELS), default="newton_euler", type=registry_name,
+    p.add_argument("--model", choices=tuple(MODELS), default="newton_euler", type=loose(MODELS),
                    help="plant model (default newton_euler)")
     p.add_argument("--dt", type=float, default=1e-3, metavar="S",
                    help="control period in s (default 0.001)")

@@ -2,29 +2,39 @@
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+from collections.abc import Callable, Iterable, Iterator
 from contextlib import contextmanager
 
 from slungload import validation as check
 from slungload.cli.main import UsageError
 
-__all__ = ["registry_name", "as_option"]
+__all__ = ["loose", "as_option"]
 
 
-def registry_name(text: str) -> str:
-    """An argparse ``type`` for registry names: case, spaces and hyphens do not matter.
+def loose(choices: Iterable[str]) -> Callable[[str], str]:
+    """An argparse ``type`` matching names loosely against ``choices``.
 
     Parameters
     ----------
-    text : str
-        The option's text.
+    choices : iterable of str
+        The option's choices (also given to ``add_argument(choices=...)``).
 
     Returns
     -------
-    str
-        :func:`slungload.validation.name_key` of it (then matched against ``choices``).
+    callable
+        Text -> the choice it names (case, spaces, hyphens and underscores aside), or the
+        text unchanged, which argparse then refuses quoting what was typed.
     """
-    return check.name_key(text)
+    names = tuple(choices)
+
+    def parse(text: str) -> str:
+        try:
+            return check.lookup("", text, names)
+        except ValueError:
+            return text
+
+    parse.__name__ = "name"
+    return parse
 
 
 @contextmanager
@@ -32,7 +42,7 @@ def as_option(option: str, field: str) -> Iterator[None]:
     """Report an error about an API field, raised inside, under the option's name.
 
     ``cable_length = 0.0: must be > 0 (m)`` becomes ``--cable-length = 0.0: must be > 0
-    (m)``; other errors get the option as a prefix.
+    (m)``; other errors (about something else) pass unchanged.
 
     Parameters
     ----------
@@ -44,14 +54,12 @@ def as_option(option: str, field: str) -> Iterator[None]:
     Yields
     ------
     None
-        Inside, any ``ValueError`` is re-raised as a :class:`UsageError`.
+        Inside, a ``ValueError`` about ``field`` is re-raised as a :class:`UsageError`.
     """
     try:
         yield
     except ValueError as exc:
         msg = str(exc)
-        if msg.startswith(f"{field} = "):
-            msg = f"{option} = " + msg[len(field) + 3:]
-        elif not msg.startswith(option):
-            msg = f"{option}: {msg}"
-        raise UsageError(msg) from None
+        if not msg.startswith(f"{field} = "):
+            raise
+        raise UsageError(f"{option} = " + msg[len(field) + 3:]) from None

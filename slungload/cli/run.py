@@ -10,9 +10,9 @@ import sys
 from pathlib import Path
 
 from slungload import validation as check
-from slungload.cli.options import as_option, registry_name
+from slungload.cli.options import as_option, loose
 from slungload.control.registry import controller_class
-from slungload.results import csv_columns, write_atomic, write_files
+from slungload.results import check_folder, csv_columns, write_atomic, write_files
 from slungload.scenario import (
     CONTROLLERS,
     MODELS,
@@ -50,7 +50,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         ),
     )
     p.add_argument("scenario", metavar="SCENARIO", help="built-in name or path of a .toml file")
-    p.add_argument("--controller", choices=CONTROLLERS, default=None, type=registry_name,
+    p.add_argument("--controller", choices=CONTROLLERS, default=None, type=loose(CONTROLLERS),
                    help="controller (default: the scenario's)")
     p.add_argument("--gains", default=None, metavar="PRESET",
                    help="gain preset: tuned (default) or paper (Table 1, for mba and pid)")
@@ -59,15 +59,17 @@ def register(sub: argparse._SubParsersAction) -> None:
                         + ", options allowed as in 'ei(v_tol=0.02)'; designed for "
                         "sqrt(g / r) (default: the scenario's, usually none)")
     p.add_argument("--shaper-tuning", choices=SHAPER_TUNINGS, default="pendulum",
+                   type=loose(SHAPER_TUNINGS),
                    help="design the shaper for the pendulum sqrt(g / r) (default, the paper's "
                         "choice) or for the swing mode identified from the linearised closed "
                         "loop (frequency and damping)")
-    p.add_argument("--model", choices=MODELS, default=None, type=registry_name,
+    p.add_argument("--model", choices=MODELS, default=None, type=loose(MODELS),
                    help="plant model (default newton_euler)")
     p.add_argument("--duration", type=float, default=None, metavar="S",
                    help="simulated time in s (default: the scenario's)")
     p.add_argument("--cable-length", type=float, default=None, metavar="M",
-                   help="override the cable length in m (the shaper is designed for it)")
+                   help="override the cable length in m (a shaper is designed for it, unless "
+                        "the scenario's [shaper] gives a frequency)")
     p.add_argument("--out", default=None, metavar="DIR",
                    help="output folder (default out/SCENARIO_CONTROLLER)")
     p.set_defaults(func=run)
@@ -98,9 +100,11 @@ def run(args: argparse.Namespace) -> int:
     gains = args.gains
     if gains is not None:
         presets = controller_class(args.controller or sc.controller).gains_class.PRESETS
-        check.choice("--gains", gains, presets, error=ScenarioError)
+        gains = check.lookup("--gains", gains, presets, error=ScenarioError)
+    if args.out is not None and not args.out:
+        raise ScenarioError("--out '': must name a folder")
     ctrl_name = args.controller or sc.controller
-    out = Path(args.out) if args.out else Path("out") / f"{sc.name}_{ctrl_name}"
+    out = Path(args.out) if args.out is not None else Path("out") / f"{sc.name}_{ctrl_name}"
     _check_out(out, sc, args.duration)  # before the flight: nothing is written on bad input
     res = run_scenario(sc, controller=args.controller, shaper=args.shaper, params=params,
                        gains=gains, duration=args.duration, model=args.model,
@@ -153,12 +157,8 @@ _CSV_BYTES_PER_VALUE = 18
 
 
 def _check_out(out: Path, sc: Scenario, duration: float | None) -> None:
-    """Refuse an output folder that is a file, and a file the disk cannot hold."""
-    if out.exists() and not out.is_dir():
-        raise ScenarioError(f"--out {check.show(str(out), 240)}: exists and is not a folder")
-    for name in ("trajectory.csv", "metrics.json"):
-        if (out / name).is_dir():
-            raise ScenarioError(f"--out {check.show(str(out), 240)}: {name} there is a folder")
+    """Refuse an output folder that cannot take the files, and a file the disk cannot hold."""
+    check_folder(out, ("trajectory.csv", "metrics.json"))
     dur = duration if duration is not None else sc.duration
     if dur is None:
         dur = sc.trajectory.duration

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 
+from slungload.cli.options import loose
 from slungload.paper.verification import (
     CASES,
     DEFAULT_TOLERANCE,
@@ -45,6 +46,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     sp.add_argument(
         "--case", dest="cases", action="extend", nargs="+", choices=CASES, metavar="CASE",
+        type=loose(CASES),
         help=f"case(s) to run, any of {', '.join(CASES)}; repeatable (default: all)",
     )
     sp.add_argument(

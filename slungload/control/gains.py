@@ -94,10 +94,8 @@ class Gains:
         GainError
             For an unknown preset, listing the known ones.
         """
-        if not isinstance(name, str) or name not in cls.PRESETS:
-            raise GainError(f"gains preset {check.show(name)}: unknown; allowed are "
-                            + ", ".join(repr(k) for k in cls.PRESETS))
-        return cls(**cls.PRESETS[name])
+        key = check.lookup("gains preset", name, cls.PRESETS, error=GainError)
+        return cls(**cls.PRESETS[key])
 
     def to_array(self, params: Params) -> np.ndarray:
         """The flat array the compiled update reads.

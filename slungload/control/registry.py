@@ -83,12 +83,11 @@ def make_gains(name: str, gains: str | dict | Gains = "tuned") -> Gains:
         For an unknown preset or field, a value out of range, or gains of another
         controller; the message names it.
     """
-    cls = controller_class(name).gains_class
+    ctrl = controller_class(name)
+    cls = ctrl.gains_class
     if isinstance(gains, str):
-        if gains not in cls.PRESETS:
-            raise GainError(f"gains preset {show(gains)}: unknown for controller {name!r}; "
-                            "allowed are " + ", ".join(repr(k) for k in cls.PRESETS))
-        return cls.preset(gains)
+        return cls.preset(lookup(f"gains preset of {ctrl.name}", gains, cls.PRESETS,
+                                 error=GainError))
     if isinstance(gains, Gains):
         if not isinstance(gains, cls):
             raise GainError(f"{type(gains).__name__} given for controller {name!r}")

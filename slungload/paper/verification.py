@@ -43,7 +43,7 @@ from slungload.models.lagrange import LagrangeModel, lagrange_inverse_dynamics
 from slungload.models.newton_euler import NewtonEulerModel
 from slungload.models.state import PSI
 from slungload.params import Params, require_params
-from slungload.results import SimResult, write_atomic, write_files
+from slungload.results import SimResult, check_folder, write_atomic, write_files
 from slungload.sim import simulate
 from slungload.trajectories import Circle, Hover, TakeOff, Trajectory
 
@@ -266,10 +266,7 @@ def check_case(name: object) -> str:
     str
         The name stripped and lower-cased.
     """
-    if not isinstance(name, str) or name.strip().lower() not in CASES:
-        raise ValueError(f"case = {name!r}: unknown verification case; allowed are "
-                         f"{', '.join(CASES)}")
-    return name.strip().lower()
+    return check.lookup("case", name, CASES)
 
 
 def _check_params(name: str, params: object, default: Params | None = None) -> Params:
@@ -586,7 +583,4 @@ def check_out_dir(out_dir: str | os.PathLike) -> Path:
     Path
         ``Path(out_dir)``.
     """
-    out = Path(out_dir)
-    if out.exists() and not out.is_dir():
-        raise ValueError(f"--out {str(out)!r}: exists and is not a directory")
-    return out
+    return check_folder(out_dir, (FIG3_NAME, FIG4_NAME, JSON_NAME))

@@ -16,6 +16,9 @@
 - ``MAX_SUBSTEPS``: RK4 steps per control period (1000 is far finer than any stiffness
   of the plant needs; the default, 1, is verified in the tests).
 - ``MAX_RK4_STEPS``: RK4 steps per run (about a quarter of an hour of wall time).
+- ``MAX_POSITION`` (m): a reference stays within 1000 km of the origin on each axis (the
+  model is a flat, local world; beyond, the numbers stop meaning anything long before
+  they overflow).
 - :func:`check_memory`: a run whose arrays would not fit in the memory available is
   refused before anything is allocated, naming what it would need.
 """
@@ -32,6 +35,7 @@ __all__ = [
     "MAX_CONTROL_RATE",
     "MAX_SUBSTEPS",
     "MAX_RK4_STEPS",
+    "MAX_POSITION",
     "available_memory",
     "check_memory",
 ]
@@ -42,6 +46,7 @@ MIN_CONTROL_RATE = 50.0
 MAX_CONTROL_RATE = 100_000.0
 MAX_SUBSTEPS = 1000
 MAX_RK4_STEPS = 10**9
+MAX_POSITION = 1e6
 
 _GIB = 1024.0**3
 

@@ -26,7 +26,7 @@ import numpy as np
 
 from slungload import validation as check
 from slungload.control.base import Controller, ReferenceSample
-from slungload.control.registry import as_controller, compiled_form
+from slungload.control.registry import as_controller, compiled_form, make_controller
 from slungload.environment.base import zero_rows
 from slungload.events import EVENT_NONE, event_from_code
 from slungload.models.base import Model
@@ -37,6 +37,7 @@ from slungload.params import Params
 from slungload.results import SimResult
 from slungload.sim.dispatch import require_current
 from slungload.sim.limits import (
+    MAX_POSITION,
     MAX_RK4_STEPS,
     MAX_SUBSTEPS,
     SINGULARITY_MARGIN_DEG,
@@ -110,8 +111,10 @@ def simulate(
     model : Model or Params, optional
         The plant (a registered model such as :class:`~slungload.NewtonEulerModel`). A
         Params means the Newton-Euler model of it; default the paper's system.
-    controller : Controller, callable or array_like (4,)
-        The controller, a function ``f(t, state, ref) -> U`` or a constant command U.
+    controller : Controller, str, callable or array_like (4,)
+        The controller, a registered controller's name (``"mba"``, ``"pid"``: its tuned
+        gains, on the plant's own parameters), a function ``f(t, state, ref) -> U`` or a
+        constant command U (N, N m).
     reference : Trajectory, optional
         Desired path; default hovering at the initial position.
     duration : float
@@ -138,10 +141,12 @@ def simulate(
     """
     require_current()
     mdl = _as_model(model)
-    ctrl = as_controller(controller)
-    n_state = mdl.layout.size
     duration = check.positive("duration", duration, "s")
     dt = check.positive("dt", dt, "s")
+    if isinstance(controller, str):  # a registered controller by name, on this plant
+        controller = make_controller(controller, mdl.params, dt=dt)
+    ctrl = as_controller(controller)
+    n_state = mdl.layout.size
     substeps = check.integer("substeps", substeps, 1)
     if substeps > MAX_SUBSTEPS:
         raise ValueError(f"substeps = {check.show(substeps)}: must be at most {MAX_SUBSTEPS} "
@@ -156,7 +161,8 @@ def simulate(
     if n_steps * substeps > MAX_RK4_STEPS:
         raise ValueError(f"duration = {duration:g} s: {n_steps:.3g} control periods of "
                          f"{substeps} RK4 steps each exceed the limit of {MAX_RK4_STEPS:.0e} "
-                         "RK4 steps per run; shorten the duration or lengthen dt")
+                         "RK4 steps per run; shorten the duration, lower substeps or "
+                         "lengthen dt")
     every = min(every, n_steps + 1)  # beyond that it keeps the first and last samples alike
     n_out = n_steps // every + 2
     check_memory(f"duration = {duration:g} s", _bytes_needed(n_steps, n_out, n_state),
@@ -169,6 +175,11 @@ def simulate(
     t = np.arange(n_steps + 1) * dt
     ref = reference.evaluate(t)
     ref_packed = np.ascontiguousarray(ref.packed())
+    far = np.flatnonzero(~(np.abs(ref.pos) <= MAX_POSITION).all(axis=1))
+    if far.size:
+        raise ValueError(f"reference: the position {check.show(ref.pos[far[0]])} m at t = "
+                         f"{t[far[0]]:g} s is beyond {MAX_POSITION:g} m from the origin on an "
+                         "axis (the model is a flat, local world)")
     if x0 is None:
         y0 = initial_state(mdl.params, ref.pos[0], ref.yaw[0])
     else:
