@@ -26,6 +26,7 @@ import io
 import math
 import os
 import pickle
+import re
 import resource
 import select
 import signal
@@ -38,6 +39,8 @@ from importlib import resources
 from typing import Any
 
 from hypothesis import strategies as st
+
+from slungload.schema import NAME_PATTERN
 
 REFUSE, ACCEPT, ANY = "refuse", "accept", "any"
 
@@ -467,7 +470,9 @@ def mutated_scenario(draw: st.DrawFn) -> Case:
         else:
             value = draw(st.one_of(_short_text(0, 12), long_strings()))
             norm = value.strip().lower().replace("-", "_")
-            if allowed is None:
+            if sec == "scenario" and key == "name":  # it names the output folder
+                expect = ACCEPT if re.fullmatch(NAME_PATTERN, value) else REFUSE
+            elif allowed is None:
                 expect = ACCEPT if len(value) < 200 else ANY
             elif value in allowed or norm in allowed or any(norm.startswith(a) for a in allowed):
                 expect = ANY

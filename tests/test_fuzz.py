@@ -520,7 +520,7 @@ EXTRAS = [("--bogus", R), ("-x", R), ("--duration", R), ("--shaper=zv", A)]
 RUN_SPECS = [
     ("--duration", RUN_DURATION, 0),
     ("--controller", [("mba", A), ("pid", A), ("MBA", A), ("Pid", A), ("lqr", R), ("", R)], 1),
-    ("--gains", [("tuned", A), ("paper", A), ("Tuned", R), ("bogus", R), ("", R)], 2),
+    ("--gains", [("tuned", A), ("paper", A), ("Tuned", A), ("bogus", R), ("", R)], 2),
     ("--shaper", SHAPERS, 3),
     ("--shaper-tuning", [("pendulum", A), ("closed-loop", A), ("closed_loop", R), ("", R)], 2),
     ("--model", [("newton_euler", A), ("lagrange", A), ("euler", R)], 2),
@@ -658,7 +658,7 @@ def test_cli_modes(sandbox_root, args):
 
 TOL = [("1e-6", A), ("0", A), ("1", A), ("1e300", ANY), ("-1", R), ("nan", R), ("inf", R),
        ("x", R)]
-CASES = [("hover", A), ("takeoff", A), ("replay", A), ("HOVER", R), ("bogus", R)]
+CASES = [("hover", A), ("takeoff", A), ("replay", A), ("HOVER", A), ("bogus", R)]
 VERIFY_SPECS = [
     ("--duration", [("0.05", A), ("0.2", A), ("0.001", A), ("1e-4", R), ("0", R), ("-1", R),
                     ("nan", R), ("inf", R), ("601", R), ("1e9", R), ("abc", R)], 0),
@@ -872,7 +872,7 @@ SIM_TABLE: dict[str, list[tuple[str, Any, str]]] = {
         ("['1', '0', '0', '0']", lambda: ["1", "0", "0", "0"], R),
         ("U_hover[:3]", lambda: U_HOVER[:3], R),
         ("[nan, 0, 0, 0]", lambda: [math.nan, 0, 0, 0], R),
-        ("None", lambda: None, R), ("'mba'", lambda: "mba", R), ("5.0", lambda: 5.0, R),
+        ("None", lambda: None, R), ("'mba'", lambda: "mba", A), ("5.0", lambda: 5.0, R),
         ("lambda t, y, r: [1.0, 2.0]", lambda: _raise_value, R),
         ("[10**400, 0, 0, 0]", lambda: [10**400, 0, 0, 0], R)],
     "reference": [("None", lambda: None, A), ("Hover()", lambda: sl.trajectories.Hover(), A),

@@ -13,6 +13,7 @@ from slungload.cli.options import as_option, loose
 from slungload.control.registry import CONTROLLERS
 from slungload.models.registry import MODELS
 from slungload.params import Params
+from slungload.sim.limits import MAX_CONTROL_RATE
 
 __all__ = ["register", "run"]
 
@@ -76,7 +77,8 @@ def run(args: argparse.Namespace) -> int:
     if args.cable_length is not None:
         with as_option("--cable-length", "cable_length"):
             params = params.replace(cable_length=args.cable_length)
-    dt = check.positive("--dt", args.dt, "s")
+    # any sampling a study may want to look at, unstable ones included (up to 1 s)
+    dt = check.in_range("--dt", args.dt, 1.0 / MAX_CONTROL_RATE, 1.0, "s")
     # without --controller: every controller, or those that have the --gains preset
     ctrls = ((args.controller,) if args.controller else
              tuple(c for c in CONTROLLERS if args.gains is None or args.gains in presets(c)))

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import shutil
 import sys
 from pathlib import Path
@@ -167,7 +168,13 @@ def _check_out(out: Path, sc: Scenario, duration: float | None) -> None:
     rows = dur / sc.dt + 1
     need = rows * len(csv_columns()) * _CSV_BYTES_PER_VALUE
     base = next(p for p in (out, *out.parents) if p.exists())
+    if not os.access(base, os.W_OK | os.X_OK):
+        raise ScenarioError(f"--out {check.show(str(out), 240)}: cannot write under "
+                            f"{check.show(str(base), 240)}")
     free = shutil.disk_usage(base).free
+    if free == 0:
+        raise ScenarioError(f"--out {check.show(str(out), 240)}: no space is free under "
+                            f"{check.show(str(base), 240)}")
     if need > free:
         raise ScenarioError(f"duration = {dur:g} s: trajectory.csv would take about "
                             f"{need / 1e9:.3g} GB and {free / 1e9:.3g} GB are free under "
