@@ -522,7 +522,7 @@ RUN_SPECS = [
     ("--controller", [("mba", A), ("pid", A), ("MBA", A), ("Pid", A), ("lqr", R), ("", R)], 1),
     ("--gains", [("tuned", A), ("paper", A), ("Tuned", A), ("bogus", R), ("", R)], 2),
     ("--shaper", SHAPERS, 3),
-    ("--shaper-tuning", [("pendulum", A), ("closed-loop", A), ("closed_loop", R), ("", R)], 2),
+    ("--shaper-tuning", [("pendulum", A), ("closed-loop", A), ("closed_loop", A), ("", R)], 2),
     ("--model", [("newton_euler", A), ("lagrange", A), ("euler", R)], 2),
     ("--cable-length", CABLE, 4),
     ("--out", OUTS, 0),
