@@ -20,8 +20,10 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from slungload.environment.base import D_FORCE_LOAD, N_D
 from slungload.frames import cable_direction, cable_direction_dot
 from slungload.models._lagrange_generated import (
+    external_input_matrix,
     friction_terms,
     gravity_terms,
     input_matrix,
@@ -78,6 +80,34 @@ def lagrange_accelerations(q: np.ndarray, qd: np.ndarray, U: np.ndarray,
 
 
 @njit(cache=True, error_model="numpy")
+def lagrange_accelerations_external(q: np.ndarray, qd: np.ndarray, U: np.ndarray,
+                                    dv: np.ndarray, p: np.ndarray) -> np.ndarray:
+    """Forward dynamics with the external-input row: ``M qdd = B U + D + E d - V - G``.
+
+    Parameters
+    ----------
+    q, qd : ndarray, shape (8,)
+        Coordinates (m, rad) and rates (m/s, rad/s).
+    U : ndarray, shape (4,)
+        Thrust (N) and body torques (N m).
+    dv : ndarray, shape (N_D,)
+        External-input row: wind (m/s), force on the quadrotor (N), force on the load (N),
+        world frame (:mod:`slungload.environment.base`).
+    p : ndarray
+        Parameter array, ``Params.to_array()``.
+
+    Returns
+    -------
+    ndarray, shape (8,)
+        Generalized accelerations (m/s^2, rad/s^2).
+    """
+    M = mass_matrix(q, p)
+    rhs = (input_matrix(q, p) @ U + friction_terms(q, qd, p)
+           - velocity_terms(q, qd, p) - gravity_terms(q, p)) + external_input_matrix(q, p) @ dv
+    return np.linalg.solve(M, rhs)
+
+
+@njit(cache=True, error_model="numpy")
 def lagrange_cable_tension(q: np.ndarray, qd: np.ndarray, qdd: np.ndarray,
                            p: np.ndarray) -> float:
     """Cable tension implied by a motion (N); negative if the cable would have to push.
@@ -122,7 +152,8 @@ def lagrange_derivative(t: float, y: np.ndarray, u: tuple, d: tuple,
     u : tuple of 4 float
         Thrust (N) and body torques (N m).
     d : tuple of N_D float
-        External-input row (:mod:`slungload.environment.base`); not modelled here.
+        External-input row (:mod:`slungload.environment.base`): wind (m/s, acting through
+        the quadrotor's drag ``k_l``), forces on the quadrotor and on the load (N).
     p : ndarray
         Parameter array, ``Params.to_array()``.
     dy : ndarray, shape (16,)
@@ -138,11 +169,26 @@ def lagrange_derivative(t: float, y: np.ndarray, u: tuple, d: tuple,
     U = np.empty(4)
     for i in range(4):
         U[i] = u[i]
-    qdd = lagrange_accelerations(q, qd, U, p)
+    calm = True
+    for i in range(N_D):
+        calm = calm and d[i] == 0.0
+    if calm:  # the paper's system: exactly as without an environment
+        qdd = lagrange_accelerations(q, qd, U, p)
+        tension = lagrange_cable_tension(q, qd, qdd, p)
+    else:
+        dv = np.empty(N_D)
+        for i in range(N_D):
+            dv[i] = d[i]
+        qdd = lagrange_accelerations_external(q, qd, U, dv, p)
+        n = cable_direction(q[ALPHA], q[BETA])
+        # the load's Newton equation with the external force F_L on it (see the tension)
+        tension = (lagrange_cable_tension(q, qd, qdd, p)
+                   - (n[0] * d[D_FORCE_LOAD] + n[1] * d[D_FORCE_LOAD + 1]
+                      + n[2] * d[D_FORCE_LOAD + 2]))
     for i in range(N_Q):
         dy[i] = qd[i]
         dy[N_Q + i] = qdd[i]
-    return lagrange_cable_tension(q, qd, qdd, p)
+    return tension
 
 
 @njit(cache=True, error_model="numpy")

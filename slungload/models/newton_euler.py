@@ -24,7 +24,7 @@ import math
 import numpy as np
 from numba import njit
 
-from slungload.environment.base import ZERO_ROW
+from slungload.environment.base import D_FORCE_LOAD, D_FORCE_QUADROTOR, D_WIND, ZERO_ROW
 from slungload.frames import (
     body_rate_matrix_dot_sc,
     body_rates_sc,
@@ -111,7 +111,8 @@ def ne_derivative(t: float, y: np.ndarray, u: tuple, d: tuple, p: np.ndarray,
     u : tuple of 4 float
         Thrust (N) and body torques (N m) actually applied.
     d : tuple of N_D float
-        External-input row (:mod:`slungload.environment.base`); not modelled here.
+        External-input row (:mod:`slungload.environment.base`): wind (m/s, acting through
+        the quadrotor's drag ``k_l``), forces on the quadrotor and on the load (N).
     p : ndarray
         Parameter array (``Params.to_array()``).
     dy : ndarray, shape (16,)
@@ -134,10 +135,13 @@ def ne_derivative(t: float, y: np.ndarray, u: tuple, d: tuple, p: np.ndarray,
     ca, sa, cb, sb = math.cos(alpha), math.sin(alpha), math.cos(beta), math.sin(beta)
 
     # --- translation: non-cable force on the quadrotor
+    # (drag on the airspeed, v - wind, and the external force of the environment's row)
     R = rotation_sc(cf, sf, ct, st, math.cos(psi), math.sin(psi))
-    Fx = U1 * R[2] - kl * vx
-    Fy = U1 * R[5] - kl * vy
-    Fz = U1 * R[8] - kl * vz - m * g
+    Fx = U1 * R[2] - kl * (vx - d[D_WIND]) + d[D_FORCE_QUADROTOR]
+    Fy = U1 * R[5] - kl * (vy - d[D_WIND + 1]) + d[D_FORCE_QUADROTOR + 1]
+    Fz = U1 * R[8] - kl * (vz - d[D_WIND + 2]) - m * g + d[D_FORCE_QUADROTOR + 2]
+    # external (non-cable, non-gravity) force on the load
+    Gx, Gy, Gz = d[D_FORCE_LOAD], d[D_FORCE_LOAD + 1], d[D_FORCE_LOAD + 2]
 
     # --- cable tension from the constraint
     nx, ny, nz = cable_direction_sc(ca, sa, cb, sb)
@@ -147,14 +151,18 @@ def ne_derivative(t: float, y: np.ndarray, u: tuple, d: tuple, p: np.ndarray,
     ndz = Jn[2] * alphad + Jn[5] * betad
     nd2 = ndx * ndx + ndy * ndy + ndz * ndz
     mu = m * mL / (m + mL)
-    T = mu * (nx * Fx / m + ny * Fy / m + nz * (Fz / m + g) + r * nd2)
+    # n . (a - a_L) = -r n . n_ddot = r |n_dot|^2, with m a = F - T n and
+    # m_L a_L = T n + G - m_L g e3:
+    # (written so that a calm row, G = 0, gives the calm formula's floats bit for bit)
+    T = mu * (nx * Fx / m + ny * Fy / m + nz * (Fz / m + g) + r * nd2
+              - (nx * Gx + ny * Gy + nz * Gz) / mL)
 
     ax = (Fx - T * nx) / m
     ay = (Fy - T * ny) / m
     az = (Fz - T * nz) / m
-    aLx = T * nx / mL
-    aLy = T * ny / mL
-    aLz = T * nz / mL - g
+    aLx = (T * nx + Gx) / mL
+    aLy = (T * ny + Gy) / mL
+    aLz = (T * nz + Gz) / mL - g
 
     # --- cable angles: r n_ddot = a - a_L, n_ddot = Jn [add, bdd] + h
     h = cable_curvature_sc(ca, sa, cb, sb, alphad, betad)

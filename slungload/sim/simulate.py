@@ -21,13 +21,14 @@ compiled.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import numpy as np
 
 from slungload import validation as check
 from slungload.control.base import Controller, ReferenceSample
 from slungload.control.registry import as_controller, compiled_form, make_controller
-from slungload.environment.base import zero_rows
+from slungload.environment.base import N_D, Disturbance, zero_rows
 from slungload.events import EVENT_NONE, event_from_code
 from slungload.models.base import Model
 from slungload.models.newton_euler import NewtonEulerModel
@@ -73,6 +74,25 @@ def initial_state(params: Params, position: np.ndarray, yaw: float = 0.0) -> np.
     return y
 
 
+def _rows(disturbances: object, t: np.ndarray) -> np.ndarray:
+    """The external-input rows of the run: the disturbances' sum, or one zero row held."""
+    if disturbances is None:
+        return zero_rows(1)  # a calm run: one row of zeros, held (slungload.environment)
+    items = [disturbances] if isinstance(disturbances, Disturbance) else disturbances
+    if not isinstance(items, list | tuple) or not all(
+            isinstance(x, Disturbance) for x in items):
+        raise ValueError(f"disturbances = {check.show(disturbances)}: expected a Disturbance "
+                         "or a list of them (slungload.environment)")
+    rows = zero_rows(t.size) if items else zero_rows(1)
+    for x in items:
+        add = np.asarray(x.sample(t), dtype=float)
+        if add.shape != rows.shape or not np.all(np.isfinite(add)):
+            raise ValueError(f"disturbance {x.name!r}: sample() must give finite rows of shape "
+                             f"{rows.shape}, got {add.shape}")
+        rows += add
+    return rows
+
+
 def _bytes_needed(n_steps: int, n_out: int, n_state: int) -> float:
     """Bytes the run allocates: the time grid and packed reference at every control
     instant, and the recorded samples (state, two commands, tension, index)."""
@@ -103,6 +123,7 @@ def simulate(
     substeps: int = 1,
     singularity_margin_deg: float = SINGULARITY_MARGIN_DEG,
     record_every: int = 1,
+    disturbances: Sequence[Disturbance] | Disturbance | None = None,
 ) -> SimResult:
     """Fly a controller along a reference.
 
@@ -133,6 +154,9 @@ def simulate(
         Keep every ``record_every``-th control instant in the result (and the last one);
         1 (default) keeps all. Larger values save memory and time in Monte Carlo studies;
         the flight itself is the same, its metrics are computed on the kept samples.
+    disturbances : Disturbance or sequence of Disturbance, optional
+        What pushes from outside: wind, gusts, impacts (:mod:`slungload.environment`);
+        their external-input rows add. Default none: a calm run.
 
     Returns
     -------
@@ -165,7 +189,9 @@ def simulate(
                          "lengthen dt")
     every = min(every, n_steps + 1)  # beyond that it keeps the first and last samples alike
     n_out = n_steps // every + 2
-    check_memory(f"duration = {duration:g} s", _bytes_needed(n_steps, n_out, n_state),
+    rows_bytes = 0.0 if disturbances is None else 16.0 * (n_steps + 1) * N_D  # rows, sample
+    check_memory(f"duration = {duration:g} s",
+                 _bytes_needed(n_steps, n_out, n_state) + rows_bytes,
                  "shorten the duration, lengthen dt or keep fewer samples (record_every)")
     if reference is None:
         pos0 = (0.0, 0.0, 2.0) if x0 is None else as_vector("x0", x0, n_state)[:3]
@@ -187,7 +213,7 @@ def simulate(
     lim = math.cos(math.radians(margin))  # |sin(angle)| >= cos(margin) <=> within margin of 90
     p = mdl.p
     mcode = model_code(mdl)
-    d = zero_rows(1)  # a calm run: one row of zeros, held (slungload.environment)
+    d = _rows(disturbances, t)
     out_k = np.empty(n_out, dtype=np.int64)
     out_y = np.empty((n_out, n_state))
     out_Uc = np.empty((n_out, 4))

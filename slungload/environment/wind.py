@@ -1,0 +1,94 @@
+"""Wind: a constant wind and the 1-cosine discrete gust, uniform in space.
+
+The wind is the air's velocity in the world frame (m/s), the same everywhere around the
+vehicle and the load (their distance, a cable's length, is small beside the scale of a gust
+or of turbulence). It acts through drag on the airspeed, ``v - w``: on the quadrotor with
+the paper's linear factor ``k_l`` (eq. 5's friction, read as acting on the airspeed).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from slungload import validation as check
+from slungload.environment.base import D_WIND, N_D, Disturbance
+
+__all__ = ["ConstantWind", "Gust"]
+
+
+class ConstantWind(Disturbance):
+    """A steady, uniform wind.
+
+    Parameters
+    ----------
+    velocity : array_like, shape (3,)
+        Air velocity in the world frame (m/s).
+    """
+
+    name = "constant"
+
+    def __init__(self, velocity: object = (0.0, 0.0, 0.0)) -> None:
+        self.velocity = check.as_vector("velocity", velocity, 3)
+
+    def sample(self, t: np.ndarray) -> np.ndarray:
+        """The wind at every control instant.
+
+        Parameters
+        ----------
+        t : ndarray, shape (N,)
+            Control instants (s).
+
+        Returns
+        -------
+        ndarray, shape (N, N_D)
+            ``velocity`` (m/s) in the wind columns, zeros elsewhere.
+        """
+        rows = np.zeros((np.size(t), N_D))
+        rows[:, D_WIND:D_WIND + 3] = self.velocity
+        return rows
+
+
+class Gust(Disturbance):
+    """The 1-cosine discrete gust (MIL-F-8785C, section 3.7.4).
+
+    ``w(t) = A / 2 (1 - cos(2 pi (t - start) / length))`` for ``start <= t <= start +
+    length``, zero before and after: it rises smoothly from rest to the amplitude ``A`` at
+    mid-length and falls back.
+
+    Parameters
+    ----------
+    amplitude : array_like, shape (3,)
+        Peak air velocity, world frame (m/s).
+    start : float
+        When the gust begins (s), >= 0.
+    length : float
+        How long it lasts (s), > 0.
+    """
+
+    name = "gust"
+
+    def __init__(self, amplitude: object, start: float = 0.0, length: float = 1.0) -> None:
+        self.amplitude = check.as_vector("amplitude", amplitude, 3)
+        self.start = check.nonnegative("start", start, "s")
+        self.length = check.positive("length", length, "s")
+
+    def sample(self, t: np.ndarray) -> np.ndarray:
+        """The gust at every control instant.
+
+        Parameters
+        ----------
+        t : ndarray, shape (N,)
+            Control instants (s).
+
+        Returns
+        -------
+        ndarray, shape (N, N_D)
+            The gust's air velocity (m/s) in the wind columns, zeros elsewhere.
+        """
+        t = np.asarray(t, dtype=float)
+        phase = (t - self.start) / self.length
+        inside = (phase >= 0.0) & (phase <= 1.0)
+        shape = np.where(inside, 0.5 * (1.0 - np.cos(2.0 * np.pi * phase)), 0.0)
+        rows = np.zeros((t.size, N_D))
+        rows[:, D_WIND:D_WIND + 3] = shape[:, None] * self.amplitude
+        return rows

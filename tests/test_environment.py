@@ -1,0 +1,148 @@
+"""The environment: the external-input row read by both models, wind, gusts and impacts.
+
+Expected values come from physics: the two independent models agree on the row's effect;
+a calm row changes nothing, bit for bit; an impulse changes the system's momentum by the
+impulse; the 1-cosine gust has its closed form; a steady wind carries a drifting vehicle
+along at the wind's speed.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from conftest import random_state
+
+import slungload as sl
+from slungload.environment import ConstantWind, ForcePulse, Gust, Impulse, make_disturbance
+from slungload.environment.base import N_D
+from slungload.frames import cable_direction_dot
+from slungload.models.lagrange import lagrange_derivative
+from slungload.models.newton_euler import ne_derivative
+from slungload.models.state import ALPHA, ALPHA_DOT, BETA, BETA_DOT, N_STATE
+
+
+def _derivative(kernel, p, y, U, d):
+    dy = np.empty(N_STATE)
+    T = kernel(0.0, y, tuple(float(u) for u in U), tuple(float(x) for x in d), p, dy)
+    return dy, T
+
+
+def test_both_models_read_the_external_row_alike(rng):
+    """Newton-Euler by hand and Lagrange from SymPy: the same accelerations and tension
+    under random wind and forces, at random states (1e-10 relative)."""
+    params = sl.Params.sadr2014(k_l=0.3, k_r=0.01)  # a drag that the wind acts through
+    p = params.to_array()
+    for _ in range(200):
+        q, qd = random_state(rng)
+        y = np.concatenate([q, qd])
+        U = [rng.uniform(5.0, 15.0), *rng.uniform(-0.2, 0.2, 3)]
+        d = rng.uniform(-3.0, 3.0, N_D)
+        dy_ne, T_ne = _derivative(ne_derivative, p, y, U, d)
+        dy_lg, T_lg = _derivative(lagrange_derivative, p, y, U, d)
+        np.testing.assert_allclose(dy_lg, dy_ne, rtol=1e-10, atol=1e-10 * np.abs(dy_ne).max())
+        assert T_lg == pytest.approx(T_ne, rel=1e-10, abs=1e-12)
+
+
+def test_a_force_on_the_load_along_the_cable_changes_the_tension_only(params):
+    """Hanging at rest, a force F straight down on the load: the tension is m_L g + F and
+    nothing accelerates with the quadrotor held by its thrust (m + m_L) g + F."""
+    p = params.to_array()
+    y = np.zeros(N_STATE)
+    y[2] = 2.0
+    F = 0.7
+    d = np.zeros(N_D)
+    d[8] = -F
+    for kernel in (ne_derivative, lagrange_derivative):
+        dy, T = _derivative(kernel, p, y, [params.hover_thrust + F, 0, 0, 0], d)
+        assert T == pytest.approx(params.m_load * params.g + F, rel=1e-12)
+        np.testing.assert_allclose(dy[8:], 0.0, atol=1e-12)
+
+
+@pytest.mark.parametrize("model", ["newton_euler", "lagrange"])
+def test_a_calm_row_changes_nothing_bit_for_bit(params, model):
+    mdl = sl.models.registry.model_class(model)(params)
+    traj = sl.trajectories.Circle()
+    runs = [sl.simulate(mdl, sl.ModelBasedController(params), traj, 2.0, disturbances=d)
+            for d in (None, [], [ConstantWind([0.0, 0.0, 0.0])], Gust([0.0, 0.0, 0.0]))]
+    for r in runs[1:]:
+        assert np.array_equal(r.state, runs[0].state)
+        assert np.array_equal(r.tension, runs[0].tension)
+
+
+def _momentum(params, state):
+    """m v + m_L v_L (kg m/s), v_L = v - r n_dot."""
+    v = state[:, 8:11]
+    nd = np.array([cable_direction_dot(s[ALPHA], s[BETA], s[ALPHA_DOT], s[BETA_DOT])
+                   for s in state])
+    return params.m * v + params.m_load * (v - params.cable_length * nd)
+
+
+# the vertical part pulls the cable taut: a load kicked up, or a quadrotor kicked down,
+# would slacken it (the taut model ends such a run with the slack_cable event)
+@pytest.mark.parametrize(("target", "I"), [("load", [0.2, -0.1, -0.05]),
+                                           ("quadrotor", [0.2, -0.1, 0.05])])
+def test_an_impulse_changes_the_momentum_by_the_impulse(target, I):
+    """No drag, level, the weight's thrust: only the impulse changes the total momentum."""
+    params = sl.Params.sadr2014(k_l=0.0, k_r=0.0)
+    I = np.array(I)
+    for substeps, rtol in ((1, 1e-7), (8, 1e-11)):
+        res = sl.simulate(params, [params.hover_thrust, 0, 0, 0], None, 3.0,
+                          substeps=substeps, disturbances=[Impulse(I, at=1.0, target=target)])
+        assert res.completed
+        P = _momentum(params, res.state)
+        k = np.searchsorted(res.t, 1.0)
+        np.testing.assert_allclose(P[:k], 0.0, atol=1e-12)  # the weight's thrust, rounded
+        # after the kick the momentum stays what it became ...
+        np.testing.assert_allclose(P[k + 1:], np.broadcast_to(P[k + 1], P[k + 1:].shape),
+                                   rtol=0, atol=1e-12)
+        # ... the impulse, up to RK4's truncation error over the kick's period (a force
+        # of I / dt), which falls as the fourth power of the step
+        np.testing.assert_allclose(P[k + 1], I, rtol=0, atol=rtol * np.linalg.norm(I))
+
+
+def test_the_gust_has_its_closed_form():
+    A = np.array([4.0, -1.0, 0.5])
+    g = Gust(A, start=5.0, length=2.0)
+    t = np.array([0.0, 4.999, 5.0, 5.5, 6.0, 6.5, 7.0, 7.001, 20.0])
+    w = g.sample(t)[:, :3]
+    shape = np.array([0, 0, 0, 0.5, 1.0, 0.5, 0, 0, 0])
+    np.testing.assert_allclose(w, shape[:, None] * A, atol=1e-15)
+    assert not g.sample(t)[:, 3:].any()
+
+
+def test_impacts_deliver_their_impulse_whatever_the_rate():
+    for dt in (1e-3, 2e-3, 1e-2):
+        t = np.arange(0.0, 2.0 + dt / 2, dt)
+        rows = Impulse([0.2, 0, 0], at=0.5).sample(t)
+        assert rows[:-1, 6].sum() * dt == pytest.approx(0.2, rel=1e-12)
+        pulse = ForcePulse([0, 1.5, 0], at=0.5, duration=0.2, target="quadrotor").sample(t)
+        assert pulse[:, 4].sum() * dt == pytest.approx(1.5 * 0.2, rel=1e-9)
+
+
+def test_a_steady_wind_carries_a_drifting_vehicle_along():
+    """With drag on its airspeed and the weight's thrust, the system drifts until it
+    moves with the air: the centre of mass's velocity tends to the wind's."""
+    params = sl.Params.sadr2014(k_l=0.5, k_r=0.0)
+    w = np.array([2.0, -1.0, 0.0])
+    res = sl.simulate(params, [params.hover_thrust, 0, 0, 0], None, 60.0,
+                      disturbances=ConstantWind(w))
+    assert res.completed
+    v_cm = _momentum(params, res.state[-1:])[0] / params.total_mass
+    np.testing.assert_allclose(v_cm, w, atol=1e-3)
+
+
+@pytest.mark.parametrize(("kind", "kwargs", "match"), [
+    ("gust", {"amplitude": [1, 0, 0], "length": -1.0}, r"^length = -1.0: must be > 0"),
+    ("gust", {"amplitude": [1, 0]}, r"^amplitude: expected shape \(3,\)"),
+    ("impulse", {"impulse": [1, 0, 0], "target": "wing"}, r"^target = 'wing': allowed"),
+    ("whirlwind", {}, r"^kind = 'whirlwind': allowed are constant, gust, impulse, force"),
+    ("constant", {"speed": 3.0}, r"^constant: .*speed"),
+])
+def test_bad_disturbances_are_refused_in_one_line(kind, kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        make_disturbance(kind, **kwargs)
+
+
+def test_simulate_refuses_what_is_not_a_disturbance(params):
+    with pytest.raises(ValueError, match=r"^disturbances = 'gust': expected a Disturbance"):
+        sl.simulate(params, [params.hover_thrust, 0, 0, 0], None, 0.1, disturbances="gust")
