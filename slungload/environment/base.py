@@ -14,9 +14,12 @@ indices     name                  meaning
 6, 7, 8     ``force_load``        external force on the load (N)
 ==========  ====================  ===================================================
 
-Today no environment is modelled: the simulator passes a row of zeros (one row, held over
-the whole run: :func:`zero_rows` ``(1)``) and the paper's 8-DOF models read none of it.
-The physics of wind, gusts, turbulence and impacts fills this package. What a new
+A calm run's row is zero (:func:`zero_rows` ``(1)``, held over the whole run), and both
+models then compute the paper's system bit for bit. The wind acts through the quadrotor's
+drag on its airspeed, ``-k_l (v - w)``; the forces act at the quadrotor's centre and at the
+load.
+
+What a new
 environment element (a disturbance) must do:
 
 1. Subclass :class:`Disturbance` and implement :meth:`Disturbance.sample`: given the
@@ -28,13 +31,12 @@ environment element (a disturbance) must do:
 3. Hold each row over one control period, as the command is held: the simulator
    samples at ``t_k = k dt`` and integrates over ``[t_k, t_k + dt)`` with ``d_k``
    (:func:`row_at`; an array of one row is held over the whole run).
-4. Register in :mod:`slungload.environment.registry` (one line: name -> class); copy
+4. Register in :mod:`slungload.environment.registry` (one line: name -> ``"module:Class"``); copy
    :mod:`slungload.environment.template` to start.
 
-Not wired yet: no scenario section reads :data:`~slungload.environment.registry.DISTURBANCES`
-and :func:`slungload.simulate` takes no disturbances (every run is calm). The physics issue
-adds both (``[environment]``, ``[[disturbance]]``) and makes the models read the row; this
-contract is what they will call.
+Wired: :func:`slungload.simulate` takes ``disturbances`` and sums their rows; the
+built-in ones are in :mod:`~slungload.environment.wind` and
+:mod:`~slungload.environment.impacts`. No scenario section reads the registry yet.
 """
 
 from __future__ import annotations
