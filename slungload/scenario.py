@@ -21,6 +21,13 @@ user's own TOML file works the same way. Sections and keys:
 ``[shaper]`` (optional)
     ``kind`` (a shaper name, options allowed: ``"ei(v_tol=0.02)"``), ``damping``,
     ``frequency`` (rad/s; default sqrt(g / r) from the cable length).
+``[environment]`` (optional)
+    ``wind``: a table ``{ kind = "constant", velocity = [...] }`` or ``{ kind = "gust",
+    amplitude = [...], start = ..., length = ... }`` (m/s, s), or several as
+    ``[[environment.wind]]`` (they add).
+``[[disturbance]]`` (optional, any number)
+    An impact: ``at`` (s), ``target`` (``"load"`` or ``"quadrotor"``), and ``impulse``
+    (N s) or ``force`` (N) with ``duration`` (s).
 
 Types and ranges are checked by the schema (:mod:`slungload.schema`, published as JSON
 Schema in ``docs/scenario.schema.json``; ``docs/scenarios.md`` lists them with their
@@ -44,6 +51,7 @@ from slungload import validation as check
 from slungload.control import registry as controllers
 from slungload.control.base import Controller
 from slungload.control.gains import GainError, Gains
+from slungload.environment import Disturbance, make_disturbance
 from slungload.models import registry as models
 from slungload.models.state import ALPHA, BETA
 from slungload.params import ParamError, Params
@@ -115,6 +123,10 @@ class Scenario:
         Plant model, ``"newton_euler"`` or ``"lagrange"``.
     initial : dict
         The ``[initial]`` table: ``position`` (m), ``yaw``, ``alpha``, ``beta`` (rad).
+    disturbances : list of Disturbance
+        The ``[environment]`` winds and the ``[[disturbance]]`` impacts, built.
+    environment_spec : dict
+        Those tables as the file gives them (``environment``, ``disturbance``).
     """
 
     name: str
@@ -131,6 +143,8 @@ class Scenario:
     substeps: int
     model: str
     initial: dict = field(default_factory=dict)
+    disturbances: list = field(default_factory=list)
+    environment_spec: dict = field(default_factory=dict)
 
 
 def _err(src: str, msg: str) -> ScenarioError:
@@ -187,8 +201,41 @@ def load_scenario(scenario: str | Path) -> Scenario:
         controller=ckind, gains=gains, shaper=shaper, duration=meta.duration,
         dt=dt, substeps=meta.substeps,
         model=check.lookup(f"{src}: [scenario] model", meta.model, MODELS, error=ScenarioError),
-        initial=data.get("initial", {}),
+        initial=data.get("initial", {}), disturbances=_disturbances(src, data),
+        environment_spec={k: data[k] for k in ("environment", "disturbance") if k in data},
     )
+
+
+#: The wind kinds an [environment] may give (the impacts are [[disturbance]] tables).
+WIND_KINDS = ("constant", "gust")
+
+
+def _disturbances(src: str, data: dict) -> list[Disturbance]:
+    """The winds of [environment] and the impacts of [[disturbance]], built and checked."""
+    out: list[Disturbance] = []
+    winds = data.get("environment", {}).get("wind")
+    many = isinstance(winds, list)
+    for i, w in enumerate(winds if many else [] if winds is None else [winds]):
+        label = "[environment] wind" + (f"[{i}]" if many else "")
+        spec = dict(w)
+        kind = check.lookup(f"{src}: {label} kind", spec.pop("kind"), WIND_KINDS,
+                            error=ScenarioError)
+        try:
+            out.append(make_disturbance(kind, **spec))
+        except ValueError as exc:
+            raise _err(src, f"{label}: {exc}") from None
+    for i, table in enumerate(data.get("disturbance", [])):
+        label = f"[[disturbance]] number {i + 1}"
+        kinds = [k for k in ("impulse", "force") if k in table]
+        if len(kinds) != 1:
+            raise _err(src, f"{label}: give one of impulse (N s) or force (N, with duration)")
+        if (kinds[0] == "force") != ("duration" in table):
+            raise _err(src, f"{label}: a force needs a duration (s); an impulse has none")
+        try:
+            out.append(make_disturbance(kinds[0], **table))
+        except ValueError as exc:
+            raise _err(src, f"{label}: {exc}") from None
+    return out
 
 
 def _controller_name(field: str, value: Any) -> str:
@@ -263,6 +310,7 @@ def run_scenario(
     duration: float | None = None,
     model: str | None = None,
     shaper_tuning: str = "pendulum",
+    disturbances: list[Disturbance] | None = None,
 ) -> SimResult:
     """Fly a scenario.
 
@@ -295,6 +343,9 @@ def run_scenario(
         ``"closed-loop"``, the swing mode's frequency and damping identified from the
         closed loop (plant and this controller) linearised about hover
         (:func:`slungload.analysis.swing_mode`).
+    disturbances : list of Disturbance, optional
+        Replace the scenario's winds and impacts (:mod:`slungload.environment`); ``[]`` for
+        a calm run. Default: the scenario's.
 
     Returns
     -------
@@ -363,7 +414,9 @@ def run_scenario(
             f"cos beta) = {math.degrees(swing):.4g} deg must be < "
             f"{math.degrees(INITIAL_ANGLE_MAX):g} deg (the load below the quadrotor)")
     try:
-        res = simulate(plant, ctrl, traj, dur, x0=x0, dt=sc.dt, substeps=sc.substeps)
+        dist = sc.disturbances if disturbances is None else disturbances
+        res = simulate(plant, ctrl, traj, dur, x0=x0, dt=sc.dt, substeps=sc.substeps,
+                       disturbances=dist or None)
     except ValueError as exc:
         if duration is None and sc.duration is None and str(exc).startswith("duration ="):
             raise ScenarioError(f"the trajectory's own {exc}; give [scenario] duration or "
@@ -379,6 +432,8 @@ def run_scenario(
         "gains": gains_used,
         "params": p.as_dict(),
         "trajectory": sc.trajectory_spec,
+        "environment": sc.environment_spec if disturbances is None else
+        [type(x).__name__ for x in disturbances],
     })
     return res
 

@@ -137,6 +137,32 @@ class ShaperTable(_Table):
     frequency: float | None = _num("rad/s", "Design frequency; default sqrt(g / r)", gt=0.0)
 
 
+class WindTable(BaseModel):
+    """A wind: ``kind`` (``constant``, ``gust``) and that kind's arguments (checked by it)."""
+
+    model_config = ConfigDict(strict=True, extra="allow", allow_inf_nan=False)
+    kind: str = Field(description="constant (velocity) or gust (amplitude, start, length)")
+
+
+class EnvironmentTable(_Table):
+    """``[environment]``: the wind, one table or several (``[[environment.wind]]``)."""
+
+    wind: WindTable | list[WindTable] | None = Field(
+        None, description="Uniform wind (m/s): a table, or an array of tables whose winds add")
+
+
+class DisturbanceTable(_Table):
+    """``[[disturbance]]``: an impact, an impulse or a force pulse on the load or quadrotor."""
+
+    at: float = _num("s", "When", 0.0, ge=0.0)
+    target: str = Field("load", description="load or quadrotor")
+    impulse: Annotated[list[float], Field(min_length=3, max_length=3, description=(
+        "Impulse [Ix, Iy, Iz] (N s), world frame"))] | None = None
+    force: Annotated[list[float], Field(min_length=3, max_length=3, description=(
+        "Force [Fx, Fy, Fz] (N), world frame, for duration"))] | None = None
+    duration: float | None = _num("s", "How long the force lasts", gt=0.0)
+
+
 class ScenarioFile(_Table):
     """A whole scenario file, one attribute per section.
 
@@ -154,6 +180,11 @@ class ScenarioFile(_Table):
         ``[controller]``: ``kind`` and ``gains``.
     shaper : ShaperTable or None
         ``[shaper]``: ``kind``, ``damping``, ``frequency`` (rad/s).
+    environment : EnvironmentTable
+        ``[environment]``: ``wind``, one table or an array of them.
+    disturbance : list of DisturbanceTable
+        ``[[disturbance]]``: impacts, each ``at`` (s), ``target``, and ``impulse`` (N s) or
+        ``force`` (N) with ``duration`` (s).
     """
 
     model_config = ConfigDict(strict=True, extra="forbid", allow_inf_nan=False,
@@ -164,6 +195,8 @@ class ScenarioFile(_Table):
     trajectory: TrajectoryTable
     controller: ControllerTable
     shaper: ShaperTable | None = None
+    environment: EnvironmentTable = Field(default_factory=EnvironmentTable)
+    disturbance: list[DisturbanceTable] = Field(default_factory=list)
 
 
 #: What each kind of pydantic error says is allowed.
@@ -296,10 +329,11 @@ def _table_of(path: tuple) -> type[BaseModel] | None:
 
 
 def _field(path: tuple) -> Any:
-    table = _table_of(path[:1])
-    if table is None or len(path) < 2:
+    keys = [p for p in path if not isinstance(p, int)]  # [[arrays]] of tables: their keys
+    table = _table_of(tuple(keys[:1]))
+    if table is None or len(keys) < 2:
         return None
-    return table.model_fields.get(path[1])
+    return table.model_fields.get(keys[1])
 
 
 def _extra(path: tuple) -> dict:

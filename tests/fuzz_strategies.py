@@ -513,7 +513,7 @@ def mutated_scenario(draw: st.DrawFn) -> Case:
             st.sampled_from(["Scenario", "param", "controllers", "shapers", "initial ",
                              "trajectory.extra"]),
             long_strings(),
-        ).filter(lambda k: k not in SECTIONS))
+        ).filter(lambda k: k not in (*SECTIONS, "environment", "disturbance")))
         value = draw(st.one_of(st.just({"a": 1.0}), st.just({}), FINITE, strings(),
                                st.just([{"a": 1}])))
         doc[key] = value

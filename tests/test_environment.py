@@ -146,3 +146,67 @@ def test_bad_disturbances_are_refused_in_one_line(kind, kwargs, match):
 def test_simulate_refuses_what_is_not_a_disturbance(params):
     with pytest.raises(ValueError, match=r"^disturbances = 'gust': expected a Disturbance"):
         sl.simulate(params, [params.hover_thrust, 0, 0, 0], None, 0.1, disturbances="gust")
+
+
+# ------------------------------------------------------------------ scenarios
+def test_the_kick_scenario_swings_the_load_as_a_struck_pendulum():
+    """A sideways impulse I on the hanging load gives it v0 = I / m_L (the cable, vertical,
+    transmits nothing sideways during the blow); the MBA holds the quadrotor nearly still,
+    so the load swings as a pendulum struck at rest: amplitude 2 asin(v0 / (2 sqrt(g r)))."""
+    res = sl.run_scenario("kick")
+    p = res.params
+    v0 = 0.2 / p.m_load
+    amplitude = np.degrees(2.0 * np.arcsin(v0 / (2.0 * np.sqrt(p.g * p.cable_length))))
+    before = res.t < 1.0
+    assert res.swing_deg[before].max() == 0.0
+    assert res.swing_deg.max() == pytest.approx(amplitude, rel=0.01)
+    calm = sl.run_scenario("kick", disturbances=[])
+    assert calm.swing_deg.max() == 0.0
+
+
+BASE_TOML = """\
+[scenario]
+duration = 0.5
+[trajectory]
+kind = "hover"
+position = [0.0, 0.0, 2.0]
+[controller]
+kind = "mba"
+"""
+
+
+@pytest.mark.parametrize(("extra", "needle"), [
+    ('[environment]\nwind = { kind = "tornado" }\n',
+     "[environment] wind kind = 'tornado': allowed are constant, gust"),
+    ('[environment]\nwind = { kind = "gust", amplitude = [1.0, 0.0, 0.0], length = -2.0 }\n',
+     "[environment] wind: length = -2.0: must be > 0 (s)"),
+    ('[[environment.wind]]\nkind = "constant"\nvelocity = [1.0, 0.0]\n',
+     "[environment] wind[0]: velocity: expected shape (3,)"),
+    ("[[disturbance]]\nat = 1.0\nforce = [1.0, 0.0, 0.0]\n",
+     "[[disturbance]] number 1: a force needs a duration (s)"),
+    ("[[disturbance]]\nat = 1.0\nimpulse = [1.0, 0.0, 0.0]\nduration = 0.1\n",
+     "an impulse has none"),
+    ("[[disturbance]]\nat = -1.0\nimpulse = [1.0, 0.0, 0.0]\n",
+     "[disturbance][0].at = -1.0: must be >= 0 (s)"),
+    ('[[disturbance]]\nimpulse = [1.0, 0.0, 0.0]\ntarget = "wing"\n',
+     "target = 'wing': allowed are load, quadrotor"),
+])
+def test_bad_environments_in_a_file_are_refused(tmp_path, capsys, extra, needle):
+    from conftest import assert_one_error_line, cli
+
+    path = tmp_path / "env.toml"
+    path.write_text(BASE_TOML + extra, encoding="utf-8")
+    out = tmp_path / "out"
+    rc, stdout, err = cli(["run", str(path), "--out", str(out)], capsys)
+    assert_one_error_line(rc, stdout, err, needle)
+    assert not out.exists()
+
+
+def test_winds_in_a_file_add(tmp_path):
+    path = tmp_path / "w.toml"
+    path.write_text(BASE_TOML + '[[environment.wind]]\nkind = "constant"\n'
+                    "velocity = [1.0, 0.0, 0.0]\n[[environment.wind]]\nkind = \"Gust\"\n"
+                    "amplitude = [0.0, 2.0, 0.0]\nstart = 0.0\nlength = 1.0\n",
+                    encoding="utf-8")
+    sc = sl.load_scenario(path)
+    assert [type(d).__name__ for d in sc.disturbances] == ["ConstantWind", "Gust"]

@@ -118,6 +118,7 @@ def run(args: argparse.Namespace) -> int:
     metrics["identified_swing_mode"] = res.info.get("identified_swing_mode")
     metrics["params"] = res.info.get("params")  # everything needed to fly it again
     metrics["trajectory"] = res.info.get("trajectory")
+    metrics["environment"] = res.info.get("environment")
     text = json.dumps(metrics, indent=2) + "\n"
     write_files(out, {"trajectory.csv": res.to_csv,
                       "metrics.json": lambda path: write_atomic(path, text)})
