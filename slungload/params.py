@@ -22,11 +22,12 @@ G_STANDARD = 9.80665
 
 # Layout of the flat float64 array that compiled code reads (``Params.to_array``).
 # Module-level integers, so that numba treats them as compile-time constants.
-I_M, I_ML, I_ARM, I_R, I_JX, I_JY, I_JZ, I_G, I_KL, I_KR, I_KT, I_KQ, I_WMIN, I_WMAX = range(14)
+(I_M, I_ML, I_ARM, I_R, I_JX, I_JY, I_JZ, I_G, I_KL, I_KR, I_KT, I_KQ, I_WMIN, I_WMAX,
+ I_CDL) = range(15)
 P_INDEX = {
     "m": I_M, "m_load": I_ML, "arm_length": I_ARM, "cable_length": I_R,
     "Jx": I_JX, "Jy": I_JY, "Jz": I_JZ, "g": I_G, "k_l": I_KL, "k_r": I_KR,
-    "k_T": I_KT, "k_Q": I_KQ, "w_min": I_WMIN, "w_max": I_WMAX,
+    "k_T": I_KT, "k_Q": I_KQ, "w_min": I_WMIN, "w_max": I_WMAX, "load_drag": I_CDL,
 }
 N_PARAM_ARRAY = len(P_INDEX)
 
@@ -40,13 +41,15 @@ UNITS = {
     "m": "kg", "m_load": "kg", "arm_length": "m", "cable_length": "m", "g": "m/s^2",
     "k_l": "N s/m", "k_r": "N m s/rad", "C_T": "", "C_Q": "", "rho": "kg/m^3",
     "prop_radius": "m", "rotor_speed_min": "rad/s", "rotor_speed_max": "rad/s",
+    "load_drag_coefficient": "", "load_diameter": "m",
 }
 
 #: Scalar fields that must be > 0, and those that must be >= 0 (the scenario schema reads
 #: these too).
 POSITIVE = ("m", "m_load", "arm_length", "cable_length", "g", "C_T", "C_Q", "rho",
             "prop_radius", "rotor_speed_max")
-NONNEGATIVE = ("k_l", "k_r", "rotor_speed_min")
+NONNEGATIVE = ("k_l", "k_r", "rotor_speed_min", "load_drag_coefficient")
+POSITIVE = (*POSITIVE, "load_diameter")
 #: The range of each scalar field and of the principal moments of inertia (closed
 #: intervals, the field's unit): far beyond any multirotor, from a 1 mg insect-scale
 #: vehicle to a 10 t lifter, but no wider, so that every derived number (rotor constants,
@@ -57,6 +60,7 @@ RANGES = {
     "C_T": (1e-9, 100.0), "C_Q": (1e-9, 100.0), "rho": (1e-6, 1e4),
     "prop_radius": (1e-4, 100.0), "rotor_speed_min": (0.0, 1e6),
     "rotor_speed_max": (1e-3, 1e6), "inertia": (1e-12, 1e6),
+    "load_drag_coefficient": (0.0, 10.0), "load_diameter": (1e-4, 100.0),
 }
 
 
@@ -91,6 +95,13 @@ class Params:
         Propeller radius R (m).
     rotor_speed_min, rotor_speed_max : float
         Rotor speed limits (rad/s) applied at the actuator, ``0 <= min < max``.
+    load_drag_coefficient : float
+        Drag coefficient C_d of the load, a sphere (dimensionless): the air pushes it
+        with ``-1/2 rho C_d A |v_rel| v_rel``, ``A = pi (d / 2)^2``, ``v_rel`` its velocity
+        relative to the wind. Default 0: the paper's assumption (viii), no drag on the
+        load (a smooth sphere has C_d of about 0.47).
+    load_diameter : float
+        The load's diameter d (m), for its frontal area; default 0.1.
     """
 
     m: float
@@ -107,6 +118,8 @@ class Params:
     prop_radius: float = 0.1
     rotor_speed_min: float = 0.0
     rotor_speed_max: float = 1200.0
+    load_drag_coefficient: float = 0.0
+    load_diameter: float = 0.1
 
     def __post_init__(self) -> None:
         for name in (*POSITIVE, *NONNEGATIVE):
@@ -185,6 +198,8 @@ class Params:
             prop_radius=0.1,
             rotor_speed_min=0.0,
             rotor_speed_max=1200.0,
+            load_drag_coefficient=0.0,
+            load_diameter=0.1,
         )
         allowed = {f.name for f in fields(cls) if not f.name.startswith("_")}
         for key in overrides:
@@ -229,6 +244,12 @@ class Params:
         return self.C_Q * 4.0 * self.rho * self.prop_radius**5 / math.pi**3
 
     @property
+    def load_drag(self) -> float:
+        """The load's drag factor 1/2 rho C_d A (kg/m): drag ``-load_drag |v_rel| v_rel``."""
+        return 0.5 * self.rho * self.load_drag_coefficient * math.pi * (
+            0.5 * self.load_diameter) ** 2
+
+    @property
     def total_mass(self) -> float:
         """m + m_load (kg)."""
         return self.m + self.m_load
@@ -260,7 +281,8 @@ class Params:
         -------
         ndarray, shape (N_PARAM_ARRAY,)
             The fields in SI units, with the derived ``k_T`` and ``k_Q`` in place of
-            C_T, C_Q, rho and the propeller radius.
+            C_T, C_Q, rho and the propeller radius, and the load's drag factor
+            ``load_drag`` (kg/m) in place of its coefficient and diameter.
         """
         a = np.empty(N_PARAM_ARRAY)
         a[P_INDEX["m"]] = self.m
@@ -275,6 +297,7 @@ class Params:
         a[P_INDEX["k_Q"]] = self.k_Q
         a[P_INDEX["w_min"]] = self.rotor_speed_min
         a[P_INDEX["w_max"]] = self.rotor_speed_max
+        a[P_INDEX["load_drag"]] = self.load_drag
         return a
 
     def as_dict(self) -> dict:

@@ -21,6 +21,9 @@ user's own TOML file works the same way. Sections and keys:
 ``[shaper]`` (optional)
     ``kind`` (a shaper name, options allowed: ``"ei(v_tol=0.02)"``), ``damping``,
     ``frequency`` (rad/s; default sqrt(g / r) from the cable length).
+``[load]`` (optional)
+    ``drag_coefficient`` (C_d, default 0: no drag, the paper's assumption) and
+    ``diameter`` (m) of the load, a sphere.
 ``[environment]`` (optional)
     ``wind``: a table ``{ kind = "constant", velocity = [...] }`` or ``{ kind = "gust",
     amplitude = [...], start = ..., length = ... }`` (m/s, s), or several as
@@ -175,8 +178,9 @@ def load_scenario(scenario: str | Path) -> Scenario:
     except schema.SchemaError as exc:
         raise ScenarioError(str(exc)) from None
     meta = doc.scenario
+    load = {f"load_{k}": v for k, v in data.get("load", {}).items()}
     try:
-        params = Params.sadr2014(**data.get("params", {}))
+        params = Params.sadr2014(**data.get("params", {}), **load)
     except ParamError as exc:
         raise _err(src, f"[params] {exc}") from None
     tspec = dict(data["trajectory"])

@@ -83,6 +83,8 @@ class ScenarioTable(_Table):
 def _params_table() -> type[_Table]:
     specs: dict[str, Any] = {}
     for f in fields(Params):
+        if f.name.startswith("load_"):  # the [load] section's
+            continue
         if f.name == "inertia":
             low, high = RANGES["inertia"]
             specs[f.name] = (
@@ -137,6 +139,17 @@ class ShaperTable(_Table):
     frequency: float | None = _num("rad/s", "Design frequency; default sqrt(g / r)", gt=0.0)
 
 
+class LoadTable(_Table):
+    """``[load]``: the load's aerodynamics (a sphere; its mass is ``[params] m_load``)."""
+
+    drag_coefficient: float = _num("", "Drag coefficient C_d; 0, the paper's assumption "
+                                   "(viii), is no drag", 0.0,
+                                   ge=RANGES["load_drag_coefficient"][0],
+                                   le=RANGES["load_drag_coefficient"][1])
+    diameter: float = _num("m", "Diameter, for the frontal area", 0.1,
+                           ge=RANGES["load_diameter"][0], le=RANGES["load_diameter"][1])
+
+
 class WindTable(BaseModel):
     """A wind: ``kind`` (``constant``, ``gust``) and that kind's arguments (checked by it)."""
 
@@ -180,6 +193,8 @@ class ScenarioFile(_Table):
         ``[controller]``: ``kind`` and ``gains``.
     shaper : ShaperTable or None
         ``[shaper]``: ``kind``, ``damping``, ``frequency`` (rad/s).
+    load : LoadTable
+        ``[load]``: ``drag_coefficient``, ``diameter`` (m).
     environment : EnvironmentTable
         ``[environment]``: ``wind``, one table or an array of them.
     disturbance : list of DisturbanceTable
@@ -195,6 +210,7 @@ class ScenarioFile(_Table):
     trajectory: TrajectoryTable
     controller: ControllerTable
     shaper: ShaperTable | None = None
+    load: LoadTable = Field(default_factory=LoadTable)
     environment: EnvironmentTable = Field(default_factory=EnvironmentTable)
     disturbance: list[DisturbanceTable] = Field(default_factory=list)
 

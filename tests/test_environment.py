@@ -30,7 +30,9 @@ def _derivative(kernel, p, y, U, d):
 def test_both_models_read_the_external_row_alike(rng):
     """Newton-Euler by hand and Lagrange from SymPy: the same accelerations and tension
     under random wind and forces, at random states (1e-10 relative)."""
-    params = sl.Params.sadr2014(k_l=0.3, k_r=0.01)  # a drag that the wind acts through
+    # drags that the wind acts through, on the quadrotor and on the load
+    params = sl.Params.sadr2014(k_l=0.3, k_r=0.01, load_drag_coefficient=0.47,
+                                load_diameter=0.3)
     p = params.to_array()
     for _ in range(200):
         q, qd = random_state(rng)
@@ -210,3 +212,32 @@ def test_winds_in_a_file_add(tmp_path):
                     encoding="utf-8")
     sc = sl.load_scenario(path)
     assert [type(d).__name__ for d in sc.disturbances] == ["ConstantWind", "Gust"]
+
+
+@pytest.mark.parametrize("model", ["newton_euler", "lagrange"])
+def test_a_steady_wind_holds_the_load_at_the_drag_angle(model):
+    """Hovering in a steady wind V, the load at rest feels the drag D = 1/2 rho C_d A V^2
+    downwind: the cable settles at atan(D / (m_L g)) from the vertical, the load downwind
+    (beta < 0 for a wind along +x). The drag also damps the swing, so it gets there."""
+    params = sl.Params.sadr2014(load_drag_coefficient=0.47, load_diameter=0.3)
+    V = 4.0
+    mdl = sl.models.registry.model_class(model)(params)
+    res = sl.simulate(mdl, sl.ModelBasedController(params), sl.trajectories.Hover((0, 0, 2)),
+                      80.0, disturbances=ConstantWind([V, 0.0, 0.0]))
+    assert res.completed
+    D = params.load_drag * V**2
+    angle = np.arctan(D / (params.m_load * params.g))
+    assert res.state[-1, BETA] == pytest.approx(-angle, abs=1e-6)
+    assert res.state[-1, ALPHA] == pytest.approx(0.0, abs=1e-9)
+
+
+def test_load_drag_from_a_file(tmp_path):
+    path = tmp_path / "d.toml"
+    path.write_text(BASE_TOML + "[load]\ndrag_coefficient = 0.47\ndiameter = 0.3\n",
+                    encoding="utf-8")
+    p = sl.load_scenario(path).params
+    assert p.load_drag == pytest.approx(0.5 * 1.225 * 0.47 * np.pi * 0.15**2, rel=1e-15)
+    path.write_text(BASE_TOML + "[load]\ndrag_coefficient = -1.0\n", encoding="utf-8")
+    with pytest.raises(ValueError, match=r"\[load\] drag_coefficient = -1.0: must be in "
+                                         r"\[0, 10\]"):
+        sl.load_scenario(path)

@@ -20,7 +20,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from slungload.environment.base import D_FORCE_LOAD, N_D
+from slungload.environment.base import D_FORCE_LOAD, D_WIND, N_D
 from slungload.frames import cable_direction, cable_direction_dot
 from slungload.models._lagrange_generated import (
     external_input_matrix,
@@ -34,7 +34,7 @@ from slungload.models._lagrange_generated import (
 )
 from slungload.models.base import Model
 from slungload.models.state import ALPHA, BETA, N_Q, N_STATE, TAUT_CABLE
-from slungload.params import I_G, I_ML, I_R
+from slungload.params import I_CDL, I_G, I_ML, I_R
 from slungload.validation import as_vector
 
 __all__ = [
@@ -169,7 +169,7 @@ def lagrange_derivative(t: float, y: np.ndarray, u: tuple, d: tuple,
     U = np.empty(4)
     for i in range(4):
         U[i] = u[i]
-    calm = True
+    calm = p[I_CDL] == 0.0
     for i in range(N_D):
         calm = calm and d[i] == 0.0
     if calm:  # the paper's system: exactly as without an environment
@@ -179,12 +179,18 @@ def lagrange_derivative(t: float, y: np.ndarray, u: tuple, d: tuple,
         dv = np.empty(N_D)
         for i in range(N_D):
             dv[i] = d[i]
+        if p[I_CDL] > 0.0:  # the load's drag joins the force on it
+            E = external_input_matrix(q, p)
+            JL = np.ascontiguousarray(E[:, D_FORCE_LOAD:D_FORCE_LOAD + 3].T)  # E holds J_L^T
+            vL = JL @ np.ascontiguousarray(qd)
+            rel = vL - dv[D_WIND:D_WIND + 3]
+            dv[D_FORCE_LOAD:D_FORCE_LOAD + 3] -= p[I_CDL] * np.sqrt(np.sum(rel * rel)) * rel
         qdd = lagrange_accelerations_external(q, qd, U, dv, p)
         n = cable_direction(q[ALPHA], q[BETA])
         # the load's Newton equation with the external force F_L on it (see the tension)
         tension = (lagrange_cable_tension(q, qd, qdd, p)
-                   - (n[0] * d[D_FORCE_LOAD] + n[1] * d[D_FORCE_LOAD + 1]
-                      + n[2] * d[D_FORCE_LOAD + 2]))
+                   - (n[0] * dv[D_FORCE_LOAD] + n[1] * dv[D_FORCE_LOAD + 1]
+                      + n[2] * dv[D_FORCE_LOAD + 2]))
     for i in range(N_Q):
         dy[i] = qd[i]
         dy[N_Q + i] = qdd[i]

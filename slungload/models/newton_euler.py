@@ -53,7 +53,7 @@ from slungload.models.state import (
     VY,
     VZ,
 )
-from slungload.params import I_G, I_JX, I_JY, I_JZ, I_KL, I_KR, I_M, I_ML, I_R
+from slungload.params import I_CDL, I_G, I_JX, I_JY, I_JZ, I_KL, I_KR, I_M, I_ML, I_R
 
 __all__ = ["NewtonEulerModel", "ne_derivative", "ne_accelerations", "attitude_accelerations"]
 
@@ -150,6 +150,15 @@ def ne_derivative(t: float, y: np.ndarray, u: tuple, d: tuple, p: np.ndarray,
     ndy = Jn[1] * alphad + Jn[4] * betad
     ndz = Jn[2] * alphad + Jn[5] * betad
     nd2 = ndx * ndx + ndy * ndy + ndz * ndz
+    cdl = p[I_CDL]
+    if cdl > 0.0:  # the load's drag on its airspeed, v_L - w with v_L = v - r n_dot
+        rx = vx - r * ndx - d[D_WIND]
+        ry = vy - r * ndy - d[D_WIND + 1]
+        rz = vz - r * ndz - d[D_WIND + 2]
+        k = cdl * math.sqrt(rx * rx + ry * ry + rz * rz)
+        Gx -= k * rx
+        Gy -= k * ry
+        Gz -= k * rz
     mu = m * mL / (m + mL)
     # n . (a - a_L) = -r n . n_ddot = r |n_dot|^2, with m a = F - T n and
     # m_L a_L = T n + G - m_L g e3:
