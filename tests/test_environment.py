@@ -241,3 +241,15 @@ def test_load_drag_from_a_file(tmp_path):
     with pytest.raises(ValueError, match=r"\[load\] drag_coefficient = -1.0: must be in "
                                          r"\[0, 10\]"):
         sl.load_scenario(path)
+
+
+def test_the_gust_scenario_swings_within_the_pulse_bounds():
+    """An undamped oscillator under a smooth pulse load swings at most twice, and (for a
+    pulse longer than half its period) at least once, the static response to the peak
+    load (the shock spectrum's bounds). Here the peak load is the drag of the 4 m/s gust
+    on the load at rest, D = 1/2 rho C_d A V^2, whose static cable angle is atan(D / (m_L g))."""
+    res = sl.run_scenario("gust")
+    p = res.params
+    static = np.degrees(np.arctan(p.load_drag * 4.0**2 / (p.m_load * p.g)))
+    assert res.swing_deg[res.t < 2.0].max() == 0.0
+    assert static < res.swing_deg.max() < 2.0 * static

@@ -60,7 +60,8 @@ def read_csv(path: Path) -> tuple[list[str], np.ndarray]:
 # --------------------------------------------------------------------- 1. built-in scenarios
 def test_builtin_scenarios_listed() -> None:
     assert sorted(builtin_scenarios()) == sorted(
-        ["hover", "takeoff", "linear", "circle", "line_curve_line", "square", "kick"])
+        ["hover", "takeoff", "linear", "circle", "line_curve_line", "square", "kick",
+         "gust"])
 
 
 @pytest.mark.parametrize("name", ["hover", "takeoff", "linear", "circle", "line_curve_line",
