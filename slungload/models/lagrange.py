@@ -73,38 +73,15 @@ def lagrange_accelerations(q: np.ndarray, qd: np.ndarray, U: np.ndarray,
     ndarray, shape (8,)
         Generalized accelerations (m/s^2, rad/s^2).
     """
-    M = mass_matrix(q, p)
-    rhs = (input_matrix(q, p) @ U + friction_terms(q, qd, p)
-           - velocity_terms(q, qd, p) - gravity_terms(q, p))
-    return np.linalg.solve(M, rhs)
+    return np.linalg.solve(mass_matrix(q, p), _generalized_force(q, qd, U, p))
 
 
 @njit(cache=True, error_model="numpy")
-def lagrange_accelerations_external(q: np.ndarray, qd: np.ndarray, U: np.ndarray,
-                                    dv: np.ndarray, p: np.ndarray) -> np.ndarray:
-    """Forward dynamics with the external-input row: ``M qdd = B U + D + E d - V - G``.
-
-    Parameters
-    ----------
-    q, qd : ndarray, shape (8,)
-        Coordinates (m, rad) and rates (m/s, rad/s).
-    U : ndarray, shape (4,)
-        Thrust (N) and body torques (N m).
-    dv : ndarray, shape (N_D,)
-        External-input row: wind (m/s), force on the quadrotor (N), force on the load (N),
-        world frame (:mod:`slungload.environment.base`).
-    p : ndarray
-        Parameter array, ``Params.to_array()``.
-
-    Returns
-    -------
-    ndarray, shape (8,)
-        Generalized accelerations (m/s^2, rad/s^2).
-    """
-    M = mass_matrix(q, p)
-    rhs = (input_matrix(q, p) @ U + friction_terms(q, qd, p)
-           - velocity_terms(q, qd, p) - gravity_terms(q, p)) + external_input_matrix(q, p) @ dv
-    return np.linalg.solve(M, rhs)
+def _generalized_force(q: np.ndarray, qd: np.ndarray, U: np.ndarray,
+                       p: np.ndarray) -> np.ndarray:
+    """``B U + D - V - G`` (N for x, y, z; N m for the angles): all but the environment's."""
+    return (input_matrix(q, p) @ U + friction_terms(q, qd, p)
+            - velocity_terms(q, qd, p) - gravity_terms(q, p))
 
 
 @njit(cache=True, error_model="numpy")
@@ -179,13 +156,14 @@ def lagrange_derivative(t: float, y: np.ndarray, u: tuple, d: tuple,
         dv = np.empty(N_D)
         for i in range(N_D):
             dv[i] = d[i]
+        E = external_input_matrix(q, p)
         if p[I_CDL] > 0.0:  # the load's drag joins the force on it
-            E = external_input_matrix(q, p)
             JL = np.ascontiguousarray(E[:, D_FORCE_LOAD:D_FORCE_LOAD + 3].T)  # E holds J_L^T
             vL = JL @ np.ascontiguousarray(qd)
             rel = vL - dv[D_WIND:D_WIND + 3]
             dv[D_FORCE_LOAD:D_FORCE_LOAD + 3] -= p[I_CDL] * np.sqrt(np.sum(rel * rel)) * rel
-        qdd = lagrange_accelerations_external(q, qd, U, dv, p)
+        # M qdd = B U + D - V - G + E d
+        qdd = np.linalg.solve(mass_matrix(q, p), _generalized_force(q, qd, U, p) + E @ dv)
         n = cable_direction(q[ALPHA], q[BETA])
         # the load's Newton equation with the external force F_L on it (see the tension)
         tension = (lagrange_cable_tension(q, qd, qdd, p)
