@@ -10,9 +10,11 @@ import json
 import math
 import os
 import tempfile
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TextIO
 
 import numpy as np
 
@@ -64,11 +66,21 @@ def write_atomic(path: str | os.PathLike, text: str) -> None:
     text : str
         The contents, written as UTF-8 with ``\\n`` line endings.
     """
-    path = Path(path)
+    with _replacing(Path(path)) as fh:
+        fh.write(text)
+
+
+@contextmanager
+def _replacing(path: Path) -> Iterator[TextIO]:
+    """A text file to write that replaces ``path`` only once it is complete.
+
+    The file is a temporary one in the same folder, moved into place with ``os.replace``
+    when the block ends; if the block raises, it is removed and ``path`` is untouched.
+    """
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
         with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as fh:
-            fh.write(text)
+            yield fh
         os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes 0600; give the usual mode
         os.replace(tmp, path)
     except BaseException:
@@ -102,10 +114,10 @@ def check_folder(out_dir: str | os.PathLike, names: Iterable[str] = ()) -> Path:
         raise ValueError("output folder '': must name a folder")
     out = Path(out_dir)
     if out.exists() and not out.is_dir():
-        raise ValueError(f"output folder {_shown(out)}: exists and is not a folder")
+        raise ValueError(f"output folder {check.show(str(out), 240)}: exists and is not a folder")
     for name in names:
         if (out / name).is_dir():
-            raise ValueError(f"output folder {_shown(out)}: {name} there is a folder")
+            raise ValueError(f"output folder {check.show(str(out), 240)}: {name} there is a folder")
     return out
 
 
@@ -141,8 +153,8 @@ def write_files(out_dir: str | os.PathLike,
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
-        raise ValueError(f"output folder {_shown(out)}: cannot create it ({exc.strerror})") \
-            from None
+        raise ValueError(f"output folder {check.show(str(out), 240)}: cannot create it "
+                         f"({exc.strerror})") from None
     temps: dict[str, Path] = {}
     try:
         for name, write in writers.items():
@@ -164,10 +176,6 @@ def write_files(out_dir: str | os.PathLike,
                 break
         raise
     return [out / name for name in writers]
-
-
-def _shown(path: Path) -> str:
-    return repr(str(path)) if len(str(path)) <= 240 else repr(str(path)[:237] + "...")
 
 
 def _umask() -> int:
@@ -406,21 +414,13 @@ class SimResult:
             raise ValueError(f"every = {every!r}: must be an integer >= 1")
         path = Path(path)
         if not path.parent.is_dir():
-            raise ValueError(f"path {_shown(path)}: its folder does not exist")
-        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=".tmp-", suffix=f"-{path.name}")
-        try:
-            with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as fh:
-                fh.write(",".join(csv_columns(self.layout)) + "\n")
-                rows = np.arange(0, self.t.size, every)
-                for start in range(0, rows.size, _CSV_CHUNK):  # memory stays flat
-                    np.savetxt(fh, self.table(rows[start:start + _CSV_CHUNK]),
-                               delimiter=",", fmt="%.10g")
-            os.chmod(tmp, 0o666 & ~_umask())
-            os.replace(tmp, path)
-        except BaseException:
-            if os.path.exists(tmp):
-                os.unlink(tmp)
-            raise
+            raise ValueError(f"path {check.show(str(path), 240)}: its folder does not exist")
+        with _replacing(path) as fh:
+            fh.write(",".join(csv_columns(self.layout)) + "\n")
+            rows = np.arange(0, self.t.size, every)
+            for start in range(0, rows.size, _CSV_CHUNK):  # memory stays flat
+                np.savetxt(fh, self.table(rows[start:start + _CSV_CHUNK]),
+                           delimiter=",", fmt="%.10g")
 
     def metrics_json(self, **kwargs: float) -> str:
         """metrics() as JSON text.
