@@ -51,7 +51,7 @@ class SchemaError(ValueError):
 
 
 def _num(unit: str, doc: str, default: Any = None, **bounds: float) -> Any:
-    """A number field: its default, description, unit and bounds."""
+    """A number (or numbers) field: its default, description, unit and bounds."""
     return Field(default, description=f"{doc} ({unit})" if unit else doc,
                  json_schema_extra={"unit": unit} if unit else None, **bounds)
 
@@ -88,10 +88,9 @@ def _params_table() -> type[_Table]:
         if f.name == "inertia":
             low, high = RANGES["inertia"]
             specs[f.name] = (
-                Annotated[list[Annotated[float, Field(ge=low, le=high)]],
-                          Field(min_length=3, max_length=3, description=(
-                              "Principal moments of inertia [Jx, Jy, Jz] (kg m^2)"))] | None,
-                None)
+                list[Annotated[float, Field(ge=low, le=high)]] | None,
+                _num("kg m^2", "Principal moments of inertia [Jx, Jy, Jz]", min_length=3,
+                     max_length=3))
             continue
         low, high = RANGES[f.name]
         specs[f.name] = (float | None, _num(UNITS[f.name], f.name, ge=low, le=high))
@@ -105,8 +104,8 @@ ParamsTable = _params_table()
 class InitialTable(_Table):
     """``[initial]``: the start, at rest."""
 
-    position: Annotated[list[float], Field(min_length=3, max_length=3, description=(
-        "Quadrotor position [x, y, z] (m); default the trajectory's start"))] | None = None
+    position: list[float] | None = _num("m", "Quadrotor position [x, y, z]; default the "
+                                        "trajectory's start", min_length=3, max_length=3)
     yaw: float | None = _num("rad", "Initial yaw")
     alpha: float | None = _num("rad", "Initial cable angle alpha (y-z plane), at rest",
                                gt=-INITIAL_ANGLE_MAX, lt=INITIAL_ANGLE_MAX)
@@ -220,7 +219,7 @@ _WANTS = {
     "float_type": "a number", "int_type": "an integer", "string_type": "a string",
     "bool_type": "true or false", "list_type": "an array", "dict_type": "a table",
     "model_type": "a table", "model_attributes_type": "a table",
-    "finite_number": "a finite number", "literal_error": None,
+    "finite_number": "a finite number",
     "string_pattern_mismatch": "letters, digits, '_', '-' or '.' (at most 64, starting "
                                "with a letter or a digit: it names the output folder)",
 }
@@ -281,8 +280,6 @@ def _message(errors: list[dict], data: dict) -> str:
     elif kind in ("too_short", "too_long"):
         n = first["ctx"].get("min_length", first["ctx"].get("max_length"))
         want = f"an array of {n} numbers"
-    elif kind == "literal_error":
-        want = "one of " + first["ctx"]["expected"].replace("'", "")
     else:
         wants = []
         for e in same:
@@ -359,10 +356,6 @@ def _extra(path: tuple) -> dict:
 
 
 def _unit(path: tuple) -> str:
-    if path[:2] == ("params", "inertia"):
-        return "kg m^2"
-    if path[:2] == ("initial", "position"):
-        return "m"
     return str(_extra(path).get("unit", ""))
 
 
