@@ -189,7 +189,8 @@ def load_scenario(scenario: str | Path) -> Scenario:
         traj = make_trajectory(kind, **tspec)
     except ValueError as exc:
         raise _err(src, f"[trajectory] {exc}") from None
-    ckind = _controller_name(f"{src}: [controller] kind", doc.controller.kind)
+    ckind = check.lookup(f"{src}: [controller] kind", doc.controller.kind, CONTROLLERS,
+                         error=ScenarioError)
     gains = data["controller"].get("gains", "tuned")
     _make_gains(ckind, gains, src)  # validate now
     shaper = data.get("shaper")
@@ -242,10 +243,6 @@ def _disturbances(src: str, data: dict) -> list[Disturbance]:
     return out
 
 
-def _controller_name(field: str, value: Any) -> str:
-    return check.lookup(field, value, CONTROLLERS, error=ScenarioError)
-
-
 def _no_shaper(spec: Any) -> bool:
     """Whether a shaper spec says "no shaper" (``"none"``, any case)."""
     return isinstance(spec, str) and check.name_key(spec) == "none"
@@ -282,9 +279,10 @@ def _read(scenario: str | Path) -> tuple[str, str]:
         if not path.is_file():
             raise ScenarioError(f"scenario file {shown}: not found")
         try:
-            if path.stat().st_size > MAX_FILE_BYTES:
-                raise ScenarioError(f"scenario file {shown}: {path.stat().st_size} bytes; a "
-                                    f"scenario file is at most {MAX_FILE_BYTES} bytes")
+            size = path.stat().st_size
+            if size > MAX_FILE_BYTES:
+                raise ScenarioError(f"scenario file {shown}: {size} bytes; a scenario file is "
+                                    f"at most {MAX_FILE_BYTES} bytes")
             return path.read_text(encoding="utf-8"), str(path)
         except (OSError, UnicodeDecodeError) as exc:
             raise ScenarioError(f"scenario file {shown}: cannot be read "

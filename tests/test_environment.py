@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import random_state
+from conftest import assert_one_error_line, cli, random_state
 
 import slungload as sl
 from slungload.environment import ConstantWind, ForcePulse, Gust, Impulse, make_disturbance
@@ -194,8 +194,6 @@ kind = "mba"
      "target = 'wing': allowed are load, quadrotor"),
 ])
 def test_bad_environments_in_a_file_are_refused(tmp_path, capsys, extra, needle):
-    from conftest import assert_one_error_line, cli
-
     path = tmp_path / "env.toml"
     path.write_text(BASE_TOML + extra, encoding="utf-8")
     out = tmp_path / "out"
