@@ -23,11 +23,12 @@ G_STANDARD = 9.80665
 # Layout of the flat float64 array that compiled code reads (``Params.to_array``).
 # Module-level integers, so that numba treats them as compile-time constants.
 (I_M, I_ML, I_ARM, I_R, I_JX, I_JY, I_JZ, I_G, I_KL, I_KR, I_KT, I_KQ, I_WMIN, I_WMAX,
- I_CDL) = range(15)
+ I_CDL, I_KL2) = range(16)
 P_INDEX = {
     "m": I_M, "m_load": I_ML, "arm_length": I_ARM, "cable_length": I_R,
     "Jx": I_JX, "Jy": I_JY, "Jz": I_JZ, "g": I_G, "k_l": I_KL, "k_r": I_KR,
     "k_T": I_KT, "k_Q": I_KQ, "w_min": I_WMIN, "w_max": I_WMAX, "load_drag": I_CDL,
+    "k_l2": I_KL2,
 }
 N_PARAM_ARRAY = len(P_INDEX)
 
@@ -39,7 +40,7 @@ class ParamError(ValueError):
 #: Unit of each scalar field, for messages and documentation.
 UNITS = {
     "m": "kg", "m_load": "kg", "arm_length": "m", "cable_length": "m", "g": "m/s^2",
-    "k_l": "N s/m", "k_r": "N m s/rad", "C_T": "", "C_Q": "", "rho": "kg/m^3",
+    "k_l": "N s/m", "k_l2": "N s^2/m^2", "k_r": "N m s/rad", "C_T": "", "C_Q": "", "rho": "kg/m^3",
     "prop_radius": "m", "rotor_speed_min": "rad/s", "rotor_speed_max": "rad/s",
     "load_drag_coefficient": "", "load_diameter": "m",
 }
@@ -48,7 +49,7 @@ UNITS = {
 #: these too).
 POSITIVE = ("m", "m_load", "arm_length", "cable_length", "g", "C_T", "C_Q", "rho",
             "prop_radius", "rotor_speed_max")
-NONNEGATIVE = ("k_l", "k_r", "rotor_speed_min", "load_drag_coefficient")
+NONNEGATIVE = ("k_l", "k_l2", "k_r", "rotor_speed_min", "load_drag_coefficient")
 POSITIVE = (*POSITIVE, "load_diameter")
 #: The range of each scalar field and of the principal moments of inertia (closed
 #: intervals, the field's unit): far beyond any multirotor, from a 1 mg insect-scale
@@ -56,7 +57,8 @@ POSITIVE = (*POSITIVE, "load_diameter")
 #: frequencies, the linearisation) stays a meaningful float.
 RANGES = {
     "m": (1e-6, 1e4), "m_load": (1e-6, 1e4), "arm_length": (1e-4, 100.0),
-    "cable_length": (1e-4, 1e4), "g": (1e-3, 1e3), "k_l": (0.0, 1e6), "k_r": (0.0, 1e6),
+    "cable_length": (1e-4, 1e4), "g": (1e-3, 1e3), "k_l": (0.0, 1e6), "k_l2": (0.0, 1e6),
+    "k_r": (0.0, 1e6),
     "C_T": (1e-9, 100.0), "C_Q": (1e-9, 100.0), "rho": (1e-6, 1e4),
     "prop_radius": (1e-4, 100.0), "rotor_speed_min": (0.0, 1e6),
     "rotor_speed_max": (1e-3, 1e6), "inertia": (1e-12, 1e6),
@@ -84,7 +86,12 @@ class Params:
     g : float
         Gravitational acceleration (m/s^2).
     k_l : float
-        Linear aerodynamic friction factor (N s/m): force ``-k_l v`` on the quadrotor.
+        Linear aerodynamic friction factor (N s/m): force ``-k_l v`` on the quadrotor
+        (``v`` its velocity relative to the wind).
+    k_l2 : float
+        Quadratic aerodynamic drag factor of the quadrotor (N s^2/m^2): force
+        ``-k_l2 |v| v`` beside the linear one (``v`` relative to the wind). Default 0,
+        the paper's linear friction alone; 1/2 rho C_d A of the airframe when it is wanted.
     k_r : float
         Rotational aerodynamic friction factor (N m s/rad): torque ``-k_r omega``.
     C_T, C_Q : float
@@ -111,6 +118,7 @@ class Params:
     inertia: tuple[float, float, float]
     g: float = G_STANDARD
     k_l: float = 1e-14
+    k_l2: float = 0.0
     k_r: float = 1e-14
     C_T: float = 0.07428
     C_Q: float = 0.10724
@@ -191,6 +199,7 @@ class Params:
             inertia=(7.5e-3, 7.5e-3, 1.3e-2),
             g=G_STANDARD,
             k_l=1e-14,
+            k_l2=0.0,
             k_r=1e-14,
             C_T=0.07428,
             C_Q=0.10724,
@@ -298,6 +307,7 @@ class Params:
         a[P_INDEX["w_min"]] = self.rotor_speed_min
         a[P_INDEX["w_max"]] = self.rotor_speed_max
         a[P_INDEX["load_drag"]] = self.load_drag
+        a[P_INDEX["k_l2"]] = self.k_l2
         return a
 
     def as_dict(self) -> dict:

@@ -26,7 +26,8 @@ user's own TOML file works the same way. Sections and keys:
     ``diameter`` (m) of the load, a sphere.
 ``[environment]`` (optional)
     ``wind``: a table ``{ kind = "constant", velocity = [...] }`` or ``{ kind = "gust",
-    amplitude = [...], start = ..., length = ... }`` (m/s, s), or several as
+    amplitude = [...], start = ..., length = ... }`` (m/s, s) or ``{ kind = "dryden",
+    intensity = "light", altitude = 10.0, seed = 0 }`` (turbulence), or several as
     ``[[environment.wind]]`` (they add).
 ``[[disturbance]]`` (optional, any number)
     An impact: ``at`` (s), ``target`` (``"load"`` or ``"quadrotor"``), and ``impulse``
@@ -212,7 +213,7 @@ def load_scenario(scenario: str | Path) -> Scenario:
 
 
 #: The wind kinds an [environment] may give (the impacts are [[disturbance]] tables).
-WIND_KINDS = ("constant", "gust")
+WIND_KINDS = ("constant", "gust", "dryden")
 
 
 def _disturbances(src: str, data: dict) -> list[Disturbance]:

@@ -150,10 +150,12 @@ class LoadTable(_Table):
 
 
 class WindTable(BaseModel):
-    """A wind: ``kind`` (``constant``, ``gust``) and that kind's arguments (checked by it)."""
+    """A wind: ``kind`` (``constant``, ``gust``, ``dryden``) and its arguments (checked by it)."""
 
     model_config = ConfigDict(strict=True, extra="allow", allow_inf_nan=False)
-    kind: str = Field(description="constant (velocity) or gust (amplitude, start, length)")
+    kind: str = Field(description=(
+        "constant (velocity), gust (amplitude, start, length) or dryden (intensity, altitude "
+        "or sigma, scale_length, airspeed; heading, seed)"))
 
 
 class EnvironmentTable(_Table):

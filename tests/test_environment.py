@@ -31,7 +31,7 @@ def test_both_models_read_the_external_row_alike(rng):
     """Newton-Euler by hand and Lagrange from SymPy: the same accelerations and tension
     under random wind and forces, at random states (1e-10 relative)."""
     # drags that the wind acts through, on the quadrotor and on the load
-    params = sl.Params.sadr2014(k_l=0.3, k_r=0.01, load_drag_coefficient=0.47,
+    params = sl.Params.sadr2014(k_l=0.3, k_l2=0.05, k_r=0.01, load_drag_coefficient=0.47,
                                 load_diameter=0.3)
     p = params.to_array()
     for _ in range(200):
@@ -137,7 +137,7 @@ def test_a_steady_wind_carries_a_drifting_vehicle_along():
     ("gust", {"amplitude": [1, 0, 0], "length": -1.0}, r"^length = -1.0: must be > 0"),
     ("gust", {"amplitude": [1, 0]}, r"^amplitude: expected shape \(3,\)"),
     ("impulse", {"impulse": [1, 0, 0], "target": "wing"}, r"^target = 'wing': allowed"),
-    ("whirlwind", {}, r"^kind = 'whirlwind': allowed are constant, gust, impulse, force"),
+    ("whirlwind", {}, r"^kind = 'whirlwind': allowed are constant, gust, dryden, impulse, force"),
     ("constant", {"speed": 3.0}, r"^constant: .*speed"),
 ])
 def test_bad_disturbances_are_refused_in_one_line(kind, kwargs, match):
@@ -227,6 +227,30 @@ def test_a_steady_wind_holds_the_load_at_the_drag_angle(model):
     angle = np.arctan(D / (params.m_load * params.g))
     assert res.state[-1, BETA] == pytest.approx(-angle, abs=1e-6)
     assert res.state[-1, ALPHA] == pytest.approx(0.0, abs=1e-9)
+
+
+@pytest.mark.parametrize("model", ["newton_euler", "lagrange"])
+def test_the_quadratic_drag_tilts_the_hover_by_its_force(model):
+    """Hovering in a steady wind W with the quadrotor's quadratic drag (no linear
+    friction) and the load's drag D_L (which also damps the swing, so the system comes to
+    rest): at rest the thrust's horizontal part carries both drags, so it leans into the
+    wind by atan((k_l2 W^2 + D_L) / ((m + m_L) g)), while the cable hangs at the load's own
+    drag angle atan(D_L / (m_L g))."""
+    params = sl.Params.sadr2014(k_l=0.0, k_l2=0.02, load_drag_coefficient=0.47,
+                                load_diameter=0.3)
+    W = 4.0
+    mdl = sl.models.registry.model_class(model)(params)
+    res = sl.simulate(mdl, sl.ModelBasedController(params), sl.trajectories.Hover((0, 0, 2)),
+                      80.0, disturbances=ConstantWind([0.0, W, 0.0]))
+    assert res.completed
+    D_L = params.load_drag * W**2
+    lean = np.arctan((params.k_l2 * W**2 + D_L) / (params.total_mass * params.g))
+    thrust_axis = sl.frames.rotation(*res.state[-1, 3:6])[:, 2]
+    assert np.arctan2(-thrust_axis[1], thrust_axis[2]) == pytest.approx(lean, abs=1e-6)
+    assert thrust_axis[0] == pytest.approx(0.0, abs=1e-9)
+    n = sl.frames.cable_direction(*res.state[-1, [ALPHA, BETA]])  # from the load up
+    assert np.arctan2(-n[1], n[2]) == pytest.approx(np.arctan(D_L / (params.m_load
+                                                                    * params.g)), abs=1e-6)
 
 
 def test_load_drag_from_a_file(tmp_path):

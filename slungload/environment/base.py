@@ -16,8 +16,9 @@ indices     name                  meaning
 
 A calm run's row is zero (:func:`zero_rows` ``(1)``, held over the whole run), and both
 models then compute the paper's system bit for bit. The wind acts through the quadrotor's
-drag on its airspeed, ``-k_l (v - w)``; the forces act at the quadrotor's centre and at the
-load.
+drag on its airspeed, ``-k_l (v - w)`` (and ``-k_l2 |v - w| (v - w)`` if that factor is
+set), and through the load's drag if it has one; the forces act at the quadrotor's centre
+and at the load.
 
 What a new
 environment element (a disturbance) must do:
@@ -35,8 +36,10 @@ environment element (a disturbance) must do:
    :mod:`slungload.environment.template` to start.
 
 Wired: :func:`slungload.simulate` takes ``disturbances`` and sums their rows; the
-built-in ones are in :mod:`~slungload.environment.wind` and
-:mod:`~slungload.environment.impacts`. No scenario section reads the registry yet.
+built-in ones are in :mod:`~slungload.environment.wind`,
+:mod:`~slungload.environment.turbulence` and :mod:`~slungload.environment.impacts`. A
+scenario file's ``[environment]`` winds and ``[[disturbance]]`` impacts are built from the
+registry by name.
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""The registered disturbances (wind, gusts, impacts): name -> ``"module:Class"``.
+"""The registered disturbances (wind, gusts, turbulence, impacts): name -> ``"module:Class"``.
 
 Adding one is one line here (copy :mod:`slungload.environment.template` to write it).
 """
@@ -14,6 +14,7 @@ __all__ = ["DISTURBANCES", "make_disturbance"]
 DISTURBANCES: dict[str, type[Disturbance]] = load_classes({
     "constant": "slungload.environment.wind:ConstantWind",
     "gust": "slungload.environment.wind:Gust",
+    "dryden": "slungload.environment.turbulence:Dryden",
     "impulse": "slungload.environment.impacts:Impulse",
     "force": "slungload.environment.impacts:ForcePulse",
 })

@@ -20,7 +20,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from slungload.environment.base import D_FORCE_LOAD, D_WIND, N_D
+from slungload.environment.base import D_FORCE_LOAD, D_FORCE_QUADROTOR, D_WIND, N_D
 from slungload.frames import cable_direction, cable_direction_dot
 from slungload.models._lagrange_generated import (
     external_input_matrix,
@@ -34,7 +34,7 @@ from slungload.models._lagrange_generated import (
 )
 from slungload.models.base import Model
 from slungload.models.state import ALPHA, BETA, N_Q, N_STATE, TAUT_CABLE
-from slungload.params import I_CDL, I_G, I_ML, I_R
+from slungload.params import I_CDL, I_G, I_KL2, I_ML, I_R
 from slungload.validation import as_vector
 
 __all__ = [
@@ -146,7 +146,7 @@ def lagrange_derivative(t: float, y: np.ndarray, u: tuple, d: tuple,
     U = np.empty(4)
     for i in range(4):
         U[i] = u[i]
-    calm = p[I_CDL] == 0.0
+    calm = p[I_CDL] == 0.0 and p[I_KL2] == 0.0
     for i in range(N_D):
         calm = calm and d[i] == 0.0
     if calm:  # the paper's system: exactly as without an environment
@@ -162,6 +162,10 @@ def lagrange_derivative(t: float, y: np.ndarray, u: tuple, d: tuple,
             vL = JL @ np.ascontiguousarray(qd)
             rel = vL - dv[D_WIND:D_WIND + 3]
             dv[D_FORCE_LOAD:D_FORCE_LOAD + 3] -= p[I_CDL] * np.sqrt(np.sum(rel * rel)) * rel
+        if p[I_KL2] > 0.0:  # the quadrotor's quadratic drag joins the force on it
+            rel = qd[0:3] - dv[D_WIND:D_WIND + 3]
+            dv[D_FORCE_QUADROTOR:D_FORCE_QUADROTOR + 3] -= (
+                p[I_KL2] * np.sqrt(np.sum(rel * rel)) * rel)
         # M qdd = B U + D - V - G + E d
         qdd = np.linalg.solve(mass_matrix(q, p), _generalized_force(q, qd, U, p) + E @ dv)
         n = cable_direction(q[ALPHA], q[BETA])

@@ -53,7 +53,7 @@ from slungload.models.state import (
     VY,
     VZ,
 )
-from slungload.params import I_CDL, I_G, I_JX, I_JY, I_JZ, I_KL, I_KR, I_M, I_ML, I_R
+from slungload.params import I_CDL, I_G, I_JX, I_JY, I_JZ, I_KL, I_KL2, I_KR, I_M, I_ML, I_R
 
 __all__ = ["NewtonEulerModel", "ne_derivative", "ne_accelerations", "attitude_accelerations"]
 
@@ -140,6 +140,13 @@ def ne_derivative(t: float, y: np.ndarray, u: tuple, d: tuple, p: np.ndarray,
     Fx = U1 * R[2] - kl * (vx - d[D_WIND]) + d[D_FORCE_QUADROTOR]
     Fy = U1 * R[5] - kl * (vy - d[D_WIND + 1]) + d[D_FORCE_QUADROTOR + 1]
     Fz = U1 * R[8] - kl * (vz - d[D_WIND + 2]) - m * g + d[D_FORCE_QUADROTOR + 2]
+    kl2 = p[I_KL2]
+    if kl2 > 0.0:  # the optional quadratic drag on the airspeed
+        sx, sy, sz = vx - d[D_WIND], vy - d[D_WIND + 1], vz - d[D_WIND + 2]
+        k = kl2 * math.sqrt(sx * sx + sy * sy + sz * sz)
+        Fx -= k * sx
+        Fy -= k * sy
+        Fz -= k * sz
     # external (non-cable, non-gravity) force on the load
     Gx, Gy, Gz = d[D_FORCE_LOAD], d[D_FORCE_LOAD + 1], d[D_FORCE_LOAD + 2]
 

@@ -1,0 +1,278 @@
+"""Dryden turbulence: the MIL-F-8785C spectra, low-altitude intensities, seeded and exact.
+
+The turbulence is a random wind ``(u, v, w)`` with the Dryden spectra (MIL-F-8785C,
+section 3.7.2; MIL-HDBK-1797 gives the same spectra written with half the lateral and
+vertical scale lengths). As one-sided power spectral densities over the angular frequency
+``omega`` (rad/s), ``integral_0^inf Phi(omega) d omega = sigma**2``::
+
+    Phi_u(omega) = sigma_u**2 * 2 L_u / (pi V) / (1 + (L_u omega / V)**2)
+    Phi_v(omega) = sigma_v**2 * L_v / (pi V) * (1 + 3 (L_v omega / V)**2)
+                   / (1 + (L_v omega / V)**2)**2
+
+and ``Phi_w`` as ``Phi_v`` with ``sigma_w, L_w``. ``V`` (m/s) is the speed at which the
+frozen turbulence is carried past the vehicle (Taylor's hypothesis): for a hovering or
+slow vehicle, the mean wind's speed. ``u`` lies along the mean wind's horizontal heading,
+``v`` across it (horizontal), ``w`` along the world z axis. The field is uniform in space
+(:mod:`slungload.environment.wind` says why that is enough here).
+
+The intensities and scale lengths come from the low-altitude model (MIL-F-8785C 3.7.2.3,
+altitude ``h`` in feet, 10 ft <= h <= 1000 ft)::
+
+    L_w = h,        L_u = L_v = h / (0.177 + 0.000823 h)**1.2        (ft)
+    sigma_w = 0.1 W20,   sigma_u = sigma_v = sigma_w / (0.177 + 0.000823 h)**0.4
+
+with the wind speed at 20 ft ``W20`` = 15, 30 and 45 knots for light, moderate and severe
+turbulence; or they are given directly (``sigma``, ``scale_length``).
+
+Generation: each component is the output of its shaping filter (first order for u,
+second order for v and w) driven by white noise, discretised *exactly* on the control
+grid: the filter's state advances by its transition matrix and a Gaussian increment whose
+covariance is the integral of the noise over one period (Van Loan's method), and it starts
+from the filter's stationary distribution. The samples therefore have the continuous
+process's variance and autocovariance at the control instants exactly, from the first
+instant, at any control rate; the recursion runs compiled. One ``seed`` gives one
+realisation, bit for bit.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+from scipy.linalg import expm, solve_continuous_lyapunov
+
+from slungload import validation as check
+from slungload.environment.base import D_WIND, N_D, Disturbance
+
+__all__ = ["Dryden", "INTENSITIES", "low_altitude", "dryden_psd"]
+
+KNOT = 1852.0 / 3600.0  # m/s
+FOOT = 0.3048  # m
+#: The wind speed at 20 ft, W20 (m/s), of each named intensity (MIL-F-8785C 3.7.2.3).
+INTENSITIES = {"light": 15.0 * KNOT, "moderate": 30.0 * KNOT, "severe": 45.0 * KNOT}
+#: The altitudes (m) the low-altitude model holds for: 10 ft to 1000 ft.
+ALTITUDE_RANGE = (10.0 * FOOT, 1000.0 * FOOT)
+
+
+def low_altitude(intensity: str, altitude: float) -> tuple[np.ndarray, np.ndarray]:
+    """Intensities and scale lengths of the low-altitude Dryden model.
+
+    Parameters
+    ----------
+    intensity : {"light", "moderate", "severe"}
+        The turbulence's severity (W20 = 15, 30, 45 knots).
+    altitude : float
+        Height above ground (m), 3.048 to 304.8 (10 ft to 1000 ft).
+
+    Returns
+    -------
+    sigma : ndarray, shape (3,)
+        ``(sigma_u, sigma_v, sigma_w)`` (m/s).
+    scale_length : ndarray, shape (3,)
+        ``(L_u, L_v, L_w)`` (m).
+    """
+    w20 = INTENSITIES[check.lookup("intensity", intensity, INTENSITIES)]
+    h = check.in_range("altitude", altitude, *ALTITUDE_RANGE, "m") / FOOT
+    factor = 0.177 + 0.000823 * h
+    sigma_w = 0.1 * w20
+    sigma_uv = sigma_w / factor**0.4
+    l_uv = h / factor**1.2 * FOOT
+    return np.array([sigma_uv, sigma_uv, sigma_w]), np.array([l_uv, l_uv, h * FOOT])
+
+
+def dryden_psd(omega: np.ndarray, sigma: float, scale_length: float, airspeed: float,
+               longitudinal: bool) -> np.ndarray:
+    """The Dryden one-sided power spectral density of one component.
+
+    Parameters
+    ----------
+    omega : ndarray
+        Angular frequency (rad/s), >= 0.
+    sigma : float
+        The component's standard deviation (m/s).
+    scale_length : float
+        Its scale length (m).
+    airspeed : float
+        The speed carrying the turbulence past the vehicle (m/s).
+    longitudinal : bool
+        True for u (first-order form), False for v and w.
+
+    Returns
+    -------
+    ndarray
+        ``Phi(omega)`` ((m/s)**2 per rad/s), whose integral over ``[0, inf)`` is
+        ``sigma**2``.
+    """
+    x = scale_length * np.asarray(omega, dtype=float) / airspeed
+    if longitudinal:
+        return sigma**2 * 2.0 * scale_length / (np.pi * airspeed) / (1.0 + x**2)
+    return sigma**2 * scale_length / (np.pi * airspeed) * (1.0 + 3.0 * x**2) / (1.0 + x**2)**2
+
+
+def _filter(sigma: float, scale_length: float, airspeed: float,
+            longitudinal: bool) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The shaping filter ``x' = A x + B eta``, ``y = C x`` of one component.
+
+    ``eta`` is white noise of intensity pi, so that ``|C (sI - A)^-1 B|**2`` is
+    :func:`dryden_psd` and the output's variance is ``sigma**2``.
+    """
+    tau = scale_length / airspeed
+    if longitudinal:  # sigma sqrt(2 L / (pi V)) / (1 + tau s)
+        gain = sigma * np.sqrt(2.0 * tau / np.pi)
+        return np.array([[-1.0 / tau]]), np.array([1.0]), np.array([gain / tau])
+    # sigma sqrt(L / (pi V)) (1 + sqrt(3) tau s) / (1 + tau s)**2, controllable form
+    gain = sigma * np.sqrt(tau / np.pi)
+    a = np.array([[0.0, 1.0], [-1.0 / tau**2, -2.0 / tau]])
+    return a, np.array([0.0, 1.0]), np.array([gain / tau**2, gain * np.sqrt(3.0) / tau])
+
+
+def _discrete(a: np.ndarray, b: np.ndarray,
+              dt: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Transition matrix, increment factor and stationary factor of the sampled filter.
+
+    Van Loan: ``expm([[-A, Q], [0, A^T]] dt)`` holds ``Phi = e^{A dt}`` and the increment
+    covariance ``Qd = integral_0^dt e^{A s} Q e^{A^T s} ds``, with ``Q = pi B B^T``.
+    """
+    n = a.shape[0]
+    q = np.pi * np.outer(b, b)
+    m = np.zeros((2 * n, 2 * n))
+    m[:n, :n] = -a
+    m[:n, n:] = q
+    m[n:, n:] = a.T
+    e = expm(m * dt)
+    phi = e[n:, n:].T
+    qd = phi @ e[:n, n:]
+    p = solve_continuous_lyapunov(a, -q)
+    return phi, _sqrt(qd), _sqrt(p)
+
+
+def _sqrt(cov: np.ndarray) -> np.ndarray:
+    """A factor ``S`` with ``S S^T = cov`` for a symmetric positive semidefinite ``cov``."""
+    vals, vecs = np.linalg.eigh(0.5 * (cov + cov.T))
+    return vecs * np.sqrt(np.clip(vals, 0.0, None))
+
+
+@njit(cache=True, error_model="numpy")
+def _recurse(phi: np.ndarray, x0: np.ndarray, inc: np.ndarray, c: np.ndarray) -> np.ndarray:
+    """Outputs ``y_k = C x_k`` of ``x_{k+1} = Phi x_k + inc_k`` from ``x_0``."""
+    n_samples, n = inc.shape[0] + 1, x0.shape[0]
+    x = x0.copy()
+    xn = np.empty(n)
+    y = np.empty(n_samples)
+    for k in range(n_samples):
+        s = 0.0
+        for i in range(n):
+            s += c[i] * x[i]
+        y[k] = s
+        if k + 1 < n_samples:
+            for i in range(n):
+                s = inc[k, i]
+                for j in range(n):
+                    s += phi[i, j] * x[j]
+                xn[i] = s
+            x[:] = xn
+    return y
+
+
+class Dryden(Disturbance):
+    """Dryden turbulence, uniform in space, on the control grid (see the module).
+
+    Parameters
+    ----------
+    intensity : {"light", "moderate", "severe"}, optional
+        Named severity of the low-altitude model (default ``"light"``); ignored when
+        ``sigma`` and ``scale_length`` are given.
+    altitude : float, optional
+        Height above ground for the low-altitude model (m, 3.048 to 304.8; default 10).
+    sigma : array_like, shape (3,), optional
+        ``(sigma_u, sigma_v, sigma_w)`` (m/s, >= 0), given instead of a named intensity
+        (with ``scale_length`` and ``airspeed``).
+    scale_length : array_like, shape (3,), optional
+        ``(L_u, L_v, L_w)`` (m, > 0).
+    airspeed : float, optional
+        The speed carrying the turbulence past the vehicle (m/s, > 0). Default for a
+        named intensity: its W20 (7.7, 15.4, 23.2 m/s); required with ``sigma``.
+    heading : float, optional
+        Direction of ``u`` in the horizontal plane, from x towards y (deg; default 0).
+    seed : int, optional
+        Seed of the generator (>= 0; default 0): one seed, one realisation.
+    """
+
+    name = "dryden"
+
+    def __init__(self, intensity: str = "light", altitude: float = 10.0,
+                 sigma: object = None, scale_length: object = None,
+                 airspeed: float | None = None, heading: float = 0.0,
+                 seed: int = 0) -> None:
+        if (sigma is None) != (scale_length is None):
+            raise ValueError("sigma and scale_length: give both (m/s, m) or neither "
+                             "(then intensity and altitude set them)")
+        if sigma is None:
+            self.intensity = check.lookup("intensity", intensity, INTENSITIES)
+            self.sigma, self.scale_length = low_altitude(self.intensity, altitude)
+            default_speed: float | None = INTENSITIES[self.intensity]
+        else:
+            self.intensity = None
+            self.sigma = check.as_vector("sigma", sigma, 3)
+            self.scale_length = check.as_vector("scale_length", scale_length, 3)
+            if np.any(self.sigma < 0.0):
+                raise ValueError(f"sigma = {check.show(sigma)}: must be >= 0 (m/s)")
+            if np.any(self.scale_length <= 0.0):
+                raise ValueError(f"scale_length = {check.show(scale_length)}: must be > 0 (m)")
+            default_speed = None
+        if airspeed is None and default_speed is None:
+            raise ValueError("airspeed: required with sigma (m/s, > 0: the speed carrying "
+                             "the turbulence past the vehicle)")
+        self.airspeed = check.positive("airspeed", default_speed if airspeed is None
+                                       else airspeed, "m/s")
+        self.heading = check.real("heading", heading, "deg")
+        self.seed = check.integer("seed", seed, 0)
+
+    def components(self, t: np.ndarray) -> np.ndarray:
+        """The turbulence ``(u, v, w)`` at the control instants, in its own axes.
+
+        Parameters
+        ----------
+        t : ndarray, shape (N,)
+            Control instants (s), evenly spaced (at least two).
+
+        Returns
+        -------
+        ndarray, shape (N, 3)
+            ``u`` along the heading, ``v`` across it, ``w`` up (m/s).
+        """
+        t = np.asarray(t, dtype=float)
+        if t.size < 2:
+            raise ValueError("Dryden turbulence needs the control grid: at least two instants")
+        dt = float(t[1] - t[0])
+        rng = np.random.default_rng(self.seed)
+        out = np.zeros((t.size, 3))
+        for i in range(3):
+            if self.sigma[i] == 0.0:
+                continue
+            a, b, c = _filter(self.sigma[i], self.scale_length[i], self.airspeed, i == 0)
+            phi, inc_factor, stationary = _discrete(a, b, dt)
+            x0 = stationary @ rng.standard_normal(a.shape[0])
+            inc = rng.standard_normal((t.size - 1, a.shape[0])) @ inc_factor.T
+            out[:, i] = _recurse(phi, x0, np.ascontiguousarray(inc), c)
+        return out
+
+    def sample(self, t: np.ndarray) -> np.ndarray:
+        """The turbulent wind at every control instant, world frame.
+
+        Parameters
+        ----------
+        t : ndarray, shape (N,)
+            Control instants (s), evenly spaced (at least two).
+
+        Returns
+        -------
+        ndarray, shape (N, N_D)
+            The air velocity (m/s) in the wind columns, zeros elsewhere.
+        """
+        uvw = self.components(t)
+        h = np.radians(self.heading)
+        axes = np.array([[np.cos(h), np.sin(h), 0.0], [-np.sin(h), np.cos(h), 0.0],
+                         [0.0, 0.0, 1.0]])
+        rows = np.zeros((uvw.shape[0], N_D))
+        rows[:, D_WIND:D_WIND + 3] = uvw @ axes
+        return rows
