@@ -39,6 +39,7 @@ from slungload.control.registry import compiled_form  # noqa: E402
 from slungload.environment.base import zero_rows  # noqa: E402
 from slungload.models.registry import model_code  # noqa: E402
 from slungload.scenario import load_scenario  # noqa: E402
+from slungload.sim.hybrid import CABLE_MODELS, hybrid_arrays  # noqa: E402
 from slungload.sim.loop import run_compiled  # noqa: E402
 
 DURATION = 40.0
@@ -99,9 +100,9 @@ def _in_process() -> None:
     code, comp = compiled_form(ctrl)
     state0 = comp.state.copy()
     lim = math.cos(math.radians(5.0))  # simulate's default singularity margin
-    out_y, out_Uc, out_Ua = np.empty((n + 1, 16)), np.empty((n + 1, 4)), np.empty((n + 1, 4))
-    out_T = np.empty(n + 1)
-    out_k = np.empty(n + 1, dtype=np.int64)
+    outs = (np.empty(n + 1, dtype=np.int64), np.empty((n + 1, 16)), np.empty((n + 1, 4)),
+            np.empty((n + 1, 4)), np.empty(n + 1), np.empty((n + 1, 6)),
+            np.empty(n + 1, dtype=np.bool_))
     d = zero_rows(n + 1)
     mcode = model_code(plant)
 
@@ -109,7 +110,8 @@ def _in_process() -> None:
         comp.state[:] = state0
         n_rec, ev, _ = run_compiled(mcode, x0, plant.p, sc.dt, n, sc.substeps, code,
                                     comp.gains, comp.state, comp.model_params, ref_packed, d,
-                                    lim, lim, 1, out_k, out_y, out_Uc, out_Ua, out_T)
+                                    lim, lim, CABLE_MODELS["hybrid"], 0.0, hybrid_arrays(), 1,
+                                    outs)
         assert ev == 0 and n_rec == n + 1
 
     loop()

@@ -20,7 +20,19 @@ import numpy as np
 
 from slungload import validation as check
 from slungload.events import EVENT_NONE, Event, event_from_code
-from slungload.models.state import ALPHA, BETA, PHI, TAUT_CABLE, THETA, StateLayout
+from slungload.frames import cable_direction_dot
+from slungload.models.state import (
+    ALPHA,
+    ALPHA_DOT,
+    BETA,
+    BETA_DOT,
+    PHI,
+    TAUT_CABLE,
+    THETA,
+    VX,
+    VZ,
+    StateLayout,
+)
 from slungload.params import Params
 from slungload.trajectories.base import R_POS, R_YAW
 
@@ -33,7 +45,7 @@ _CSV_CHUNK = 100_000
 
 #: Columns of trajectory.csv after the state's: reference, swing, tension, commands.
 _CSV_TAIL = ("x_ref", "y_ref", "z_ref", "yaw_ref", "swing_deg", "tension_N",
-             "U1_N", "U2_Nm", "U3_Nm", "U4_Nm")
+             "U1_N", "U2_Nm", "U3_Nm", "U4_Nm", "xL", "yL", "zL", "taut")
 
 
 def csv_columns(layout: StateLayout = TAUT_CABLE) -> tuple[str, ...]:
@@ -218,6 +230,24 @@ class SimResult:
         What produced the run (scenario, shaper, gains, ...), for files.
     layout : StateLayout
         Names and units of the state (the model's).
+    load : ndarray, shape (N, 6), optional
+        The load's position (m) and velocity (m/s), as flown (taut or slack); default:
+        from the state, ``p - r n`` and ``v - r n_dot``.
+    taut : ndarray of bool, shape (N,), optional
+        Whether the cable was taut at each sample; default: always.
+    cable : str
+        The cable model, ``"hybrid"`` or ``"taut"`` (:func:`slungload.simulate`).
+    switch_t : ndarray, shape (S,)
+        Times (s) of the cable's mode switches (the first
+        :data:`slungload.sim.hybrid.SWITCH_LOG` of them).
+    switch_taut : ndarray of bool, shape (S,)
+        The mode each switch entered: True taut, False slack.
+    slack_time : float
+        Total time the cable was slack (s), to the RK4 step.
+    slack_phases : int
+        Number of times the cable went slack.
+    switches : int
+        Number of mode switches (all of them, logged or not).
     """
 
     t: np.ndarray
@@ -234,6 +264,14 @@ class SimResult:
     event: Event | None = None
     info: dict = field(default_factory=dict)
     layout: StateLayout = TAUT_CABLE
+    load: np.ndarray | None = None
+    taut: np.ndarray | None = None
+    cable: str = "hybrid"
+    switch_t: np.ndarray = field(default_factory=lambda: np.empty(0))
+    switch_taut: np.ndarray = field(default_factory=lambda: np.empty(0, dtype=bool))
+    slack_time: float = 0.0
+    slack_phases: int = 0
+    switches: int = 0
 
     # ------------------------------------------------------------------ views
     @property
@@ -278,10 +316,21 @@ class SimResult:
 
     @property
     def load_position(self) -> np.ndarray:
-        """Load position ``p - r n`` (N, 3) (m)."""
+        """Load position (N, 3) (m): as flown, ``p - r n`` while the cable is taut."""
+        if self.load is not None:
+            return self.load[:, :3]
         a, b = self.state[:, ALPHA], self.state[:, BETA]
         n = np.column_stack([np.cos(a) * np.sin(b), -np.sin(a), np.cos(a) * np.cos(b)])
         return self.position - self.params.cable_length * n
+
+    @property
+    def load_velocity(self) -> np.ndarray:
+        """Load velocity (N, 3) (m/s): as flown, ``v - r n_dot`` while the cable is taut."""
+        if self.load is not None:
+            return self.load[:, 3:]
+        nd = np.array([cable_direction_dot(a, b, ad, bd) for a, b, ad, bd in
+                       self.state[:, [ALPHA, BETA, ALPHA_DOT, BETA_DOT]]]).reshape(-1, 3)
+        return self.state[:, VX:VZ + 1] - self.params.cable_length * nd
 
     @property
     def completed(self) -> bool:
@@ -332,8 +381,9 @@ class SimResult:
             vehicle itself has stopped: the swing left for good; None under the same
             rule), ``rms_swing_deg``,
             ``reach_time_s`` (from when the error stays below ``reach_tolerance``; None
-            if it never does), ``max_tilt_deg``, ``min_tension_N``, ``duration_s``,
-            ``completed`` and ``event``.
+            if it never does), ``max_tilt_deg``, ``min_tension_N``, ``slack_time_s``
+            (total time the cable was slack, s), ``slack_phases`` (how many times it went
+            slack), ``duration_s``, ``completed`` and ``event``.
         """
         reach_tolerance = check.positive("reach_tolerance", reach_tolerance, "m")
         settle_time = check.nonnegative("settle_time", settle_time, "s")
@@ -366,6 +416,9 @@ class SimResult:
             "reach_tolerance_m": reach_tolerance,
             "max_tilt_deg": _f(tilt.max()) if n else None,
             "min_tension_N": _f(self.tension.min()) if n else None,
+            "slack_time_s": self.slack_time,
+            "slack_phases": self.slack_phases,
+            "cable": self.cable,
             "duration_s": _f(self.t[-1]) if n else 0.0,
             "rest_time_s": _f(self.rest_time) if math.isfinite(self.rest_time) else None,
             "completed": self.completed,
@@ -391,9 +444,11 @@ class SimResult:
         """
         k = slice(None) if rows is None else rows
         st = self.state[k]
+        taut = np.ones(st.shape[0]) if self.taut is None else self.taut[k]
         return np.column_stack([
             self.t[k], st, self.reference[k][:, R_POS:R_POS + 3], self.reference[k][:, R_YAW],
             np.degrees(_swing(st[:, ALPHA], st[:, BETA])), self.tension[k], self.U[k],
+            self.load_position[k], taut,
         ])
 
     def to_csv(self, path: str | os.PathLike, every: int = 1) -> None:
@@ -401,7 +456,8 @@ class SimResult:
 
         Columns (:func:`csv_columns` of the model's layout): t (s); x, y, z (m); phi,
         theta, psi, alpha, beta (rad); their rates; x_ref, y_ref, z_ref (m); yaw_ref (rad);
-        swing_deg; tension_N; U1_N, U2_Nm, U3_Nm, U4_Nm (delivered).
+        swing_deg; tension_N; U1_N, U2_Nm, U3_Nm, U4_Nm (delivered); xL, yL, zL (the
+        load's position, m); taut (1 taut, 0 slack).
 
         Parameters
         ----------

@@ -24,6 +24,10 @@ user's own TOML file works the same way. Sections and keys:
 ``[load]`` (optional)
     ``drag_coefficient`` (C_d, default 0: no drag, the paper's assumption) and
     ``diameter`` (m) of the load, a sphere.
+``[cable]`` (optional)
+    ``model``: ``"hybrid"`` (default: a cable that would go slack does, the load flies
+    free, and the cable jerks taut again) or ``"taut"`` (the run stops with the
+    ``slack_cable`` event); ``restitution`` of the jerk, in [0, 1] (default 0).
 ``[environment]`` (optional)
     ``wind``: a table ``{ kind = "constant", velocity = [...] }`` or ``{ kind = "gust",
     amplitude = [...], start = ..., length = ... }`` (m/s, s) or ``{ kind = "dryden",
@@ -61,6 +65,7 @@ from slungload.models.state import ALPHA, BETA
 from slungload.params import ParamError, Params
 from slungload.results import SimResult
 from slungload.sim import initial_state, simulate
+from slungload.sim.hybrid import CABLE_MODELS
 from slungload.sim.limits import INITIAL_ANGLE_MAX, MAX_CONTROL_RATE, MIN_CONTROL_RATE
 from slungload.trajectories import Trajectory, make_trajectory
 
@@ -131,6 +136,10 @@ class Scenario:
         The ``[environment]`` winds and the ``[[disturbance]]`` impacts, built.
     environment_spec : dict
         Those tables as the file gives them (``environment``, ``disturbance``).
+    cable : str
+        The cable model, ``"hybrid"`` (default) or ``"taut"``.
+    restitution : float
+        Restitution of the cable's jerks, in [0, 1] (default 0).
     """
 
     name: str
@@ -149,6 +158,8 @@ class Scenario:
     initial: dict = field(default_factory=dict)
     disturbances: list = field(default_factory=list)
     environment_spec: dict = field(default_factory=dict)
+    cable: str = "hybrid"
+    restitution: float = 0.0
 
 
 def _err(src: str, msg: str) -> ScenarioError:
@@ -209,6 +220,9 @@ def load_scenario(scenario: str | Path) -> Scenario:
         model=check.lookup(f"{src}: [scenario] model", meta.model, MODELS, error=ScenarioError),
         initial=data.get("initial", {}), disturbances=_disturbances(src, data),
         environment_spec={k: data[k] for k in ("environment", "disturbance") if k in data},
+        cable=check.lookup(f"{src}: [cable] model", doc.cable.model, CABLE_MODELS,
+                           error=ScenarioError),
+        restitution=doc.cable.restitution,
     )
 
 
@@ -314,6 +328,8 @@ def run_scenario(
     model: str | None = None,
     shaper_tuning: str = "pendulum",
     disturbances: list[Disturbance] | None = None,
+    cable: str | None = None,
+    restitution: float | None = None,
 ) -> SimResult:
     """Fly a scenario.
 
@@ -349,6 +365,11 @@ def run_scenario(
     disturbances : list of Disturbance, optional
         Replace the scenario's winds and impacts (:mod:`slungload.environment`); ``[]`` for
         a calm run. Default: the scenario's.
+    cable : {"hybrid", "taut"}, optional
+        The cable model (:func:`~slungload.simulate`); default the scenario's, hybrid
+        unless its [cable] says otherwise.
+    restitution : float, optional
+        Restitution of the cable's jerks, in [0, 1]; default the scenario's (0).
 
     Returns
     -------
@@ -419,7 +440,9 @@ def run_scenario(
     try:
         dist = sc.disturbances if disturbances is None else disturbances
         res = simulate(plant, ctrl, traj, dur, x0=x0, dt=sc.dt, substeps=sc.substeps,
-                       disturbances=dist or None)
+                       disturbances=dist or None,
+                       cable=sc.cable if cable is None else cable,
+                       restitution=sc.restitution if restitution is None else restitution)
     except ValueError as exc:
         if duration is None and sc.duration is None and str(exc).startswith("duration ="):
             raise ScenarioError(f"the trajectory's own {exc}; give [scenario] duration or "

@@ -149,6 +149,16 @@ class LoadTable(_Table):
                            ge=RANGES["load_diameter"][0], le=RANGES["load_diameter"][1])
 
 
+class CableTable(_Table):
+    """``[cable]``: the cable model and the restitution of its jerks."""
+
+    model: str = Field("hybrid", description=(
+        "hybrid (a cable that would go slack does, and jerks taut again) or taut (the run "
+        "stops with the slack_cable event)"))
+    restitution: float = _num("", "Newton's restitution of the jerk that ends a slack "
+                              "phase; 0 is inelastic", 0.0, ge=0.0, le=1.0)
+
+
 class WindTable(BaseModel):
     """A wind: ``kind`` (``constant``, ``gust``, ``dryden``) and its arguments (checked by it)."""
 
@@ -196,6 +206,8 @@ class ScenarioFile(_Table):
         ``[shaper]``: ``kind``, ``damping``, ``frequency`` (rad/s).
     load : LoadTable
         ``[load]``: ``drag_coefficient``, ``diameter`` (m).
+    cable : CableTable
+        ``[cable]``: ``model`` (``hybrid``, ``taut``), ``restitution``.
     environment : EnvironmentTable
         ``[environment]``: ``wind``, one table or an array of them.
     disturbance : list of DisturbanceTable
@@ -212,6 +224,7 @@ class ScenarioFile(_Table):
     controller: ControllerTable
     shaper: ShaperTable | None = None
     load: LoadTable = Field(default_factory=LoadTable)
+    cable: CableTable = Field(default_factory=CableTable)
     environment: EnvironmentTable = Field(default_factory=EnvironmentTable)
     disturbance: list[DisturbanceTable] = Field(default_factory=list)
 

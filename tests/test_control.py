@@ -74,17 +74,21 @@ def test_attitude_setpoint_limits_tilt_and_never_gives_nan():
 
 
 def test_large_initial_error_is_flown_without_nan(params):
-    """A 36 m step: the set-points stay within the tilt limit (35 deg by default); the
-    violent flight may end on an event (the load swings up and the cable goes slack), but
-    cleanly, never with NaN."""
+    """A 36 m step: while the cable is taut the set-points stay within the tilt limit (35
+    deg by default); the violent flight may end on an event (the load swings up and the
+    taut cable would go slack), but cleanly, never with NaN. With the hybrid cable it flies
+    on, slack, and stays finite."""
     ref = sl.trajectories.Hover(position=(30, -20, 10), duration=10)
     x0 = sl.initial_state(params, [0, 0, 2])
     for ctrl in (sl.ModelBasedController(params), sl.PIDController(params)):
-        res = sl.simulate(params, ctrl, ref, 3.0, x0=x0)
+        res = sl.simulate(params, ctrl, ref, 3.0, x0=x0, cable="taut")
         assert res.t.size > 1000
         assert np.all(np.isfinite(res.state)) and np.all(np.isfinite(res.U))
         tilt = np.degrees(np.arccos(np.cos(res.state[:, 3]) * np.cos(res.state[:, 4])))
         assert tilt.max() < 35.0 + 5.0
+        hybrid = sl.simulate(params, ctrl, ref, 3.0, x0=x0)
+        assert hybrid.t.size > 1000
+        assert np.all(np.isfinite(hybrid.state)) and np.all(np.isfinite(hybrid.U))
 
 
 def test_pid_integrators_do_not_wind_up(params):

@@ -349,7 +349,8 @@ def test_the_printed_summary_agrees_with_metrics_json(tmp_path, capsys):
                                                  'kind = "linear"\nduration = 2.0')
                   .replace('kind = "mba"', 'kind = "pid"\ngains = "paper"')
                   .replace("duration = 0.2", "duration = 2.0")
-                  .replace("[initial]\n", "[initial]\nposition = [0.0, 0.0, 2.0]\n"))
+                  .replace("[initial]\n", "[initial]\nposition = [0.0, 0.0, 2.0]\n")
+                  + '[cable]\nmodel = "taut"\n')
     out = tmp_path / "o"
     rc, stdout, err = cli(["run", str(path), "--out", str(out)], capsys)
     assert rc == 1  # Table 1's PID gains lose the load on this path

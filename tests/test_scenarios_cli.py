@@ -371,6 +371,9 @@ duration = 2.0
 [controller]
 kind = "pid"
 gains = "paper"  # Table 1's PID gains go slack at 0.73 s on this path (README)
+
+[cable]
+model = "taut"  # the paper's cable: a slack one ends the run
 """
 
 INITIAL_LIMIT_TOML = EVENT_TOML.replace("[initial]\n", "[initial]\nalpha = 1.54  # rad, 88 deg\n")

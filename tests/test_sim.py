@@ -72,20 +72,29 @@ def test_a_function_controller_gets_time_state_and_reference(params):
     np.testing.assert_allclose(seen[0][2], [1, 2, 3])
 
 
-def test_slack_cable_stops_the_run(params):
+def test_slack_cable_stops_the_run_with_the_taut_cable(params):
     x0 = sl.initial_state(params, [0, 0, 5])
     x0[3] = math.pi  # upside down: the thrust pushes the quadrotor towards the load
-    res = sl.simulate(params, [5.0, 0, 0, 0], None, 1.0, x0=x0)
+    res = sl.simulate(params, [5.0, 0, 0, 0], None, 1.0, x0=x0, cable="taut")
     assert res.event is not None and res.event.name == "slack_cable"
     assert res.t.size == 0 or np.all(np.isfinite(res.state))
+    # the hybrid cable goes slack at once; the thrust alone (gravity moves both alike)
+    # carries the quadrotor 2 r down past the load, where the cable jerks taut again:
+    # 2 r = U1 t^2 / (2 m)
+    hybrid = sl.simulate(params, [5.0, 0, 0, 0], None, 1.0, x0=x0)
+    assert hybrid.completed and hybrid.slack_phases == 1
+    assert hybrid.switch_t[0] == 0.0 and not hybrid.switch_taut[0]
+    assert hybrid.switch_t[1] == pytest.approx(
+        math.sqrt(4.0 * params.cable_length * params.m / 5.0), rel=1e-9)
 
 
 def test_an_event_midway_keeps_what_was_computed(params):
     def ctrl(t, state, ref):
-        # hover, then a strong roll torque flips the vehicle until the thrust points down
-        return [params.hover_thrust, 0.05 if t > 0.5 else 0.0, 0, 0]
+        # hover, then a strong pitch torque turns the vehicle towards the Euler angles'
+        # singularity (a horizontal cable no longer stops a run)
+        return [params.hover_thrust, 0, 0.05 if t > 0.5 else 0.0, 0]
 
-    res = sl.simulate(params, ctrl, None, 5.0)
+    res = sl.simulate(params, ctrl, None, 5.0, cable="taut")
     assert res.event is not None
     assert res.event.name in ("slack_cable", "pitch_singularity", "cable_angle_singularity")
     assert res.t[-1] > 0.5

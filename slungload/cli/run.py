@@ -25,6 +25,7 @@ from slungload.scenario import (
     run_scenario,
 )
 from slungload.shaping.registry import KINDS
+from slungload.sim.hybrid import CABLE_MODELS
 
 __all__ = ["register", "run", "summary_line"]
 
@@ -47,7 +48,8 @@ def register(sub: argparse._SubParsersAction) -> None:
             "and N m) and DIR/metrics.json. Built-in scenarios: "
             + ", ".join(builtin_scenarios())
             + ". Exit status: 0 on success, 1 if the flight stopped on an event (slack "
-              "cable, divergence, singularity; the files are still written), 2 on bad input."
+              "cable with --cable taut, divergence, singularity; the files are still "
+              "written), 2 on bad input."
         ),
     )
     p.add_argument("scenario", metavar="SCENARIO", help="built-in name or path of a .toml file")
@@ -71,6 +73,11 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--cable-length", type=float, default=None, metavar="M",
                    help="override the cable length in m (a shaper is designed for it, unless "
                         "the scenario's [shaper] gives a frequency)")
+    p.add_argument("--cable", choices=tuple(CABLE_MODELS), default=None,
+                   type=loose(tuple(CABLE_MODELS)),
+                   help="cable model: hybrid (a slack cable lets the load fly free until it "
+                        "jerks taut) or taut (a slack cable stops the run); default the "
+                        "scenario's [cable], hybrid")
     p.add_argument("--out", default=None, metavar="DIR",
                    help="output folder (default out/SCENARIO_CONTROLLER)")
     p.set_defaults(func=run)
@@ -109,7 +116,7 @@ def run(args: argparse.Namespace) -> int:
     _check_out(out, sc, args.duration)  # before the flight: nothing is written on bad input
     res = run_scenario(sc, controller=args.controller, shaper=args.shaper, params=params,
                        gains=gains, duration=args.duration, model=args.model,
-                       shaper_tuning=args.shaper_tuning)
+                       shaper_tuning=args.shaper_tuning, cable=args.cable)
     metrics = res.metrics()
     metrics["scenario"] = res.info.get("scenario")
     metrics["shaper"] = res.info.get("shaper")
@@ -148,10 +155,13 @@ def summary_line(metrics: dict, out: Path) -> str:
     span = (f"{metrics['duration_s']:.3f} s simulated" if ev is None else
             f"stopped at t = {ev['time_s']:.4g} s ({ev['name']}), last sample at "
             f"{metrics['duration_s']:.3f} s")
+    slack = (f", cable slack {metrics['slack_time_s']:.3g} s in {metrics['slack_phases']} "
+             f"phase{'s' if metrics['slack_phases'] != 1 else ''}"
+             if metrics.get("slack_phases") else "")
     return (f"{metrics['scenario']} / {metrics['controller']}: {span}, "
             f"RMS position error {_fmt(metrics['rms_position_error_m'], '.4g')} m, "
             f"max swing {_fmt(metrics['max_swing_deg'])} deg, "
-            f"residual swing {_fmt(metrics['residual_swing_deg'])} deg -> {out}")
+            f"residual swing {_fmt(metrics['residual_swing_deg'])} deg{slack} -> {out}")
 
 
 #: Bytes per value in trajectory.csv (``%.10g`` and a separator), for the size estimate.

@@ -8,7 +8,8 @@ and what was measured here.
 Sections (each a function returning its part of the summary):
 
 - verification (paper section 2.2.4): figures 3 and 4;
-- flight (section 3.2): figures 7 to 12, plus figure S1 (the paper's gains);
+- flight (section 3.2): figures 7 to 12, plus figures S1 and S2 (the paper's gains, the
+  slack phases they cause);
 - anti-swing (sections 3.3 and 3.4): figures 13 to 20 (see :mod:`slungload.antiswing`).
 """
 
@@ -119,25 +120,25 @@ def section_flight(rep: Report) -> dict[str, SimResult]:
         "swing frequency and lags the moving reference. Claim holds.",
     )
     mp, pp = runs["circle_mba_paper"], runs["circle_pid_paper"]
-    lmp = runs["linear_mba_paper"]
+    lmp, lpp = runs["linear_mba_paper"], runs["linear_pid_paper"]
+    slack_runs = {"MBA, Table 1, circle": mp, "PID, Table 1, linear path": lpp}
+    plots.plot_slack_phases(slack_runs, rep.figure("figS2_slack_phases_paper_gains.png"),
+                            number="S2", text="slack phases with Table 1's gains")
     rep.say(
-        "Figure S1: the paper's gains (Table 1) in a faithful simulation",
+        "Figures S1 and S2: the paper's gains (Table 1) in a faithful simulation",
         "With Kpt = Kpr = 100, Kdt = Kdr = 80 each loop of the MBA has the poles "
         "-40 +- sqrt(1500) = -1.27 and -78.7 rad/s: the attitude loop's slow pole is as "
         "slow as the position loop, so the cascade has no time-scale separation. Flown "
-        "here, the MBA with Table 1's gains "
-        + (f"stops at t = {mp.event.time:.1f} s on the circle ({mp.event.name}, largest swing "
-           f"{mp.metrics()['max_swing_deg']:.0f} deg)" if mp.event else
-           f"flies the circle with RMS error {mp.rms_error_over(20.0):.3f} m")
-        + (f" and at t = {lmp.event.time:.1f} s on the linear path ({lmp.event.name})"
-           if lmp.event else "")
-        + ". Table 1's PID gains fly only if the attitude PID outputs torque directly "
-        "(N m/rad, no inertia scaling; scaled by the inertia they lose the load within "
-        "about 2 s): then "
-        + (f"the circle stops at t = {pp.event.time:.1f} s ({pp.event.name})" if pp.event
-           else f"the circle's RMS error over the last 20 s is "
-                f"{pp.rms_error_over(20.0) * 1e3:.2f} mm")
-        + ". The default presets ('tuned', critically damped loops with the attitude loop "
+        "here with the hybrid cable (a cable that would go slack does; the load flies "
+        "free until the cable jerks taut again), the MBA with Table 1's gains on the "
+        f"circle: {_outcome(mp)}; on the linear path: {_outcome(lmp)}. Table 1's PID "
+        "gains fly only if the attitude PID outputs torque directly (N m/rad, no inertia "
+        "scaling; scaled by the inertia they lose the load within about 2 s): then "
+        + (f"the circle's RMS error over the last 20 s is "
+           f"{pp.rms_error_over(20.0) * 1e3:.2f} mm" if pp.completed else
+           f"the circle: {_outcome(pp)}")
+        + f", and the linear path: {_outcome(lpp)}. Figure S2 shades the slack phases. "
+        "The default presets ('tuned', critically damped loops with the attitude loop "
         "15 times faster than the position loop) are documented in the README.",
     )
     for ctrl in CONTROLLERS:
@@ -145,6 +146,19 @@ def section_flight(rep: Report) -> dict[str, SimResult]:
             r = runs[f"{sc}_{ctrl}_tuned"].metrics()
             rep.log(f"  closed-loop {sc} with {ctrl}: max swing {r['max_swing_deg']:.3g} deg")
     return runs
+
+
+def _outcome(res: SimResult) -> str:
+    """What happened to a flight, in words: its slack phases, and how it ended."""
+    m = res.metrics()
+    slack = (f"the cable goes slack {res.slack_phases} time"
+             f"{'s' if res.slack_phases != 1 else ''} (first at t = {res.switch_t[0]:.2f} s, "
+             f"{res.slack_time:.2f} s slack in all), the swing reaching "
+             f"{m['max_swing_deg']:.0f} deg, " if res.slack_phases else "the cable stays taut, ")
+    if res.event is not None:
+        return slack + f"and the run stops at t = {res.event.time:.2f} s ({res.event.name})"
+    return slack + ("and it flies to the end (RMS position error "
+                    f"{m['rms_position_error_m']:.3f} m)")
 
 
 # ------------------------------------------------------------------ summary
@@ -158,6 +172,8 @@ _COLUMNS = (
     ("max swing (deg)", "max_swing_deg", ".2f"),
     ("residual swing (deg)", "residual_swing_deg", ".3f"),
     ("manoeuvre time (s)", "rest_time_s", ".2f"),
+    ("slack (s)", "slack_time_s", ".2f"),
+    ("slack phases", "slack_phases", None),
     ("event", "event", None),
 )
 

@@ -28,6 +28,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
@@ -397,4 +398,46 @@ def plot_swing(results: dict[str, Any], path: str | os.PathLike, *, number: int 
     if rest_time is not None:
         ax.axvline(rest_time, color="0.4", linestyle=":", label="unshaped reference at rest")
     style_axes(ax, "t (s)", "swing angle (deg)")
+    return save_figure(fig, path)
+
+
+def _slack_spans(res: Any) -> list[tuple[float, float]]:
+    """The (start, end) times (s) of a run's slack samples, one span per phase."""
+    if res.taut is None or res.taut.all():
+        return []
+    slack = ~res.taut
+    edges = np.flatnonzero(np.diff(np.concatenate([[0], slack.astype(int), [0]])))
+    return [(float(res.t[a]), float(res.t[min(b, res.t.size - 1)]))
+            for a, b in zip(edges[::2], edges[1::2], strict=True)]
+
+
+def plot_slack_phases(results: dict[str, Any], path: str | os.PathLike, *,
+                      number: int | str, text: str) -> Path:
+    """Swing angle (deg) and cable tension (N) against time (s), slack phases shaded.
+
+    Parameters
+    ----------
+    results : dict of str to SimResult
+        Flights with the hybrid cable; each run's slack phases are shaded in its colour.
+    path : path
+    number : int or str
+        The figure's number (``"S2"`` for figures beyond the paper).
+    text : str
+
+    Returns
+    -------
+    Path
+    """
+    fig, axes = new_figure(2, 1, title=paper_title(number, text))
+    for i, (label, res) in enumerate(results.items()):
+        color = f"C{i}"
+        axes[0].plot(res.t, res.swing_deg, label=label, color=color, linewidth=1.1)
+        axes[1].plot(res.t, res.tension, color=color, linewidth=1.1)
+        for k, (a, b) in enumerate(_slack_spans(res)):
+            for ax in axes:
+                ax.axvspan(a, b, color=color, alpha=0.18, linewidth=0,
+                           label=f"{label}: cable slack" if ax is axes[0] and k == 0 else None)
+    axes[0].legend(loc="best", fontsize="small")
+    style_axes(axes[0], None, "swing angle (deg)", legend=False)
+    style_axes(axes[1], "t (s)", "tension (N)", legend=False)
     return save_figure(fig, path)

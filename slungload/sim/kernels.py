@@ -4,7 +4,8 @@ A control period at ``t_k = k dt``: :func:`check_state` (finite, away from the
 coordinates' singularities), the controller's command (compiled through
 :func:`slungload.sim._dispatch.controller_update`, or from Python), :func:`actuate` (rotor
 limits, the derivative at the period's start and the tension check), then :func:`hold`
-(RK4 over the period with the command and the external-input row held).
+(RK4 over the period with the command and the external-input row held). A hybrid cable's
+period is :func:`slungload.sim.hybrid.hold_hybrid`, from the same RK4 step.
 """
 
 from __future__ import annotations
@@ -19,7 +20,8 @@ from slungload.models.state import ALPHA, THETA
 from slungload.rotors import saturate_tuple
 from slungload.sim._dispatch import model_derivative
 
-__all__ = ["check_state", "saturate_into", "actuate", "hold", "work_arrays"]
+__all__ = ["check_state", "saturate_into", "actuate", "rk4_stage", "rk4_combine", "rk4_step",
+           "hold", "work_arrays"]
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -106,6 +108,86 @@ def actuate(model: int, t: float, y: np.ndarray, Uc: np.ndarray, d: tuple,
 
 
 @njit(cache=True, error_model="numpy", inline="always")
+def rk4_stage(tmp: np.ndarray, y: np.ndarray, a: float, k: np.ndarray, n: int) -> None:
+    """An RK4 stage state: ``tmp = y + a k`` over the first n entries.
+
+    Parameters
+    ----------
+    tmp : ndarray
+        Output.
+    y : ndarray
+        The state.
+    a : float
+        The stage's step (s): h / 2 or h.
+    k : ndarray
+        A stage's derivative.
+    n : int
+        How many entries.
+    """
+    for i in range(n):
+        tmp[i] = y[i] + a * k[i]
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def rk4_combine(y: np.ndarray, h: float, work: tuple, n: int) -> None:
+    """The RK4 update ``y += h / 6 (k1 + 2 k2 + 2 k3 + k4)`` over the first n entries.
+
+    Parameters
+    ----------
+    y : ndarray
+        The state, advanced in place.
+    h : float
+        Step length (s).
+    work : tuple of ndarray
+        k1, k2, k3, k4 first (:func:`work_arrays`).
+    n : int
+        How many entries.
+    """
+    k1, k2, k3, k4 = work[0], work[1], work[2], work[3]
+    for i in range(n):
+        y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def rk4_step(model: int, t: float, y: np.ndarray, u: tuple, d: tuple, p: np.ndarray,
+             h: float, work: tuple, k1_ready: bool) -> None:
+    """One classical RK4 step of length h of the model's kernel on y, u and d held.
+
+    Parameters
+    ----------
+    model : int
+        The model's code in the dispatch.
+    t : float
+        Time (s) at the step's start.
+    y : ndarray
+        State, advanced in place.
+    u : tuple of 4 float
+        Delivered command (N, N m).
+    d : tuple of N_D float
+        External-input row.
+    p : ndarray
+        The plant's parameter array.
+    h : float
+        Step length (s).
+    work : tuple of 6 ndarray
+        Scratch arrays (:func:`work_arrays`), at least as long as y.
+    k1_ready : bool
+        ``work[0]`` already holds the derivative at y.
+    """
+    k1, k2, k3, k4, tmp = work[0], work[1], work[2], work[3], work[4]
+    n = y.shape[0]
+    if not k1_ready:  # the stages written out: a loop over them runs 10 % slower
+        model_derivative(model, t, y, u, d, p, k1)
+    rk4_stage(tmp, y, 0.5 * h, k1, n)
+    model_derivative(model, t + 0.5 * h, tmp, u, d, p, k2)
+    rk4_stage(tmp, y, 0.5 * h, k2, n)
+    model_derivative(model, t + 0.5 * h, tmp, u, d, p, k3)
+    rk4_stage(tmp, y, h, k3, n)
+    model_derivative(model, t + h, tmp, u, d, p, k4)
+    rk4_combine(y, h, work, n)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
 def hold(model: int, t: float, y: np.ndarray, Ua: np.ndarray, d: tuple, p: np.ndarray,
          h: float, nsub: int, work: tuple, k1_ready: bool) -> None:
     """Integrate y in place over ``nsub`` RK4 steps of length h, Ua and d held.
@@ -128,43 +210,32 @@ def hold(model: int, t: float, y: np.ndarray, Ua: np.ndarray, d: tuple, p: np.nd
         Step length (s).
     nsub : int
         Number of steps.
-    work : tuple of 5 ndarray, each shape (n,)
+    work : tuple of 6 ndarray, each shape (>= n,)
         Scratch arrays (:func:`work_arrays`): k1, k2, k3, k4 and a stage state.
     k1_ready : bool
         ``work[0]`` already holds the derivative at y (:func:`actuate` computed it), which saves
         one evaluation per control period.
     """
-    k1, k2, k3, k4, tmp = work[0], work[1], work[2], work[3], work[4]
     u = (Ua[0], Ua[1], Ua[2], Ua[3])  # by value: cheaper than an array in a call
-    n = y.shape[0]
-    for j in range(nsub):  # the stages written out: a loop over them runs 10 % slower
-        tj = t + j * h
-        if j > 0 or not k1_ready:
-            model_derivative(model, tj, y, u, d, p, k1)
-        for i in range(n):
-            tmp[i] = y[i] + 0.5 * h * k1[i]
-        model_derivative(model, tj + 0.5 * h, tmp, u, d, p, k2)
-        for i in range(n):
-            tmp[i] = y[i] + 0.5 * h * k2[i]
-        model_derivative(model, tj + 0.5 * h, tmp, u, d, p, k3)
-        for i in range(n):
-            tmp[i] = y[i] + h * k3[i]
-        model_derivative(model, tj + h, tmp, u, d, p, k4)
-        for i in range(n):
-            y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+    for j in range(nsub):
+        rk4_step(model, t + j * h, y, u, d, p, h, work, j == 0 and k1_ready)
+
 
 @njit(cache=True, error_model="numpy")
 def work_arrays(n: int) -> tuple:
-    """Scratch arrays for :func:`hold`: the four RK4 stages and a stage state.
+    """Scratch arrays for :func:`hold`: the four RK4 stages, a stage state and a spare.
 
     Parameters
     ----------
     n : int
-        Length of the state.
+        Length of the longest state they serve (a hybrid cable's free state is longer
+        than the taut one).
 
     Returns
     -------
-    tuple of 5 ndarray, each shape (n,)
-        Uninitialised float64 arrays (a tuple, so that compiled code indexes it for free).
+    tuple of 6 ndarray, each shape (n,)
+        Uninitialised float64 arrays (a tuple, so that compiled code indexes it for free):
+        k1, k2, k3, k4, the stage state, and a spare (the state saved before a slack step,
+        the load's position when recording).
     """
-    return (np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(n))
+    return (np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(n))

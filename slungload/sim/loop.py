@@ -4,34 +4,55 @@ Both loops check the initial state, then at every control instant ``k`` (``t_k =
 get the command and call :func:`finish_period` (rotor limits, tension check, recording,
 integration over the period, the check of the state it reaches). They differ only in
 where the command comes from.
+
+The state they carry is ``c``, of :data:`slungload.models.slack.N_FREE` entries: the
+model's state in its first ``N_STATE``, and with a hybrid cable gone slack the load's
+position and velocity after it (the controller and the record read the first
+``N_STATE``). The record ``outs`` is the tuple ``(k, state, U_cmd, U, tension, load,
+taut)``, ``load`` the load's position and velocity; a hybrid cable's switches go into ``hyb``
+(:func:`slungload.sim.hybrid.hybrid_arrays`).
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 
 import numpy as np
 from numba import njit
 
 from slungload.environment.base import row_at
-from slungload.events import EV_NONFINITE, EVENT_NONE
+from slungload.events import EV_NONFINITE, EV_SLACK, EVENT_NONE
+from slungload.models.slack import LOAD_X, N_FREE, leave_sphere, sphere_derivative, taut_load
+from slungload.models.state import ALPHA, N_STATE
+from slungload.params import I_R
 from slungload.sim._dispatch import controller_update
-from slungload.sim.kernels import actuate, check_state, hold, work_arrays
+from slungload.sim.hybrid import (
+    CABLE_HYBRID,
+    H_MODE,
+    MODE_CHART,
+    MODE_SLACK,
+    MODE_SPHERE,
+    go_slack,
+    hold_hybrid,
+)
+from slungload.sim.kernels import actuate, check_state, saturate_into, work_arrays
 
 __all__ = ["run_compiled", "run_python", "finish_period"]
 
 
 @njit(cache=True, error_model="numpy", inline="always")
 def finish_period(model: int, k: int, n_steps: int, every: int, dt: float, nsub: int,
-                  y: np.ndarray, Uc: np.ndarray, d: tuple, p: np.ndarray,
+                  y: np.ndarray, c: np.ndarray, Uc: np.ndarray, d: tuple, p: np.ndarray,
                   Ua: np.ndarray, work: tuple, lim_theta: float, lim_alpha: float,
-                  j: int, out_k: np.ndarray, out_y: np.ndarray, out_Uc: np.ndarray,
-                  out_Ua: np.ndarray, out_T: np.ndarray) -> tuple:
+                  cable: int, e: float, hyb: tuple, j: int, outs: tuple) -> tuple:
     """The rest of control period k once the command Uc is known.
 
-    Applies the rotor limits, checks the tension, records the sample if ``k`` is a
-    multiple of ``every`` (or the last), then, unless it is the last, integrates y over the
-    period and checks the state it reaches (an event there belongs to instant k + 1).
+    Applies the rotor limits, checks the tension (a taut cable whose tension would be
+    negative stops the run, or goes slack if the cable is hybrid), records the sample if
+    ``k`` is a multiple of ``every`` (or the last), then, unless it is the last,
+    integrates the state over the period and checks the state it reaches (an event there
+    belongs to instant k + 1).
 
     Parameters
     ----------
@@ -44,7 +65,9 @@ def finish_period(model: int, k: int, n_steps: int, every: int, dt: float, nsub:
     nsub : int
         RK4 steps per period.
     y : ndarray, shape (n,)
-        The state, advanced in place.
+        The model's state, the first n entries of c (a view).
+    c : ndarray, shape (n + 6,)
+        The state (see the module), advanced in place.
     Uc : ndarray, shape (4,)
         The controller's command (N, N m).
     d : tuple of N_D float
@@ -53,14 +76,20 @@ def finish_period(model: int, k: int, n_steps: int, every: int, dt: float, nsub:
         The plant's parameter array.
     Ua : ndarray, shape (4,)
         Output: the delivered command.
-    work : tuple of 5 ndarray
+    work : tuple of 6 ndarray
         Scratch arrays for the integrator (:func:`slungload.sim.kernels.work_arrays`).
     lim_theta, lim_alpha : float
         Singularity thresholds of :func:`slungload.sim.kernels.check_state`.
+    cable : int
+        The cable model's code (:data:`slungload.sim.hybrid.CABLE_MODELS`).
+    e : float
+        The hybrid cable's restitution, in [0, 1].
+    hyb : tuple
+        The hybrid record, updated.
     j : int
         Number of samples recorded so far.
-    out_k, out_y, out_Uc, out_Ua, out_T : ndarray
-        The record: step index, state, commands and tension.
+    outs : tuple of 7 ndarray
+        The record (see the module).
 
     Returns
     -------
@@ -69,28 +98,55 @@ def finish_period(model: int, k: int, n_steps: int, every: int, dt: float, nsub:
         belongs to (k, or k + 1 for the state the period reached).
     """
     t = k * dt
-    ev, T = actuate(model, t, y, Uc, d, p, Ua, work[0])
+    mode = hyb[0][H_MODE]
+    T = 0.0
+    ev = EVENT_NONE
+    if mode == MODE_CHART:
+        ev, T = actuate(model, t, y, Uc, d, p, Ua, work[0])
+    else:
+        saturate_into(Uc, p, Ua)
+        if mode == MODE_SPHERE:
+            T = sphere_derivative(t, c, (Ua[0], Ua[1], Ua[2], Ua[3]), d, p, work[0])
+            ev = EV_NONFINITE if not math.isfinite(T) else EV_SLACK if T < 0.0 else EVENT_NONE
+    if ev == EV_SLACK and cable == CABLE_HYBRID:
+        go_slack(c, p, t, hyb)
+        mode = MODE_SLACK
+        T = 0.0
+        ev = EVENT_NONE
     if ev != EVENT_NONE:
         return ev, j, k
     if k % every == 0 or k == n_steps:
+        out_k, out_y, out_Uc, out_Ua, out_T, out_L, out_taut = outs
         out_k[j] = k
         out_y[j] = y
         out_Uc[j] = Uc
         out_Ua[j] = Ua
         out_T[j] = T
+        if mode == MODE_CHART:
+            taut_load(y, p[I_R], work[5])
+            out_L[j] = work[5][:6]
+        else:
+            out_L[j] = c[LOAD_X:LOAD_X + 6]
+        out_taut[j] = mode != MODE_SLACK
         j += 1
     if k == n_steps:
         return EVENT_NONE, j, k
-    hold(model, t, y, Ua, d, p, dt / nsub, nsub, work, True)
-    return check_state(y, lim_theta, lim_alpha), j, k + 1
+    hold_hybrid(model, t, c, Ua, d, p, dt / nsub, nsub, work, mode != MODE_SLACK, cable, e,
+                lim_alpha, hyb)
+    if hyb[0][H_MODE] == MODE_CHART and abs(math.sin(y[ALPHA])) >= lim_alpha:
+        leave_sphere(c, p[I_R])  # near the chart's singularity: off it, from the next period
+        hyb[0][H_MODE] = MODE_SPHERE
+    if hyb[0][H_MODE] != MODE_CHART:  # off the chart: the load's state is checked too
+        return check_state(c, lim_theta, 2.0), j, k + 1
+    return check_state(y, lim_theta, 2.0), j, k + 1
 
 
 @njit(cache=True, error_model="numpy")
 def run_compiled(model: int, y0: np.ndarray, p: np.ndarray, dt: float, n_steps: int,
                  nsub: int, kind: int, gains: np.ndarray, cstate: np.ndarray,
                  pm: np.ndarray, ref: np.ndarray, d: np.ndarray, lim_theta: float,
-                 lim_alpha: float, every: int, out_k: np.ndarray, out_y: np.ndarray,
-                 out_Uc: np.ndarray, out_Ua: np.ndarray, out_T: np.ndarray) -> tuple:
+                 lim_alpha: float, cable: int, e: float, hyb: tuple, every: int,
+                 outs: tuple) -> tuple:
     """The whole closed loop in compiled code, with a compiled controller.
 
     Parameters
@@ -98,7 +154,7 @@ def run_compiled(model: int, y0: np.ndarray, p: np.ndarray, dt: float, n_steps: 
     model : int
         The model's code in the dispatch.
     y0 : ndarray, shape (n,)
-        Initial state.
+        Initial state (the cable taut; n = N_STATE for a hybrid cable).
     p : ndarray
         The plant's parameter array.
     dt : float
@@ -117,10 +173,16 @@ def run_compiled(model: int, y0: np.ndarray, p: np.ndarray, dt: float, n_steps: 
         The external-input rows on the control grid, or one row held over the run.
     lim_theta, lim_alpha : float
         Singularity thresholds of :func:`slungload.sim.kernels.check_state`.
+    cable : int
+        The cable model's code (:data:`slungload.sim.hybrid.CABLE_MODELS`).
+    e : float
+        The hybrid cable's restitution, in [0, 1].
+    hyb : tuple
+        The hybrid record (:func:`slungload.sim.hybrid.hybrid_arrays`), filled.
     every : int
         Record every ``every``-th instant (and the last).
-    out_k, out_y, out_Uc, out_Ua, out_T : ndarray
-        The record: step index, state, commands and tension.
+    outs : tuple of 7 ndarray
+        The record (see the module), filled.
 
     Returns
     -------
@@ -129,8 +191,10 @@ def run_compiled(model: int, y0: np.ndarray, p: np.ndarray, dt: float, n_steps: 
         run ended (``n_steps`` if it completed).
     """
     n = y0.shape[0]
-    y = y0.copy()
-    work = work_arrays(n)
+    c = np.zeros(n + N_FREE - N_STATE)  # room for a slack load's position and velocity
+    c[:n] = y0
+    y = c[:n]
+    work = work_arrays(c.shape[0])
     Uc = np.empty(4)
     Ua = np.empty(4)
     j = 0
@@ -139,9 +203,8 @@ def run_compiled(model: int, y0: np.ndarray, p: np.ndarray, dt: float, n_steps: 
         return j, ev, 0
     for k in range(n_steps + 1):
         controller_update(kind, k * dt, y, ref[k], gains, cstate, pm, dt, Uc)
-        ev, j, k_ev = finish_period(model, k, n_steps, every, dt, nsub, y, Uc, row_at(d, k),
-                                    p, Ua, work, lim_theta, lim_alpha, j, out_k, out_y,
-                                    out_Uc, out_Ua, out_T)
+        ev, j, k_ev = finish_period(model, k, n_steps, every, dt, nsub, y, c, Uc, row_at(d, k),
+                                    p, Ua, work, lim_theta, lim_alpha, cable, e, hyb, j, outs)
         if ev != EVENT_NONE:
             return j, ev, k_ev
     return j, EVENT_NONE, n_steps
@@ -149,21 +212,22 @@ def run_compiled(model: int, y0: np.ndarray, p: np.ndarray, dt: float, n_steps: 
 
 def run_python(command: Callable[[int, float, np.ndarray], np.ndarray], model: int,
                y0: np.ndarray, p: np.ndarray, dt: float, n_steps: int, nsub: int,
-               d: np.ndarray, lim: float, every: int, out_k: np.ndarray, out_y: np.ndarray,
-               out_Uc: np.ndarray, out_Ua: np.ndarray, out_T: np.ndarray) -> tuple:
+               d: np.ndarray, lim: float, cable: int, e: float, hyb: tuple, every: int,
+               outs: tuple) -> tuple:
     """The closed loop with the command from Python, the rest compiled.
 
     Parameters
     ----------
     command : callable
         ``command(k, t, y) -> Uc``: the command (N, N m) at instant k, time t (s), state y
-        (a copy); a non-finite command stops the run (``non_finite_state``).
+        (a copy of the first N_STATE entries); a non-finite command stops the run
+        (``non_finite_state``).
     model, y0, p, dt, n_steps, nsub, d
         As for :func:`run_compiled` (``dt`` in s).
     lim : float
         Singularity threshold for both the pitch and the cable angle: ``lim_theta`` and
         ``lim_alpha`` of :func:`slungload.sim.kernels.check_state` (unitless).
-    every, out_k, out_y, out_Uc, out_Ua, out_T
+    cable, e, hyb, every, outs
         As for :func:`run_compiled`.
 
     Returns
@@ -171,8 +235,11 @@ def run_python(command: Callable[[int, float, np.ndarray], np.ndarray], model: i
     tuple (int, int, int)
         As for :func:`run_compiled`.
     """
-    y = y0.copy()
-    work = work_arrays(y.shape[0])
+    n = y0.shape[0]
+    c = np.zeros(n + N_FREE - N_STATE)  # room for a slack load's position and velocity
+    c[:n] = y0
+    y = c[:n]
+    work = work_arrays(c.shape[0])
     Ua = np.empty(4)
     j = 0
     ev = check_state(y, lim, lim)
@@ -182,9 +249,8 @@ def run_python(command: Callable[[int, float, np.ndarray], np.ndarray], model: i
         Uc = np.ascontiguousarray(command(k, k * dt, y.copy()), dtype=float)
         if not np.all(np.isfinite(Uc)):
             return j, EV_NONFINITE, k
-        ev, j, k_ev = finish_period(model, k, n_steps, every, dt, nsub, y, Uc, row_at(d, k),
-                                    p, Ua, work, lim, lim, j, out_k, out_y, out_Uc, out_Ua,
-                                    out_T)
+        ev, j, k_ev = finish_period(model, k, n_steps, every, dt, nsub, y, c, Uc, row_at(d, k),
+                                    p, Ua, work, lim, lim, cable, e, hyb, j, outs)
         if ev != EVENT_NONE:
             return j, ev, k_ev
     return j, EVENT_NONE, n_steps

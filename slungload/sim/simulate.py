@@ -4,13 +4,16 @@
 
 1. checks the state (finite, away from the Euler-angle and cable-angle singularities),
 2. asks the controller for a command and applies the rotor limits to it (the actuator),
-3. checks that the cable stays taut under that command (tension >= 0),
+3. checks the cable's tension under that command: a hybrid cable (the default) whose
+   tension would go negative goes slack, and the load flies free until the cable jerks
+   taut again (:mod:`slungload.sim.hybrid`); a ``"taut"`` cable ends the run there with
+   the ``slack_cable`` event,
 4. records the sample, and
 5. integrates the model over one control period with ``substeps`` RK4 steps, the command
    held constant.
 
-An event (slack cable, non-finite state, singularity) ends the run cleanly: the result
-keeps every sample computed before it and names the event.
+An event (slack cable with the taut model, non-finite state, singularity) ends the run
+cleanly: the result keeps every sample computed before it and names the event.
 
 With a built-in controller (or an open-loop command) the whole loop is compiled: the
 reference is sampled on the control grid beforehand, so no Python runs per step. A Python
@@ -37,6 +40,14 @@ from slungload.models.state import N_STATE, PSI
 from slungload.params import Params
 from slungload.results import SimResult
 from slungload.sim.dispatch import require_current
+from slungload.sim.hybrid import (
+    CABLE_MODELS,
+    H_PHASES,
+    H_SLACK_TIME,
+    H_SWITCHES,
+    SWITCH_LOG,
+    hybrid_arrays,
+)
 from slungload.sim.limits import (
     MAX_POSITION,
     MAX_RK4_STEPS,
@@ -95,8 +106,9 @@ def _rows(disturbances: object, t: np.ndarray) -> np.ndarray:
 
 def _bytes_needed(n_steps: int, n_out: int, n_state: int) -> float:
     """Bytes the run allocates: the time grid and packed reference at every control
-    instant, and the recorded samples (state, two commands, tension, index)."""
-    return 8.0 * ((n_steps + 1) * 13 + n_out * (n_state + 10))
+    instant, and the recorded samples (state, two commands, tension, index, the load's
+    position and velocity, cable mode) and the hybrid cable's switch log."""
+    return 8.0 * ((n_steps + 1) * 13 + n_out * (n_state + 16.125) + 1.125 * SWITCH_LOG)
 
 
 def _as_model(model: object) -> Model:
@@ -124,6 +136,8 @@ def simulate(
     singularity_margin_deg: float = SINGULARITY_MARGIN_DEG,
     record_every: int = 1,
     disturbances: Sequence[Disturbance] | Disturbance | None = None,
+    cable: str = "hybrid",
+    restitution: float = 0.0,
 ) -> SimResult:
     """Fly a controller along a reference.
 
@@ -148,8 +162,10 @@ def simulate(
     substeps : int
         RK4 steps per control period (>= 1).
     singularity_margin_deg : float
-        The run stops when the pitch or the cable angle alpha comes within this many
-        degrees of +-90 deg, where the coordinates are singular.
+        The run stops when the pitch comes within this many degrees of +-90 deg, where
+        the Euler angles are singular. Where the cable angle alpha does, the taut cable
+        is flown without angles (:mod:`slungload.sim.hybrid`) until alpha is twice the
+        margin away (for margins under 45 deg). The initial state must lie outside it.
     record_every : int
         Keep every ``record_every``-th control instant in the result (and the last one);
         1 (default) keeps all. Larger values save memory and time in Monte Carlo studies;
@@ -157,6 +173,15 @@ def simulate(
     disturbances : Disturbance or sequence of Disturbance, optional
         What pushes from outside: wind, gusts, impacts (:mod:`slungload.environment`);
         their external-input rows add. Default none: a calm run.
+    cable : {"hybrid", "taut"}
+        The cable model. ``"hybrid"`` (default): a cable whose tension would go negative
+        goes slack, the load flies free, and the cable jerks taut again when the bodies
+        are its length apart (:mod:`slungload.sim.hybrid`); a flight that never goes
+        slack is the taut model's bit for bit. ``"taut"``: the run stops with the
+        ``slack_cable`` event instead.
+    restitution : float
+        Newton's restitution of the jerk that ends a slack phase, in [0, 1]; default 0
+        (inelastic: the cable stays taut after it).
 
     Returns
     -------
@@ -165,6 +190,12 @@ def simulate(
     """
     require_current()
     mdl = _as_model(model)
+    cable_code = CABLE_MODELS[check.lookup("cable", cable, CABLE_MODELS)]
+    restitution = check.in_range("restitution", restitution, 0.0, 1.0)
+    if cable_code == CABLE_MODELS["hybrid"] and mdl.layout.size != N_STATE:
+        raise ValueError(f"cable = 'hybrid': the model {mdl.name!r} has {mdl.layout.size} "
+                         f"states; the hybrid cable needs the taut-cable layout ({N_STATE})"
+                         "; use cable = 'taut'")
     duration = check.positive("duration", duration, "s")
     dt = check.positive("dt", dt, "s")
     if isinstance(controller, str):  # a registered controller by name, on this plant
@@ -219,7 +250,10 @@ def simulate(
     out_Uc = np.empty((n_out, 4))
     out_Ua = np.empty((n_out, 4))
     out_T = np.empty(n_out)
-    outs = (out_k, out_y, out_Uc, out_Ua, out_T)
+    out_L = np.empty((n_out, 6))
+    out_taut = np.empty(n_out, dtype=np.bool_)
+    outs = (out_k, out_y, out_Uc, out_Ua, out_T, out_L, out_taut)
+    hyb = hybrid_arrays()
 
     ctrl.set_control_period(dt)
     ctrl.reset()
@@ -228,7 +262,8 @@ def simulate(
         code, comp = form
         n_rec, ev, k_end = run_compiled(
             mcode, y0, p, dt, n_steps, substeps, code, comp.gains, comp.state,
-            comp.model_params, ref_packed, d, lim, lim, every, *outs,
+            comp.model_params, ref_packed, d, lim, lim, cable_code, restitution, hyb, every,
+            outs,
         )
     else:
         def command(k: int, tk: float, y: np.ndarray) -> np.ndarray:
@@ -244,11 +279,13 @@ def simulate(
             return Uc
 
         n_rec, ev, k_end = run_python(command, mcode, y0, p, dt, n_steps, substeps, d, lim,
-                                      every, *outs)
+                                      cable_code, restitution, hyb, every, outs)
     event = None
     if ev != EVENT_NONE:
         event = event_from_code(int(ev), float(k_end * dt))
     idx = out_k[:n_rec]
+    head, switch_t, switch_taut = hyb
+    n_switch = min(int(head[H_SWITCHES]), SWITCH_LOG)
     return SimResult(
         t=t[idx] if every > 1 else t[:n_rec],
         state=out_y[:n_rec],
@@ -263,4 +300,12 @@ def simulate(
         rest_time=float(reference.rest_time),
         event=event,
         layout=mdl.layout,
+        load=out_L[:n_rec],
+        taut=out_taut[:n_rec],
+        cable=check.lookup("cable", cable, CABLE_MODELS),
+        switch_t=switch_t[:n_switch].copy(),
+        switch_taut=switch_taut[:n_switch].astype(bool),
+        slack_time=float(head[H_SLACK_TIME]),
+        slack_phases=int(head[H_PHASES]),
+        switches=int(head[H_SWITCHES]),
     )

@@ -1,0 +1,77 @@
+"""Speed of a flight in the real world: the 40 s MBA circle with the hybrid cable, a steady
+wind with moderate Dryden turbulence, and the load's drag, against the same circle calm
+with the paper's taut cable, timed alternately in one process.
+
+Both are ``slungload.simulate(plant, controller, circle, 40.0, ...)`` at 1 kHz, warm (after
+a first call, so compilation is excluded), Newton-Euler plant; the environment's flight
+includes generating the turbulence for the run (its rows are made per call). Median of 15
+alternate runs each. Target: the environment's flight at least 800 times faster than real
+time; the ratio of the two is printed.
+
+Run: ``python benchmarks/bench_environment.py`` (about a minute after compiling).
+"""
+
+from __future__ import annotations
+
+import os
+import statistics
+import sys
+import time
+
+sys.path.insert(0, os.path.dirname(__file__))
+
+from _common import machine  # noqa: E402
+
+import slungload as sl  # noqa: E402
+
+DURATION = 40.0
+REPEATS = 15
+RT_TARGET = 800.0  # x real time, warm
+
+
+def flights() -> dict:
+    """The two timed flights, warmed up."""
+    calm_p = sl.Params.sadr2014()
+    windy_p = sl.Params.sadr2014(load_drag_coefficient=0.47, load_diameter=0.2)
+    circle = sl.trajectories.Circle()
+
+    def calm() -> sl.SimResult:
+        return sl.simulate(sl.NewtonEulerModel(calm_p), sl.ModelBasedController(calm_p),
+                           circle, DURATION, cable="taut")
+
+    def windy() -> sl.SimResult:
+        wind = [sl.environment.ConstantWind([3.0, 0.0, 0.0]),
+                sl.environment.Dryden("moderate", altitude=10.0, airspeed=3.0, seed=1)]
+        return sl.simulate(sl.NewtonEulerModel(windy_p), sl.ModelBasedController(windy_p),
+                           circle, DURATION, cable="hybrid", disturbances=wind)
+
+    for f in (calm, windy):
+        res = f()
+        assert res.completed, res.event
+    return {"calm, taut cable": calm, "hybrid cable, wind + Dryden + load drag": windy}
+
+
+def main() -> int:
+    print("machine:", machine())
+    fs = flights()
+    times: dict[str, list[float]] = {k: [] for k in fs}
+    for _ in range(REPEATS):
+        for name, f in fs.items():
+            t0 = time.perf_counter()
+            f()
+            times[name].append(time.perf_counter() - t0)
+    med = {k: statistics.median(v) for k, v in times.items()}
+    for name, v in times.items():
+        print(f"{name}: median {med[name] * 1e3:.1f} ms over {len(v)} runs (min "
+              f"{min(v) * 1e3:.1f}, max {max(v) * 1e3:.1f}) -> "
+              f"{DURATION / med[name]:.0f} x real time")
+    calm, windy = med.values()
+    rt = DURATION / windy
+    print(f"environment / calm: {windy / calm:.2f} x the time; "
+          f"{rt:.0f} x real time, >= {RT_TARGET:.0f}x: "
+          + ("target met" if rt >= RT_TARGET else "target NOT met"))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
