@@ -383,7 +383,8 @@ class SimResult:
             ``reach_time_s`` (from when the error stays below ``reach_tolerance``; None
             if it never does), ``max_tilt_deg``, ``min_tension_N``, ``slack_time_s``
             (total time the cable was slack, s), ``slack_phases`` (how many times it went
-            slack), ``duration_s``, ``completed`` and ``event``.
+            slack), ``cable`` (the cable model), ``duration_s``, ``completed`` and
+            ``event``.
         """
         reach_tolerance = check.positive("reach_tolerance", reach_tolerance, "m")
         settle_time = check.nonnegative("settle_time", settle_time, "s")

@@ -28,7 +28,8 @@ CHECKS = {
     "RT01": "no Returns section",
 }
 #: Generated or command-line plumbing modules, whose callables are not a public API.
-SKIP_MODULES = ("slungload.models._lagrange_generated", "slungload.sim._dispatch")
+SKIP_MODULES = ("slungload.models._lagrange_generated",
+                "slungload.models._lagrange_winch_generated", "slungload.sim._dispatch")
 
 
 def _public_objects() -> list[str]:

@@ -128,6 +128,17 @@ def test_a_jerk_takes_the_closed_form_energy_and_keeps_the_momentum(rng, e):
         assert v_r_after == pytest.approx(-e * v_r, abs=1e-12)
 
 
+def test_a_cable_never_pushes(rng):
+    """At the length but coming together, a jerk does nothing: the cable stays slack."""
+    p = _params()
+    c = np.zeros(N_FREE)
+    c[LOAD_X + 2] = -p.cable_length
+    c[LOAD_V + 2] = 0.5  # the load rising towards the quadrotor
+    before = c.copy()
+    assert not jerk(c, p.to_array(), 0.0, 1e-9)
+    np.testing.assert_array_equal(c, before)
+
+
 def test_bounces_shrink_by_the_restitution():
     """Level thrust and a ballistic load: their relative acceleration is constant, so a
     rebound at e v_r lasts e times as long as the flight before it."""

@@ -47,9 +47,9 @@ def register(sub: argparse._SubParsersAction) -> None:
             "in s, positions in m, angles in rad, swing in deg, tension in N, inputs in N "
             "and N m) and DIR/metrics.json. Built-in scenarios: "
             + ", ".join(builtin_scenarios())
-            + ". Exit status: 0 on success, 1 if the flight stopped on an event (slack "
-              "cable with --cable taut, divergence, singularity; the files are still "
-              "written), 2 on bad input."
+            + ". Exit status: 0 on success, 1 if the flight stopped on an event (a slack "
+              "cable with the taut cable model, divergence, singularity; the files are "
+              "still written), 2 on bad input."
         ),
     )
     p.add_argument("scenario", metavar="SCENARIO", help="built-in name or path of a .toml file")

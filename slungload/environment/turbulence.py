@@ -244,6 +244,9 @@ class Dryden(Disturbance):
         if t.size < 2:
             raise ValueError("Dryden turbulence needs the control grid: at least two instants")
         dt = float(t[1] - t[0])
+        if not (dt > 0.0 and np.allclose(np.diff(t), dt, rtol=1e-6, atol=0.0)):
+            raise ValueError("Dryden turbulence needs an evenly spaced, increasing control "
+                             "grid")
         rng = np.random.default_rng(self.seed)
         out = np.zeros((t.size, 3))
         for i in range(3):

@@ -1,4 +1,4 @@
-"""Symbolic Lagrange derivation of the 8-DOF quadrotor with a cable-suspended load.
+"""Symbolic Lagrange derivation of the quadrotor with a cable-suspended load, 8 or 9 DOF.
 
 This is the only module of the package that imports SymPy. It builds the Lagrangian of the
 system of CONVENTIONS.md (paper section 2.2.3, with the cable angles of the conventions),
@@ -17,10 +17,17 @@ applies the Euler-Lagrange equations and extracts
   on the quadrotor, force on the load; :mod:`slungload.environment`), from the virtual
   work of ``k_l w + F_q`` at the quadrotor and ``F_L`` at the load.
 
-It then writes the numba source ``slungload/models/_lagrange_generated.py`` that ships with
-the package, so that using the model never needs SymPy. Regenerate it with::
+With ``winch=True`` the cable length r is the ninth coordinate (the paper's eqs. 9 and 13
+to 17): ``q = [x, y, z, phi, theta, psi, alpha, beta, r]``, and the winch's pull on the
+cable, ``T_w`` (N, the cable's tension), is one more input, whose generalized force is
+``C T_w`` (``C``, 9 x 1: the virtual work ``-T_w dr``, the cable pulling the load towards
+the quadrotor and the quadrotor towards the load).
 
-    python -m slungload.models.lagrange_derivation [--out PATH]
+It then writes the numba source ``slungload/models/_lagrange_generated.py`` (8 DOF) and
+``slungload/models/_lagrange_winch_generated.py`` (9 DOF) that ship with the package, so
+that using the models never needs SymPy. Regenerate them with::
+
+    python -m slungload.models.lagrange_derivation [--winch] [--out PATH]
 """
 
 from __future__ import annotations
@@ -34,10 +41,12 @@ from pathlib import Path
 import sympy as sp
 from sympy.printing.pycode import PythonCodePrinter
 
-__all__ = ["Derivation", "derive", "generate_source", "main", "DEFAULT_OUT", "COMMAND"]
+__all__ = ["Derivation", "derive", "generate_source", "main", "DEFAULT_OUT",
+           "DEFAULT_OUT_WINCH", "COMMAND"]
 
-#: Where the generated module lives in the package.
+#: Where the generated modules live in the package (8 DOF, and 9 DOF with the winch).
 DEFAULT_OUT = Path(__file__).with_name("_lagrange_generated.py")
+DEFAULT_OUT_WINCH = Path(__file__).with_name("_lagrange_winch_generated.py")
 #: The command that regenerates it (quoted in the generated file's header).
 COMMAND = "python -m slungload.models.lagrange_derivation"
 
@@ -91,6 +100,11 @@ class Derivation:
         External-input matrix: the generalized force of the external-input row ``d`` (wind
         velocity, force on the quadrotor, force on the load; :mod:`slungload.environment`)
         is ``E(q) d``.
+    C : Matrix, shape (9, 1) or None
+        With the winch: the generalized force of the cable's tension ``T_w`` is ``C T_w``.
+    winch : bool
+        Whether r is a coordinate (9 DOF) or a parameter (8 DOF); the matrices above then
+        have 9 rows.
     """
 
     q: tuple
@@ -105,6 +119,18 @@ class Derivation:
     B: sp.Matrix
     D: sp.Matrix
     E: sp.Matrix
+    C: sp.Matrix | None = None
+    winch: bool = False
+
+    @property
+    def q_names(self) -> tuple[str, ...]:
+        """Python names of the coordinates, in order."""
+        return _Q_NAMES + (("r",) if self.winch else ())
+
+    @property
+    def param_index(self) -> dict[str, str]:
+        """Parameter symbols read from ``p``, by name -> index constant."""
+        return {k: v for k, v in _PARAM_INDEX.items() if not (self.winch and k == "r")}
 
 
 def _rot_x(a: sp.Expr) -> sp.Matrix:
@@ -122,28 +148,34 @@ def _rot_z(a: sp.Expr) -> sp.Matrix:
     return sp.Matrix([[c, -s, 0], [s, c, 0], [0, 0, 1]])
 
 
-def derive(trigsimp_mass: bool = True) -> Derivation:
+def derive(trigsimp_mass: bool = True, winch: bool = False) -> Derivation:
     """Derive the equations of motion symbolically.
 
     Parameters
     ----------
     trigsimp_mass : bool, optional
         Apply ``trigsimp`` to each entry of the mass matrix (cheap: the entries are short).
+    winch : bool, optional
+        Make the cable length r the ninth coordinate, with the winch's pull ``T_w`` as an
+        input (default False: r is the parameter ``cable_length``, 8 DOF).
 
     Returns
     -------
     Derivation
-        Symbols, energies and the matrices ``M, V, G, B, D``.
+        Symbols, energies and the matrices ``M, V, G, B, D, E`` (and ``C``).
     """
-    q = sp.symbols(_Q_NAMES, real=True)
-    qd = sp.symbols(_QD_NAMES, real=True)
+    names = _Q_NAMES + (("r",) if winch else ())
+    q = sp.symbols(names, real=True)
+    qd = sp.symbols(tuple(f"{n}d" for n in names), real=True)
     U = sp.symbols("U1 U2 U3 U4", real=True)
     par = {name: sp.Symbol(name, positive=True) for name in _PARAM_INDEX}
+    if winch:  # the length is a coordinate, not a parameter
+        par["r"] = q[8]
     m, m_load, r, g = par["m"], par["m_load"], par["r"], par["g"]
     k_l, k_r = par["k_l"], par["k_r"]
     J = sp.diag(par["Jx"], par["Jy"], par["Jz"])
 
-    x, y, z, phi, theta, psi, alpha, beta = q
+    x, y, z, phi, theta, psi, alpha, beta = q[:8]
     qv = sp.Matrix(q)
     qdv = sp.Matrix(qd)
     e3 = sp.Matrix([0, 0, 1])
@@ -201,8 +233,13 @@ def derive(trigsimp_mass: bool = True) -> Derivation:
     Q_ext = p_d.jacobian(qdv).T * (k_l * w + F_q) + p_load_d.jacobian(qdv).T * F_L
     E = Q_ext.jacobian(sp.Matrix([*w, *F_q, *F_L])).applyfunc(sp.trigsimp)
 
+    C = None
+    if winch:  # the tension's virtual work: -T_w n . dp_load + T_w n . dp = -T_w dr
+        T_w = sp.Symbol("T_w", real=True)
+        Q_w = (p_d.jacobian(qdv).T * (-T_w * n) + p_load_d.jacobian(qdv).T * (T_w * n))
+        C = Q_w.diff(T_w).applyfunc(sp.trigsimp)
     return Derivation(q=tuple(q), qd=tuple(qd), U=tuple(U), params=par, T=T, Vpot=Vpot,
-                      M=M, V=V, G=G, B=B, D=D, E=E)
+                      M=M, V=V, G=G, B=B, D=D, E=E, C=C, winch=winch)
 
 
 # ---------------------------------------------------------------------------- code generation
@@ -221,14 +258,18 @@ class _Printer(PythonCodePrinter):
 
 
 def _function_source(name: str, args: str, doc: str, value, kind: str,
-                     symmetric: bool = False) -> tuple[str, set]:
+                     symmetric: bool = False, q_names: tuple[str, ...] = _Q_NAMES,
+                     param_index: dict[str, str] | None = None) -> tuple[str, set]:
     """Source of one numba function returning ``value``.
 
     ``kind`` is ``"matrix"`` (a 2-D array), ``"vector"`` (a column Matrix returned as a 1-D
     array) or ``"scalar"`` (an expression returned as a float). With ``symmetric``, entries
     below the diagonal that are symbolically equal to their mirror are copied, not computed.
+    ``q_names`` are the coordinates' Python names (their rates add ``d``) and
+    ``param_index`` the parameters read from ``p`` (default all of :data:`_PARAM_INDEX`).
     Returns the source and the set of parameter index constants it reads.
     """
+    param_index = _PARAM_INDEX if param_index is None else param_index
     printer = _Printer()
     entries = []        # (index tuple or None, expr)
     mirrors = []        # ((i, j), (j, i)) lower-triangle copies
@@ -253,11 +294,12 @@ def _function_source(name: str, args: str, doc: str, value, kind: str,
         used |= {sym.name for sym in e.free_symbols}
     lines = [f"def {name}({args}):", f'    """{doc}"""']
     params_used = set()
-    for pname, const in _PARAM_INDEX.items():
+    for pname, const in param_index.items():
         if pname in used:
             lines.append(f"    {pname} = p[{const}]")
             params_used.add(const)
-    for array, names in (("q", _Q_NAMES), ("qd", _QD_NAMES)):
+    qd_names = tuple(f"{n}d" for n in q_names)
+    for array, names in (("q", q_names), ("qd", qd_names)):
         for i, nm in enumerate(names):
             if nm in used:
                 lines.append(f"    {nm} = {array}[{i}]")
@@ -291,42 +333,54 @@ def generate_source(derivation: Derivation | None = None) -> str:
         The module's source text.
     """
     d = derive() if derivation is None else derivation
+    n = len(d.q)
+    units = "N for x, y, z" + (" and r" if d.winch else "") + "; N m for the angles"
     specs = [
         ("mass_matrix", "q, p", d.M, "matrix", True,
-         "Mass matrix M(q), shape (8, 8) (kg, kg m, kg m^2)."),
+         f"Mass matrix M(q), shape ({n}, {n}) (kg, kg m, kg m^2)."),
         ("velocity_terms", "q, qd, p", d.V, "vector", False,
-         "Velocity terms V(q, qd), shape (8,) (N for x, y, z; N m for the angles)."),
+         f"Velocity terms V(q, qd), shape ({n},) ({units})."),
         ("gravity_terms", "q, p", d.G, "vector", False,
-         "Gravity terms G(q) = dV_pot/dq, shape (8,) (N for x, y, z; N m for the angles)."),
+         f"Gravity terms G(q) = dV_pot/dq, shape ({n},) ({units})."),
         ("input_matrix", "q, p", d.B, "matrix", False,
-         "Input matrix B(q), shape (8, 4): generalized force of U = [U1, U2, U3, U4]."),
+         f"Input matrix B(q), shape ({n}, 4): generalized force of U = [U1, U2, U3, U4]."),
         ("friction_terms", "q, qd, p", d.D, "vector", False,
-         "Generalized aerodynamic friction force D(q, qd), shape (8,) (N or N m)."),
+         f"Generalized aerodynamic friction force D(q, qd), shape ({n},) (N or N m)."),
         ("external_input_matrix", "q, p", d.E, "matrix", False,
-         "External-input matrix E(q), shape (8, 9): E d is the generalized force of the "
+         f"External-input matrix E(q), shape ({n}, 9): E d is the generalized force of the "
          "row d = [wind (m/s), force on the quadrotor (N), force on the load (N)]."),
         ("kinetic_energy", "q, qd, p", d.T, "scalar", False,
          "Kinetic energy T(q, qd) (J)."),
         ("potential_energy", "q, p", d.Vpot, "scalar", False,
          "Potential energy (J), zero with both bodies at z = 0."),
     ]
+    if d.winch:
+        specs.append(("cable_input", "q, p", d.C, "vector", False,
+                      f"Cable input C(q), shape ({n},): C T_w is the generalized force of the "
+                      "winch's pull T_w (N) on the cable."))
     bodies = []
     consts = set()
     for fname, args, value, kind, sym, doc in specs:
-        src, used = _function_source(fname, args, doc, value, kind, symmetric=sym)
+        src, used = _function_source(fname, args, doc, value, kind, symmetric=sym,
+                                     q_names=d.q_names, param_index=d.param_index)
         bodies.append('@njit(cache=True, error_model="numpy")\n' + src)
         consts |= used
     imports = ", ".join(sorted(consts))
     math_import = "import math\n\n" if any("math." in b for b in bodies) else ""
     names = ", ".join(f'"{s[0]}"' for s in specs)
-    header = f'''"""Lagrange model of the quadrotor with a swing load: GENERATED CODE, DO NOT EDIT.
+    command = COMMAND + (" --winch" if d.winch else "")
+    what = " and a winch" if d.winch else ""
+    eq = ("M(q) qdd + V(q, qd) + G(q) = B(q) U + D(q, qd) + E(q) d + C(q) T_w" if d.winch
+          else "M(q) qdd + V(q, qd) + G(q) = B(q) U + D(q, qd) + E(q) d")
+    title = f"Lagrange model of the quadrotor with a swing load{what}: GENERATED CODE, DO NOT EDIT."
+    header = f'''"""{title}
 
-Generated by ``{COMMAND}`` (SymPy {sp.__version__})
+Generated by ``{command}`` (SymPy {sp.__version__})
 from the Lagrangian in ``slungload/models/lagrange_derivation.py``; edit that module and
 regenerate instead of editing this file by hand.
 
-Equations of motion: ``M(q) qdd + V(q, qd) + G(q) = B(q) U + D(q, qd) + E(q) d`` with
-``q = [x, y, z, phi, theta, psi, alpha, beta]`` and the parameter array ``p`` of
+Equations of motion: ``{eq}`` with
+``q = [{", ".join(d.q_names)}]`` and the parameter array ``p`` of
 ``Params.to_array()``.
 """
 
@@ -358,13 +412,18 @@ def main(argv: list[str] | None = None) -> int:
         description="Derive the Lagrange equations of the quadrotor with a swing load with "
                     "SymPy and write them as numba code.",
     )
-    parser.add_argument("--out", type=Path, default=DEFAULT_OUT,
+    parser.add_argument("--winch", action="store_true",
+                        help="the 9-DOF system, the cable length a coordinate (default "
+                             f"out: {DEFAULT_OUT_WINCH.name})")
+    parser.add_argument("--out", type=Path, default=None,
                         help=f"file to write (default: {DEFAULT_OUT})")
     parser.add_argument("--check", action="store_true",
                         help="do not write; exit 1 if the file differs from a fresh derivation")
     args = parser.parse_args(argv)
+    if args.out is None:
+        args.out = DEFAULT_OUT_WINCH if args.winch else DEFAULT_OUT
     t0 = time.perf_counter()
-    d = derive()
+    d = derive(winch=args.winch)
     t1 = time.perf_counter()
     src = generate_source(d)
     t2 = time.perf_counter()

@@ -316,7 +316,8 @@ def jerk(c: np.ndarray, p: np.ndarray, e: float, v_end: float) -> bool:
     """The cable jerks taut: the impulse along it, and whether it stays taut.
 
     Applies ``J = (1 + e) mu v_r`` along the cable (see the module) to a free state whose
-    bodies are ``r`` apart and moving apart (``v_r > 0``). With ``e = 0``, or when the
+    bodies are ``r`` apart and moving apart (``v_r > 0``; otherwise nothing happens and
+    the cable stays slack: it never pushes). With ``e = 0``, or when the
     rebound speed ``e v_r`` is below ``v_end`` (a bounce too small to leave the sphere
     within a step, which would otherwise repeat without end), the load stays on the
     sphere: it is placed at exactly ``r`` along the line and the chart entries are
@@ -340,6 +341,8 @@ def jerk(c: np.ndarray, p: np.ndarray, e: float, v_end: float) -> bool:
     """
     m, mL, r = p[I_M], p[I_ML], p[I_R]
     dist, v_r = separation(c)
+    if not v_r > 0.0:  # a cable never pushes
+        return False
     ux, uy, uz = ((c[LOAD_X] - c[X]) / dist, (c[LOAD_X + 1] - c[Y]) / dist,
                   (c[LOAD_X + 2] - c[Z]) / dist)
     taut = e * v_r < v_end

@@ -153,7 +153,7 @@ def _rk4_free(t: float, c: np.ndarray, u: tuple, d: tuple, p: np.ndarray, h: flo
 
 @njit(cache=True, error_model="numpy")
 def free_step(t: float, c: np.ndarray, u: tuple, d: tuple, p: np.ndarray, h: float,
-              e: float, lim_alpha: float, work: tuple, hyb: tuple) -> float:
+              e: float, v_end: float, lim_alpha: float, work: tuple, hyb: tuple) -> float:
     """Fly a slack cable's state free for up to h, to the jerk if it comes first.
 
     Parameters
@@ -168,6 +168,8 @@ def free_step(t: float, c: np.ndarray, u: tuple, d: tuple, p: np.ndarray, h: flo
         Step length (s).
     e : float
         Restitution of the jerk.
+    v_end : float
+        Rebound speed (m/s) below which a jerk leaves the cable taut.
     lim_alpha : float
         ``|sin alpha|`` from which a taut cable is flown off the chart.
     work : tuple of 6 ndarray, each shape (N_FREE,)
@@ -186,42 +188,51 @@ def free_step(t: float, c: np.ndarray, u: tuple, d: tuple, p: np.ndarray, h: flo
     old = work[5]
     for i in range(N_FREE):
         old[i] = c[i]
-    g_old = separation(old)[0] - r
+    g_old, v_old = separation(old)
+    g_old -= r
     _rk4_free(t, c, u, d, p, h, False, work)
     dist, v_r = separation(c)
     if not (dist > r and v_r > 0.0):
         chart(c)
         hyb[0][H_SLACK_TIME] += h
         return h
-    # the cable reached its length within the step: find when (g(0) < 0 <= g(1))
+    # the cable reached its length within the step: find when, moving apart
     s = 0.0
-    if g_old < 0.0:
-        lo, g_lo, hi, g_hi = 0.0, g_old, 1.0, dist - r
+    if not (g_old >= 0.0 and v_old > 0.0):  # else it is at the length already: jerk now
+        lo, g_lo, hi, g_hi = 0.0, min(g_old, -_TOL * r), 1.0, dist - r
         side = 0
         for _ in range(_MAX_ITER):
             s = (lo * g_hi - hi * g_lo) / (g_hi - g_lo)
             for i in range(N_FREE):
                 c[i] = old[i]
             _rk4_free(t, c, u, d, p, s * h, False, work)
-            g = separation(c)[0] - r
-            if abs(g) <= _TOL * r:
+            g, v_r = separation(c)
+            g -= r
+            if abs(g) <= _TOL * r and v_r > 0.0:
                 break
-            if g > 0.0:
+            if g > 0.0 and v_r > 0.0:
                 hi, g_hi = s, g
                 if side == 1:
                     g_lo *= 0.5
                 side = 1
-            else:
-                lo, g_lo = s, g
+            else:  # inside, or at the length coming together (a rebound's start)
+                lo, g_lo = s, min(g, -_TOL * r)
                 if side == -1:
                     g_hi *= 0.5
                 side = -1
-    else:  # already at the length, moving apart: the jerk is now
+    else:
         for i in range(N_FREE):
             c[i] = old[i]
+    if not separation(c)[1] > 0.0:  # no outward crossing found: fly the step through
+        for i in range(N_FREE):
+            c[i] = old[i]
+        _rk4_free(t, c, u, d, p, h, False, work)
+        chart(c)
+        hyb[0][H_SLACK_TIME] += h
+        return h
     hyb[0][H_SLACK_TIME] += s * h
     _log(hyb, t + s * h, True)
-    if jerk(c, p, e, p[I_G] * h):
+    if jerk(c, p, e, v_end):
         hyb[0][H_MODE] = _taut_mode(c, lim_alpha)
     else:  # a rebound: taut for an instant, then slack again
         _log(hyb, t + s * h, False)
@@ -229,8 +240,8 @@ def free_step(t: float, c: np.ndarray, u: tuple, d: tuple, p: np.ndarray, h: flo
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def hold_hybrid(model: int, t: float, c: np.ndarray, Ua: np.ndarray, d: tuple,
-                p: np.ndarray, h: float, nsub: int, work: tuple, k1_ready: bool,
+def hold_hybrid(model: int, t: float, y: np.ndarray, c: np.ndarray, Ua: np.ndarray,
+                d: tuple, p: np.ndarray, h: float, nsub: int, work: tuple, k1_ready: bool,
                 cable: int, e: float, lim_alpha: float, hyb: tuple) -> None:
     """Integrate the state over ``nsub`` RK4 steps of length h, switching modes.
 
@@ -240,9 +251,12 @@ def hold_hybrid(model: int, t: float, c: np.ndarray, Ua: np.ndarray, d: tuple,
         The model's code in the dispatch.
     t : float
         Time (s) at the start.
-    c : ndarray, shape (N_FREE,)
-        The state (chart mode: its first N_STATE entries; otherwise all), advanced in
-        place.
+    y : ndarray, shape (n,)
+        The model's state: the first n entries of c (a view). Only the taut-cable
+        layout (n = N_STATE) leaves the chart or goes slack; another model is flown by
+        its own kernel throughout.
+    c : ndarray, shape (n + 6,)
+        The state (chart mode: y; otherwise all N_FREE entries), advanced in place.
     Ua : ndarray, shape (4,)
         Delivered command (N, N m).
     d : tuple of N_D float
@@ -268,8 +282,9 @@ def hold_hybrid(model: int, t: float, c: np.ndarray, Ua: np.ndarray, d: tuple,
         The hybrid record (:func:`hybrid_arrays`), updated.
     """
     u = (Ua[0], Ua[1], Ua[2], Ua[3])
-    y = c[:N_STATE]
     back = 2.0 * lim_alpha * lim_alpha - 1.0  # sin(90 deg - twice the margin)
+    v_end = p[I_G] * h  # what gravity gives in one step: slower rebounds end taut
+    chart_free = y.shape[0] == N_STATE  # the free state extends the taut-cable layout
     j = 0
     tj = t
     left = h  # what remains of step j
@@ -280,14 +295,14 @@ def hold_hybrid(model: int, t: float, c: np.ndarray, Ua: np.ndarray, d: tuple,
         segments += 1
         mode = hyb[0][H_MODE]
         if mode == MODE_CHART:
-            if abs(math.sin(y[ALPHA])) >= lim_alpha and more:
+            if chart_free and abs(math.sin(y[ALPHA])) >= lim_alpha and more:
                 leave_sphere(c, p[I_R])
                 hyb[0][H_MODE] = MODE_SPHERE
                 ready = False
                 continue
             if not ready:
                 T = model_derivative(model, tj, y, u, d, p, work[0])
-                if cable == CABLE_HYBRID and T < 0.0 and more:
+                if chart_free and cable == CABLE_HYBRID and T < 0.0 and more:
                     go_slack(c, p, tj, hyb)
                     continue
             rk4_step(model, tj, y, u, d, p, left, work, True)
@@ -305,7 +320,8 @@ def hold_hybrid(model: int, t: float, c: np.ndarray, Ua: np.ndarray, d: tuple,
                 hyb[0][H_MODE] = MODE_CHART
             used = left
         else:  # slack; a rebound past the limit is taken as inelastic
-            used = free_step(tj, c, u, d, p, left, e if more else 0.0, lim_alpha, work, hyb)
+            used = free_step(tj, c, u, d, p, left, e if more else 0.0, v_end, lim_alpha, work,
+                             hyb)
         ready = False
         if used < left:
             tj += used

@@ -103,6 +103,8 @@ def finish_period(model: int, k: int, n_steps: int, every: int, dt: float, nsub:
     ev = EVENT_NONE
     if mode == MODE_CHART:
         ev, T = actuate(model, t, y, Uc, d, p, Ua, work[0])
+        if y.shape[0] != N_STATE and ev == EV_SLACK:
+            return ev, j, k  # only the taut-cable layout can go slack
     else:
         saturate_into(Uc, p, Ua)
         if mode == MODE_SPHERE:
@@ -131,8 +133,10 @@ def finish_period(model: int, k: int, n_steps: int, every: int, dt: float, nsub:
         j += 1
     if k == n_steps:
         return EVENT_NONE, j, k
-    hold_hybrid(model, t, c, Ua, d, p, dt / nsub, nsub, work, mode != MODE_SLACK, cable, e,
-                lim_alpha, hyb)
+    hold_hybrid(model, t, y, c, Ua, d, p, dt / nsub, nsub, work, mode != MODE_SLACK, cable,
+                e, lim_alpha, hyb)
+    if y.shape[0] != N_STATE:  # another layout keeps to its chart: its singularity stops
+        return check_state(y, lim_theta, lim_alpha), j, k + 1
     if hyb[0][H_MODE] == MODE_CHART and abs(math.sin(y[ALPHA])) >= lim_alpha:
         leave_sphere(c, p[I_R])  # near the chart's singularity: off it, from the next period
         hyb[0][H_MODE] = MODE_SPHERE
