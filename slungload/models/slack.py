@@ -177,7 +177,7 @@ def sphere_derivative(t: float, c: np.ndarray, u: tuple, d: tuple, p: np.ndarray
     return T
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy")
 def onto_sphere(c: np.ndarray, p: np.ndarray) -> None:
     """Put a taut free state back on the sphere, keeping the centre of mass's motion.
 
@@ -241,7 +241,7 @@ def taut_load(y: np.ndarray, r: float, out: np.ndarray) -> None:
     out[5] = y[VZ] - r * (Jn[2] * ad + Jn[5] * bd)
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy")
 def leave_sphere(c: np.ndarray, r: float) -> None:
     """Make a taut state free: write the load's position and velocity after it.
 
@@ -255,7 +255,7 @@ def leave_sphere(c: np.ndarray, r: float) -> None:
     taut_load(c, r, c[LOAD_X:])
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy")
 def separation(c: np.ndarray) -> tuple:
     """Distance between the bodies and the relative speed along the line between them.
 
@@ -278,7 +278,7 @@ def separation(c: np.ndarray) -> tuple:
     return dist, (wx * rx + wy * ry + wz * rz) / dist
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy")
 def chart(c: np.ndarray) -> None:
     """Write the cable's output entries of a free state from the bodies' positions.
 
@@ -311,7 +311,7 @@ def chart(c: np.ndarray) -> None:
     c[BETA_DOT] = (Jn[3] * ndx + Jn[4] * ndy + Jn[5] * ndz) / (ca * ca) if ca > 0.0 else 0.0
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy")
 def jerk(c: np.ndarray, p: np.ndarray, e: float, v_end: float) -> bool:
     """The cable jerks taut: the impulse along it, and whether it stays taut.
 

@@ -56,7 +56,8 @@ from slungload.sim.kernels import rk4_combine, rk4_stage, rk4_step
 
 __all__ = ["CABLE_MODELS", "CABLE_TAUT", "CABLE_HYBRID", "SWITCH_LOG", "MODE_CHART",
            "MODE_SLACK", "MODE_SPHERE", "H_MODE", "H_SLACK_TIME", "H_SWITCHES", "H_PHASES",
-           "hybrid_arrays", "hold_hybrid", "free_step", "go_slack"]
+           "hybrid_arrays", "hold_hybrid", "free_step", "go_slack", "sphere_step",
+           "sphere_tension"]
 
 #: The cable models by name and code: ``taut`` stops a run whose cable would go slack
 #: (the ``slack_cable`` event); ``hybrid`` lets it.
@@ -100,7 +101,7 @@ def _log(hyb: tuple, t: float, taut: bool) -> None:
         head[H_PHASES] += 1.0
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy")
 def go_slack(c: np.ndarray, p: np.ndarray, t: float, hyb: tuple) -> None:
     """The cable goes slack at t (from either taut mode).
 
@@ -136,7 +137,7 @@ def _free_derivative(taut: bool, t: float, c: np.ndarray, u: tuple, d: tuple,
         free_derivative(t, c, u, d, p, dc)
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy")
 def _rk4_free(t: float, c: np.ndarray, u: tuple, d: tuple, p: np.ndarray, h: float,
               taut: bool, work: tuple) -> None:
     """One RK4 step of length h on the free state: free flight, or taut off the chart."""
@@ -149,6 +150,47 @@ def _rk4_free(t: float, c: np.ndarray, u: tuple, d: tuple, p: np.ndarray, h: flo
     rk4_stage(tmp, c, h, k3, N_FREE)
     _free_derivative(taut, t + h, tmp, u, d, p, k4)
     rk4_combine(c, h, work, N_FREE)
+
+
+@njit(cache=True, error_model="numpy")
+def sphere_tension(t: float, c: np.ndarray, u: tuple, d: tuple, p: np.ndarray,
+                   dc: np.ndarray) -> float:
+    """The tension (N) of a taut free state off the chart; its derivative into dc.
+
+    :func:`slungload.models.slack.sphere_derivative` behind a call: the modes off the
+    chart are compiled once, not inlined into every loop (which would cost compile time
+    and nothing at run time, where they are rare).
+    """
+    return sphere_derivative(t, c, u, d, p, dc)
+
+
+@njit(cache=True, error_model="numpy")
+def sphere_step(t: float, c: np.ndarray, u: tuple, d: tuple, p: np.ndarray, h: float,
+                work: tuple) -> float:
+    """One RK4 step of the taut cable off the chart, back onto the sphere; ``|sin alpha|``.
+
+    Parameters
+    ----------
+    t : float
+        Time (s) at the start.
+    c : ndarray, shape (N_FREE,)
+        The free state, advanced in place, its chart entries written.
+    u, d, p
+        Delivered command, external-input row and parameter array.
+    h : float
+        Step length (s).
+    work : tuple of 6 ndarray, each shape (N_FREE,)
+        Scratch arrays.
+
+    Returns
+    -------
+    float
+        ``|sin alpha|`` after the step, for the choice of the next mode.
+    """
+    _rk4_free(t, c, u, d, p, h, True, work)
+    onto_sphere(c, p)
+    chart(c)
+    return abs(math.sin(c[ALPHA]))
 
 
 @njit(cache=True, error_model="numpy")
@@ -305,18 +347,15 @@ def hold_hybrid(model: int, t: float, y: np.ndarray, c: np.ndarray, Ua: np.ndarr
                 if chart_free and cable == CABLE_HYBRID and T < 0.0 and more:
                     go_slack(c, p, tj, hyb)
                     continue
-            rk4_step(model, tj, y, u, d, p, left, work, True)
+            rk4_step(model, tj, y, u, d, p, left, work)
             used = left
         elif mode == MODE_SPHERE:
             if not ready:
-                T = sphere_derivative(tj, c, u, d, p, work[0])
+                T = sphere_tension(tj, c, u, d, p, work[0])
                 if cable == CABLE_HYBRID and T < 0.0 and more:
                     go_slack(c, p, tj, hyb)
                     continue
-            _rk4_free(tj, c, u, d, p, left, True, work)
-            onto_sphere(c, p)
-            chart(c)
-            if abs(math.sin(c[ALPHA])) < back:
+            if sphere_step(tj, c, u, d, p, left, work) < back:
                 hyb[0][H_MODE] = MODE_CHART
             used = left
         else:  # slack; a rebound past the limit is taken as inelastic

@@ -150,8 +150,12 @@ def rk4_combine(y: np.ndarray, h: float, work: tuple, n: int) -> None:
 
 @njit(cache=True, error_model="numpy", inline="always")
 def rk4_step(model: int, t: float, y: np.ndarray, u: tuple, d: tuple, p: np.ndarray,
-             h: float, work: tuple, k1_ready: bool) -> None:
+             h: float, work: tuple) -> None:
     """One classical RK4 step of length h of the model's kernel on y, u and d held.
+
+    The first stage's derivative must be in ``work[0]`` already (the caller computes it,
+    and checks the tension it returns): three kernel calls here, not four, so that each
+    compiled loop holds as few inlined copies of the kernels as it can.
 
     Parameters
     ----------
@@ -170,20 +174,18 @@ def rk4_step(model: int, t: float, y: np.ndarray, u: tuple, d: tuple, p: np.ndar
     h : float
         Step length (s).
     work : tuple of 6 ndarray
-        Scratch arrays (:func:`work_arrays`), at least as long as y.
-    k1_ready : bool
-        ``work[0]`` already holds the derivative at y.
+        Scratch arrays (:func:`work_arrays`), at least as long as y; ``work[0]`` holds
+        the derivative at y.
     """
-    k1, k2, k3, k4, tmp = work[0], work[1], work[2], work[3], work[4]
+    k1, k2, k3, tmp = work[0], work[1], work[2], work[4]
     n = y.shape[0]
-    if not k1_ready:  # the stages written out: a loop over them runs 10 % slower
-        model_derivative(model, t, y, u, d, p, k1)
+    # the stages written out: a loop over them runs 10 % slower
     rk4_stage(tmp, y, 0.5 * h, k1, n)
     model_derivative(model, t + 0.5 * h, tmp, u, d, p, k2)
     rk4_stage(tmp, y, 0.5 * h, k2, n)
     model_derivative(model, t + 0.5 * h, tmp, u, d, p, k3)
     rk4_stage(tmp, y, h, k3, n)
-    model_derivative(model, t + h, tmp, u, d, p, k4)
+    model_derivative(model, t + h, tmp, u, d, p, work[3])
     rk4_combine(y, h, work, n)
 
 
@@ -218,7 +220,9 @@ def hold(model: int, t: float, y: np.ndarray, Ua: np.ndarray, d: tuple, p: np.nd
     """
     u = (Ua[0], Ua[1], Ua[2], Ua[3])  # by value: cheaper than an array in a call
     for j in range(nsub):
-        rk4_step(model, t + j * h, y, u, d, p, h, work, j == 0 and k1_ready)
+        if j > 0 or not k1_ready:
+            model_derivative(model, t + j * h, y, u, d, p, work[0])
+        rk4_step(model, t + j * h, y, u, d, p, h, work)
 
 
 @njit(cache=True, error_model="numpy")

@@ -23,7 +23,7 @@ from numba import njit
 
 from slungload.environment.base import row_at
 from slungload.events import EV_NONFINITE, EV_SLACK, EVENT_NONE
-from slungload.models.slack import LOAD_X, N_FREE, leave_sphere, sphere_derivative, taut_load
+from slungload.models.slack import LOAD_X, N_FREE, leave_sphere, taut_load
 from slungload.models.state import ALPHA, N_STATE
 from slungload.params import I_R
 from slungload.sim._dispatch import controller_update
@@ -35,6 +35,7 @@ from slungload.sim.hybrid import (
     MODE_SPHERE,
     go_slack,
     hold_hybrid,
+    sphere_tension,
 )
 from slungload.sim.kernels import actuate, check_state, saturate_into, work_arrays
 
@@ -108,7 +109,7 @@ def finish_period(model: int, k: int, n_steps: int, every: int, dt: float, nsub:
     else:
         saturate_into(Uc, p, Ua)
         if mode == MODE_SPHERE:
-            T = sphere_derivative(t, c, (Ua[0], Ua[1], Ua[2], Ua[3]), d, p, work[0])
+            T = sphere_tension(t, c, (Ua[0], Ua[1], Ua[2], Ua[3]), d, p, work[0])
             ev = EV_NONFINITE if not math.isfinite(T) else EV_SLACK if T < 0.0 else EVENT_NONE
     if ev == EV_SLACK and cable == CABLE_HYBRID:
         go_slack(c, p, t, hyb)
