@@ -160,6 +160,26 @@ def sphere_tension(t: float, c: np.ndarray, u: tuple, d: tuple, p: np.ndarray,
     :func:`slungload.models.slack.sphere_derivative` behind a call: the modes off the
     chart are compiled once, not inlined into every loop (which would cost compile time
     and nothing at run time, where they are rare).
+
+    Parameters
+    ----------
+    t : float
+        Time (s).
+    c : ndarray, shape (N_FREE,)
+        The free state, taut.
+    u : tuple of 4 float
+        Delivered command (N, N m).
+    d : tuple of N_D float
+        External-input row.
+    p : ndarray
+        Parameter array.
+    dc : ndarray, shape (N_FREE,)
+        Output: the derivative.
+
+    Returns
+    -------
+    float
+        The tension (N); negative if the cable could not stay taut.
     """
     return sphere_derivative(t, c, u, d, p, dc)
 
