@@ -48,7 +48,7 @@ import numpy as np
 from numba import njit
 
 __all__ = ["Disturbance", "D_WIND", "D_FORCE_QUADROTOR", "D_FORCE_LOAD", "N_D", "D_NAMES",
-           "zero_rows", "row_at", "ZERO_ROW"]
+           "zero_rows", "row_at", "ZERO_ROW", "control_period"]
 
 #: First index of each block of the external-input row.
 D_WIND = 0
@@ -83,6 +83,34 @@ class Disturbance:
             World-frame wind velocity (m/s) and forces (N), laid out as the module says.
         """
         raise NotImplementedError
+
+
+def control_period(t: np.ndarray, what: str) -> float:
+    """The control period of the instants a disturbance is sampled on.
+
+    Parameters
+    ----------
+    t : ndarray, shape (N,)
+        Control instants (s).
+    what : str
+        The disturbance, for the message (``"an impact"``).
+
+    Returns
+    -------
+    float
+        ``t[1] - t[0]`` (s).
+
+    Raises
+    ------
+    ValueError
+        If there are fewer than two instants, or they are not evenly spaced and increasing.
+    """
+    if t.size < 2:
+        raise ValueError(f"{what} needs the control grid: at least two instants")
+    dt = float(t[1] - t[0])
+    if not (dt > 0.0 and np.allclose(np.diff(t), dt, rtol=1e-6, atol=0.0)):
+        raise ValueError(f"{what} needs an evenly spaced, increasing control grid")
+    return dt
 
 
 def zero_rows(n: int) -> np.ndarray:

@@ -11,18 +11,18 @@ from __future__ import annotations
 import numpy as np
 
 from slungload import validation as check
-from slungload.environment.base import D_FORCE_LOAD, D_FORCE_QUADROTOR, N_D, Disturbance
+from slungload.environment.base import (
+    D_FORCE_LOAD,
+    D_FORCE_QUADROTOR,
+    N_D,
+    Disturbance,
+    control_period,
+)
 
 __all__ = ["Impulse", "ForcePulse", "TARGETS"]
 
 #: Where an impact may act, and the first column of its force in the row.
 TARGETS = {"load": D_FORCE_LOAD, "quadrotor": D_FORCE_QUADROTOR}
-
-
-def _period(t: np.ndarray) -> float:
-    if t.size < 2:
-        raise ValueError("an impact needs the control grid: at least two instants")
-    return float(t[1] - t[0])
 
 
 class Impulse(Disturbance):
@@ -59,7 +59,7 @@ class Impulse(Disturbance):
             The force (N) in the target's columns of one row, zeros elsewhere.
         """
         t = np.asarray(t, dtype=float)
-        dt = _period(t)
+        dt = control_period(t, "an impact")
         rows = np.zeros((t.size, N_D))
         k = int(np.floor(self.at / dt + 1e-9))
         if 0 <= k < t.size - 1:  # the last instant starts no period
@@ -107,7 +107,7 @@ class ForcePulse(Disturbance):
             The force (N) in the target's columns of those rows, zeros elsewhere.
         """
         t = np.asarray(t, dtype=float)
-        _period(t)
+        control_period(t, "an impact")
         rows = np.zeros((t.size, N_D))
         on = (t >= self.at - 1e-12) & (t < self.at + self.duration - 1e-12)
         on[-1] = False

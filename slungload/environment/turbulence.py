@@ -41,7 +41,7 @@ from numba import njit
 from scipy.linalg import expm, solve_continuous_lyapunov
 
 from slungload import validation as check
-from slungload.environment.base import D_WIND, N_D, Disturbance
+from slungload.environment.base import D_WIND, N_D, Disturbance, control_period
 
 __all__ = ["Dryden", "INTENSITIES", "low_altitude", "dryden_psd"]
 
@@ -241,12 +241,7 @@ class Dryden(Disturbance):
             ``u`` along the heading, ``v`` across it, ``w`` up (m/s).
         """
         t = np.asarray(t, dtype=float)
-        if t.size < 2:
-            raise ValueError("Dryden turbulence needs the control grid: at least two instants")
-        dt = float(t[1] - t[0])
-        if not (dt > 0.0 and np.allclose(np.diff(t), dt, rtol=1e-6, atol=0.0)):
-            raise ValueError("Dryden turbulence needs an evenly spaced, increasing control "
-                             "grid")
+        dt = control_period(t, "Dryden turbulence")
         rng = np.random.default_rng(self.seed)
         out = np.zeros((t.size, 3))
         for i in range(3):
