@@ -38,6 +38,7 @@ import slungload as sl  # noqa: E402
 from slungload.control.registry import compiled_form  # noqa: E402
 from slungload.environment.base import zero_rows  # noqa: E402
 from slungload.models.registry import model_code  # noqa: E402
+from slungload.models.winch_servo import NO_WINCH  # noqa: E402
 from slungload.scenario import load_scenario  # noqa: E402
 from slungload.sim.hybrid import CABLE_MODELS, hybrid_arrays  # noqa: E402
 from slungload.sim.loop import run_compiled  # noqa: E402
@@ -110,8 +111,8 @@ def _in_process() -> None:
         comp.state[:] = state0
         n_rec, ev, _ = run_compiled(mcode, x0, plant.p, sc.dt, n, sc.substeps, code,
                                     comp.gains, comp.state, comp.model_params, ref_packed, d,
-                                    lim, lim, CABLE_MODELS["hybrid"], 0.0, hybrid_arrays(), 1,
-                                    outs)
+                                    lim, lim, CABLE_MODELS["hybrid"], 0.0, np.zeros((1, 3)),
+                                    NO_WINCH, hybrid_arrays(), 1, outs)
         assert ev == 0 and n_rec == n + 1
 
     loop()

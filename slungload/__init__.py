@@ -21,6 +21,8 @@ from slungload.control.open_loop import ConstantCommand, OpenLoopSchedule  # noq
 from slungload.control.pid import PIDController, PIDGains  # noqa: E402
 from slungload.events import Event  # noqa: E402
 from slungload.models import LagrangeModel, Model, NewtonEulerModel  # noqa: E402
+from slungload.models.winch import LagrangeWinchModel, NewtonEulerWinchModel  # noqa: E402
+from slungload.models.winch_servo import Winch  # noqa: E402
 from slungload.params import ParamError, Params  # noqa: E402
 from slungload.results import SimResult  # noqa: E402
 from slungload.scenario import load_scenario, run_scenario  # noqa: E402
@@ -32,10 +34,12 @@ __all__ = [
     "Controller",
     "Event",
     "LagrangeModel",
+    "LagrangeWinchModel",
     "MBAGains",
     "Model",
     "ModelBasedController",
     "NewtonEulerModel",
+    "NewtonEulerWinchModel",
     "OpenLoopSchedule",
     "PIDController",
     "PIDGains",
@@ -45,6 +49,7 @@ __all__ = [
     "ReferenceSample",
     "SimResult",
     "Trajectory",
+    "Winch",
     "__version__",
     "initial_state",
     "load_scenario",

@@ -10,13 +10,14 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 __all__ = ["Event", "event_from_code", "EVENT_NONE", "EV_SLACK", "EV_NONFINITE", "EV_PITCH",
-           "EV_CABLE", "EVENTS"]
+           "EV_CABLE", "EV_LENGTH", "EVENTS"]
 
 EVENT_NONE = 0
 EV_SLACK = 1
 EV_NONFINITE = 2
 EV_PITCH = 3
 EV_CABLE = 4
+EV_LENGTH = 5
 
 #: Code -> (name, what happened).
 EVENTS = {
@@ -28,6 +29,9 @@ EVENTS = {
     EV_CABLE: ("cable_angle_singularity",
                "the cable angle alpha came near +-90 deg (cable horizontal), where the swing "
                "coordinates are singular"),
+    EV_LENGTH: ("cable_length_limit",
+                "the winch's cable came shorter than 5 cm (the load hauled up to the "
+                "quadrotor), where the swing coordinates are singular"),
 }
 
 
@@ -38,8 +42,8 @@ class Event:
     Parameters
     ----------
     name : str
-        ``slack_cable``, ``non_finite_state``, ``pitch_singularity`` or
-        ``cable_angle_singularity``.
+        ``slack_cable``, ``non_finite_state``, ``pitch_singularity``,
+        ``cable_angle_singularity`` or ``cable_length_limit``.
     time : float
         Time (s) of the control instant at which it was detected.
     message : str

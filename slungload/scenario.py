@@ -28,6 +28,12 @@ user's own TOML file works the same way. Sections and keys:
     ``model``: ``"hybrid"`` (default: a cable that would go slack does, the load flies
     free, and the cable jerks taut again) or ``"taut"`` (the run stops with the
     ``slack_cable`` event); ``restitution`` of the jerk, in [0, 1] (default 0).
+``[winch]`` (optional)
+    A winch on the cable (:class:`slungload.Winch`; the plant becomes the 9-DOF model of
+    the same name with ``_winch``): ``reference = [[t0, r0], [t1, r1], ...]`` (s, m;
+    smooth between points) or ``force = [[t0, T0], ...]`` (s, N), ``max_rate`` (m/s),
+    ``max_force`` (N), ``position_gain``, ``rate_gain`` (1/s), ``initial_length`` (m,
+    with ``force``).
 ``[environment]`` (optional)
     ``wind``: a table ``{ kind = "constant", velocity = [...] }`` or ``{ kind = "gust",
     amplitude = [...], start = ..., length = ... }`` (m/s, s) or ``{ kind = "dryden",
@@ -62,6 +68,7 @@ from slungload.control.gains import GainError, Gains
 from slungload.environment import Disturbance, make_disturbance
 from slungload.models import registry as models
 from slungload.models.state import ALPHA, BETA
+from slungload.models.winch_servo import Winch
 from slungload.params import ParamError, Params
 from slungload.results import SimResult
 from slungload.sim import initial_state, simulate
@@ -140,6 +147,8 @@ class Scenario:
         The cable model, ``"hybrid"`` (default) or ``"taut"``.
     restitution : float
         Restitution of the cable's jerks, in [0, 1] (default 0).
+    winch : Winch or None
+        The ``[winch]``, built; None for a cable of fixed length.
     """
 
     name: str
@@ -160,6 +169,7 @@ class Scenario:
     environment_spec: dict = field(default_factory=dict)
     cable: str = "hybrid"
     restitution: float = 0.0
+    winch: Winch | None = None
 
 
 def _err(src: str, msg: str) -> ScenarioError:
@@ -223,7 +233,18 @@ def load_scenario(scenario: str | Path) -> Scenario:
         cable=check.lookup(f"{src}: [cable] model", doc.cable.model, CABLE_MODELS,
                            error=ScenarioError),
         restitution=doc.cable.restitution,
+        winch=_winch(src, data.get("winch")),
     )
+
+
+def _winch(src: str, table: dict | None) -> Winch | None:
+    """The [winch] table, built and checked (the schema has checked its types)."""
+    if table is None:
+        return None
+    try:
+        return Winch(**table)
+    except ValueError as exc:
+        raise _err(src, f"[winch] {str(exc).removeprefix('winch ')}") from None
 
 
 #: The wind kinds an [environment] may give (the impacts are [[disturbance]] tables).
@@ -330,6 +351,7 @@ def run_scenario(
     disturbances: list[Disturbance] | None = None,
     cable: str | None = None,
     restitution: float | None = None,
+    winch: Winch | None = None,
 ) -> SimResult:
     """Fly a scenario.
 
@@ -370,6 +392,9 @@ def run_scenario(
         unless its [cable] says otherwise.
     restitution : float, optional
         Restitution of the cable's jerks, in [0, 1]; default the scenario's (0).
+    winch : Winch, optional
+        A winch on the cable (:class:`~slungload.Winch`); default the scenario's
+        ``[winch]``, if any.
 
     Returns
     -------
@@ -442,7 +467,8 @@ def run_scenario(
         res = simulate(plant, ctrl, traj, dur, x0=x0, dt=sc.dt, substeps=sc.substeps,
                        disturbances=dist or None,
                        cable=sc.cable if cable is None else cable,
-                       restitution=sc.restitution if restitution is None else restitution)
+                       restitution=sc.restitution if restitution is None else restitution,
+                       winch=sc.winch if winch is None else winch)
     except ValueError as exc:
         if duration is None and sc.duration is None and str(exc).startswith("duration ="):
             raise ScenarioError(f"the trajectory's own {exc}; give [scenario] duration or "

@@ -159,6 +159,25 @@ class CableTable(_Table):
                               "phase; 0 is inelastic", 0.0, ge=0.0, le=1.0)
 
 
+class WinchTable(_Table):
+    """``[winch]``: a winch on the cable, a length reference or a force, and its limits."""
+
+    reference: list[Annotated[list[float], Field(min_length=2, max_length=2)]] | None = Field(
+        None, min_length=1, description=(
+            "[[t0, r0], [t1, r1], ...]: times (s, increasing) and cable lengths (m), smooth "
+            "between points"))
+    force: list[Annotated[list[float], Field(min_length=2, max_length=2)]] | None = Field(
+        None, min_length=1, description=(
+            "[[t0, T0], ...]: times (s, increasing) and the cable's tension (N), linear "
+            "between points; instead of reference"))
+    max_rate: float = _num("m/s", "Fastest pay-out or haul-in", 1.0, gt=0.0)
+    max_force: float = _num("N", "Largest pull", 20.0, gt=0.0)
+    position_gain: float = _num("1/s", "Servo's length gain k_r", 4.0, gt=0.0)
+    rate_gain: float = _num("1/s", "Servo's rate gain k_v", 20.0, gt=0.0)
+    initial_length: float | None = _num("m", "With force: the length at t = 0; default "
+                                        "[params] cable_length", gt=0.0)
+
+
 class WindTable(BaseModel):
     """A wind: ``kind`` (``constant``, ``gust``, ``dryden``) and its arguments (checked by it)."""
 
@@ -208,6 +227,10 @@ class ScenarioFile(_Table):
         ``[load]``: ``drag_coefficient``, ``diameter`` (m).
     cable : CableTable
         ``[cable]``: ``model`` (``hybrid``, ``taut``), ``restitution``.
+    winch : WinchTable or None
+        ``[winch]``: ``reference`` ([t, r] pairs, s and m) or ``force`` ([t, T], s and N),
+        ``max_rate`` (m/s), ``max_force`` (N), ``position_gain``, ``rate_gain`` (1/s),
+        ``initial_length`` (m).
     environment : EnvironmentTable
         ``[environment]``: ``wind``, one table or an array of them.
     disturbance : list of DisturbanceTable
@@ -225,6 +248,7 @@ class ScenarioFile(_Table):
     shaper: ShaperTable | None = None
     load: LoadTable = Field(default_factory=LoadTable)
     cable: CableTable = Field(default_factory=CableTable)
+    winch: WinchTable | None = None
     environment: EnvironmentTable = Field(default_factory=EnvironmentTable)
     disturbance: list[DisturbanceTable] = Field(default_factory=list)
 

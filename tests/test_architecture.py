@@ -21,8 +21,9 @@ from slungload.control import registry as controllers
 from slungload.control.template import TemplateController
 from slungload.environment.template import ConstantLoadForce
 from slungload.models import registry as models
-from slungload.models.state import N_STATE, TAUT_CABLE
+from slungload.models.state import N_STATE, N_STATE_WINCH, TAUT_CABLE
 from slungload.models.template import RigidLoadModel
+from slungload.models.winch import I_WINCH_FORCE
 from slungload.sim import dispatch
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -89,15 +90,19 @@ def test_every_registered_controller_holds_a_hover():
 
 def test_every_registered_model_hangs_still_at_hover_thrust():
     # equilibrium: hover thrust (m + m_L) g, level, load hanging -> no acceleration,
-    # tension m_L g
+    # tension m_L g (a winch model's pull, an input, set to it)
     p = sl.Params.sadr2014()
     for name, cls in models.MODELS.items():
         mdl = cls(p)
-        assert mdl.name == name and mdl.layout.size == N_STATE
-        q = np.array([1.0, -2.0, 3.0, 0.0, 0.0, 0.4, 0.0, 0.0])
-        qdd = mdl.accelerations(q, np.zeros(8), [p.hover_thrust, 0, 0, 0])
+        assert mdl.name == name and mdl.layout.size in (N_STATE, N_STATE_WINCH)
+        q = np.array([1.0, -2.0, 3.0, 0.0, 0.0, 0.4, 0.0, 0.0, p.cable_length])
+        q = q[:mdl.layout.n_q]
+        if mdl.layout.size == N_STATE_WINCH:
+            mdl.p[I_WINCH_FORCE] = p.m_load * p.g
+        qd = np.zeros(mdl.layout.n_q)
+        qdd = mdl.accelerations(q, qd, [p.hover_thrust, 0, 0, 0])
         assert np.max(np.abs(qdd)) < 1e-12, name
-        assert mdl.cable_tension(q, np.zeros(8), [p.hover_thrust, 0, 0, 0]) == \
+        assert mdl.cable_tension(q, qd, [p.hover_thrust, 0, 0, 0]) == \
             pytest.approx(p.m_load * p.g, rel=1e-12)
         assert models.model_code(mdl) == list(models.MODELS).index(name)
 

@@ -80,6 +80,8 @@ class Model:
     layout: StateLayout = TAUT_CABLE
     #: The compiled kernel ``derivative(t, y, u, d, p, dy) -> tension`` (see the contract).
     derivative: Callable
+    #: Registry key of the same system with the cable length free (a winch), or None.
+    winch_model: str | None = None
 
     def __init__(self, params: Params) -> None:
         self.params = require_params(params)

@@ -252,6 +252,7 @@ class LagrangeModel(Model):
     """
 
     name = "lagrange"
+    winch_model = "lagrange_winch"
     layout = TAUT_CABLE
     derivative = staticmethod(lagrange_derivative)
 

@@ -253,5 +253,6 @@ class NewtonEulerModel(Model):
     """
 
     name = "newton_euler"
+    winch_model = "newton_euler_winch"
     layout = TAUT_CABLE
     derivative = staticmethod(ne_derivative)

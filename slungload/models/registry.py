@@ -16,6 +16,8 @@ __all__ = ["MODELS", "model_class", "model_code"]
 MODELS: dict[str, type[Model]] = load_classes({
     "newton_euler": "slungload.models.newton_euler:NewtonEulerModel",
     "lagrange": "slungload.models.lagrange:LagrangeModel",
+    "newton_euler_winch": "slungload.models.winch:NewtonEulerWinchModel",
+    "lagrange_winch": "slungload.models.winch:LagrangeWinchModel",
 })
 
 

@@ -5,6 +5,11 @@ The 8-DOF models (constant cable length, taut cable) have the generalized coordi
 ``y = [q, q_dot]`` (16 values, SI units and radians). Compiled code reads the state by the
 named indices below (module-level integers, compile-time constants for numba), never by
 bare numbers; Python code reads the names from a model's :class:`StateLayout`.
+
+The 9-DOF models of the winch (:mod:`slungload.models.winch`) add the cable length ``r``
+(m) as the ninth coordinate, ``q = [x, y, z, phi, theta, psi, alpha, beta, r]``, 18
+states: the first eight coordinates keep their indices, the rates start at
+``N_Q_WINCH``.
 """
 
 from __future__ import annotations
@@ -17,6 +22,7 @@ __all__ = [
     "X", "Y", "Z", "PHI", "THETA", "PSI", "ALPHA", "BETA",
     "VX", "VY", "VZ", "PHI_DOT", "THETA_DOT", "PSI_DOT", "ALPHA_DOT", "BETA_DOT",
     "N_Q", "N_STATE",
+    "WINCH_CABLE", "R", "R_DOT", "N_Q_WINCH", "N_STATE_WINCH",
 ]
 
 #: Positions of the coordinates in q (and in the state y).
@@ -27,6 +33,11 @@ N_Q = 8
 VX, VY, VZ, PHI_DOT, THETA_DOT, PSI_DOT, ALPHA_DOT, BETA_DOT = range(N_Q, 2 * N_Q)
 #: Length of the state of the taut-cable models.
 N_STATE = 2 * N_Q
+#: The winch layout: the cable length r after the eight coordinates, its rate last.
+N_Q_WINCH = 9
+R = 8
+N_STATE_WINCH = 2 * N_Q_WINCH
+R_DOT = N_STATE_WINCH - 1
 
 
 @dataclass(frozen=True)
@@ -103,4 +114,10 @@ class StateLayout:
 TAUT_CABLE = StateLayout(
     coordinates=("x", "y", "z", "phi", "theta", "psi", "alpha", "beta"),
     units=("m", "m", "m", "rad", "rad", "rad", "rad", "rad"),
+)
+
+#: The winch layout: 9 coordinates (the cable length r last), 18 states.
+WINCH_CABLE = StateLayout(
+    coordinates=TAUT_CABLE.coordinates + ("r",),
+    units=TAUT_CABLE.units + ("m",),
 )

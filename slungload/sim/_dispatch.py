@@ -14,11 +14,13 @@ from slungload.control.open_loop import schedule_update as _controller_0
 from slungload.control.pid import pid_update as _controller_2
 from slungload.models.lagrange import lagrange_derivative as _model_1
 from slungload.models.newton_euler import ne_derivative as _model_0
+from slungload.models.winch import lagrange_winch_derivative as _model_3
+from slungload.models.winch import ne_winch_derivative as _model_2
 
 __all__ = ["MODEL_NAMES", "CONTROLLER_NAMES", "model_derivative", "controller_update"]
 
 #: Model names by code.
-MODEL_NAMES = ('newton_euler', 'lagrange')
+MODEL_NAMES = ('newton_euler', 'lagrange', 'newton_euler_winch', 'lagrange_winch')
 #: Compiled controller names by code.
 CONTROLLER_NAMES = ('open_loop', 'mba', 'pid')
 
@@ -31,6 +33,10 @@ def model_derivative(model: int, t: float, y: np.ndarray, u: tuple, d: tuple,
         return _model_0(t, y, u, d, p, dy)
     if model == 1:  # lagrange
         return _model_1(t, y, u, d, p, dy)
+    if model == 2:  # newton_euler_winch
+        return _model_2(t, y, u, d, p, dy)
+    if model == 3:  # lagrange_winch
+        return _model_3(t, y, u, d, p, dy)
     return math.nan
 
 

@@ -11,6 +11,13 @@ position and velocity after it (the controller and the record read the first
 ``N_STATE``). The record ``outs`` is the tuple ``(k, state, U_cmd, U, tension, load,
 taut)``, ``load`` the load's position and velocity; a hybrid cable's switches go into ``hyb``
 (:func:`slungload.sim.hybrid.hybrid_arrays`).
+
+A winch model (18 states, :mod:`slungload.models.winch`) has its servo's pull computed at
+the start of each period (:func:`slungload.models.winch_servo.winch_force`) from the
+reference rows ``wref`` and the settings ``wset`` (:data:`~slungload.models.winch_servo.
+NO_WINCH` in a run without one), written into its parameter array and held. The
+controller always sees the 8-DOF state ``[q, q_dot]`` of the taut cable
+(:func:`controller_view`): with a winch, the cable length is the winch's business.
 """
 
 from __future__ import annotations
@@ -22,9 +29,11 @@ import numpy as np
 from numba import njit
 
 from slungload.environment.base import row_at
-from slungload.events import EV_NONFINITE, EV_SLACK, EVENT_NONE
+from slungload.events import EV_LENGTH, EV_NONFINITE, EV_SLACK, EVENT_NONE
 from slungload.models.slack import LOAD_X, N_FREE, leave_sphere, taut_load
-from slungload.models.state import ALPHA, N_STATE
+from slungload.models.state import ALPHA, N_Q, N_Q_WINCH, N_STATE, N_STATE_WINCH, R
+from slungload.models.winch import I_WINCH_FORCE, winch_load
+from slungload.models.winch_servo import MIN_LENGTH, W_MODE, W_NONE, winch_force
 from slungload.params import I_R
 from slungload.sim._dispatch import controller_update
 from slungload.sim.hybrid import (
@@ -39,14 +48,35 @@ from slungload.sim.hybrid import (
 )
 from slungload.sim.kernels import actuate, check_state, saturate_into, work_arrays
 
-__all__ = ["run_compiled", "run_python", "finish_period"]
+__all__ = ["run_compiled", "run_python", "finish_period", "controller_view"]
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def controller_view(y: np.ndarray, yc: np.ndarray) -> None:
+    """The state a controller reads: the 8-DOF ``[q, q_dot]``, copied into yc.
+
+    Parameters
+    ----------
+    y : ndarray, shape (16,) or (18,)
+        The model's state; a winch model's ninth coordinate and its rate are left out.
+    yc : ndarray, shape (16,)
+        Output.
+    """
+    if y.shape[0] == N_STATE_WINCH:
+        for i in range(N_Q):
+            yc[i] = y[i]
+            yc[N_Q + i] = y[N_Q_WINCH + i]
+    else:
+        for i in range(N_STATE):
+            yc[i] = y[i]
 
 
 @njit(cache=True, error_model="numpy", inline="always")
 def finish_period(model: int, k: int, n_steps: int, every: int, dt: float, nsub: int,
                   y: np.ndarray, c: np.ndarray, Uc: np.ndarray, d: tuple, p: np.ndarray,
                   Ua: np.ndarray, work: tuple, lim_theta: float, lim_alpha: float,
-                  cable: int, e: float, hyb: tuple, j: int, outs: tuple) -> tuple:
+                  cable: int, e: float, wref: np.ndarray, wset: np.ndarray, hyb: tuple,
+                  j: int, outs: tuple) -> tuple:
     """The rest of control period k once the command Uc is known.
 
     Applies the rotor limits, checks the tension (a taut cable whose tension would be
@@ -85,6 +115,10 @@ def finish_period(model: int, k: int, n_steps: int, every: int, dt: float, nsub:
         The cable model's code (:data:`slungload.sim.hybrid.CABLE_MODELS`).
     e : float
         The hybrid cable's restitution, in [0, 1].
+    wref : ndarray, shape (n_steps + 1, 3) or (1, 3)
+        The winch's reference rows (:meth:`slungload.models.winch_servo.Winch.sample`).
+    wset : ndarray, shape (5,)
+        The winch's settings (:meth:`slungload.models.winch_servo.Winch.settings`).
     hyb : tuple
         The hybrid record, updated.
     j : int
@@ -99,6 +133,10 @@ def finish_period(model: int, k: int, n_steps: int, every: int, dt: float, nsub:
         belongs to (k, or k + 1 for the state the period reached).
     """
     t = k * dt
+    if wset[W_MODE] != W_NONE:  # the winch's servo: its pull, held over the period
+        saturate_into(Uc, p, Ua)
+        p[I_WINCH_FORCE] = winch_force(t, y, (Ua[0], Ua[1], Ua[2], Ua[3]), d, p,
+                                       wref[min(k, wref.shape[0] - 1)], wset, work[0])
     mode = hyb[0][H_MODE]
     T = 0.0
     ev = EVENT_NONE
@@ -126,7 +164,10 @@ def finish_period(model: int, k: int, n_steps: int, every: int, dt: float, nsub:
         out_Ua[j] = Ua
         out_T[j] = T
         if mode == MODE_CHART:
-            taut_load(y, p[I_R], work[5])
+            if y.shape[0] == N_STATE_WINCH:
+                winch_load(y, work[5])
+            else:
+                taut_load(y, p[I_R], work[5])
             out_L[j] = work[5][:6]
         else:
             out_L[j] = c[LOAD_X:LOAD_X + 6]
@@ -137,7 +178,10 @@ def finish_period(model: int, k: int, n_steps: int, every: int, dt: float, nsub:
     hold_hybrid(model, t, y, c, Ua, d, p, dt / nsub, nsub, work, mode != MODE_SLACK, cable,
                 e, lim_alpha, hyb)
     if y.shape[0] != N_STATE:  # another layout keeps to its chart: its singularity stops
-        return check_state(y, lim_theta, lim_alpha), j, k + 1
+        ev = check_state(y, lim_theta, lim_alpha)
+        if ev == EVENT_NONE and y.shape[0] == N_STATE_WINCH and not y[R] >= MIN_LENGTH:
+            ev = EV_LENGTH  # the winch hauled the load up to the quadrotor
+        return ev, j, k + 1
     if hyb[0][H_MODE] == MODE_CHART and abs(math.sin(y[ALPHA])) >= lim_alpha:
         leave_sphere(c, p[I_R])  # near the chart's singularity: off it, from the next period
         hyb[0][H_MODE] = MODE_SPHERE
@@ -150,8 +194,8 @@ def finish_period(model: int, k: int, n_steps: int, every: int, dt: float, nsub:
 def run_compiled(model: int, y0: np.ndarray, p: np.ndarray, dt: float, n_steps: int,
                  nsub: int, kind: int, gains: np.ndarray, cstate: np.ndarray,
                  pm: np.ndarray, ref: np.ndarray, d: np.ndarray, lim_theta: float,
-                 lim_alpha: float, cable: int, e: float, hyb: tuple, every: int,
-                 outs: tuple) -> tuple:
+                 lim_alpha: float, cable: int, e: float, wref: np.ndarray, wset: np.ndarray,
+                 hyb: tuple, every: int, outs: tuple) -> tuple:
     """The whole closed loop in compiled code, with a compiled controller.
 
     Parameters
@@ -182,6 +226,8 @@ def run_compiled(model: int, y0: np.ndarray, p: np.ndarray, dt: float, n_steps: 
         The cable model's code (:data:`slungload.sim.hybrid.CABLE_MODELS`).
     e : float
         The hybrid cable's restitution, in [0, 1].
+    wref, wset : ndarray
+        The winch's reference rows and settings (:func:`finish_period`).
     hyb : tuple
         The hybrid record (:func:`slungload.sim.hybrid.hybrid_arrays`), filled.
     every : int
@@ -202,14 +248,17 @@ def run_compiled(model: int, y0: np.ndarray, p: np.ndarray, dt: float, n_steps: 
     work = work_arrays(c.shape[0])
     Uc = np.empty(4)
     Ua = np.empty(4)
+    yc = np.empty(N_STATE)
     j = 0
     ev = check_state(y, lim_theta, lim_alpha)
     if ev != EVENT_NONE:
         return j, ev, 0
     for k in range(n_steps + 1):
-        controller_update(kind, k * dt, y, ref[k], gains, cstate, pm, dt, Uc)
+        controller_view(y, yc)
+        controller_update(kind, k * dt, yc, ref[k], gains, cstate, pm, dt, Uc)
         ev, j, k_ev = finish_period(model, k, n_steps, every, dt, nsub, y, c, Uc, row_at(d, k),
-                                    p, Ua, work, lim_theta, lim_alpha, cable, e, hyb, j, outs)
+                                    p, Ua, work, lim_theta, lim_alpha, cable, e, wref, wset,
+                                    hyb, j, outs)
         if ev != EVENT_NONE:
             return j, ev, k_ev
     return j, EVENT_NONE, n_steps
@@ -217,22 +266,22 @@ def run_compiled(model: int, y0: np.ndarray, p: np.ndarray, dt: float, n_steps: 
 
 def run_python(command: Callable[[int, float, np.ndarray], np.ndarray], model: int,
                y0: np.ndarray, p: np.ndarray, dt: float, n_steps: int, nsub: int,
-               d: np.ndarray, lim: float, cable: int, e: float, hyb: tuple, every: int,
-               outs: tuple) -> tuple:
+               d: np.ndarray, lim: float, cable: int, e: float, wref: np.ndarray,
+               wset: np.ndarray, hyb: tuple, every: int, outs: tuple) -> tuple:
     """The closed loop with the command from Python, the rest compiled.
 
     Parameters
     ----------
     command : callable
         ``command(k, t, y) -> Uc``: the command (N, N m) at instant k, time t (s), state y
-        (a copy of the first N_STATE entries); a non-finite command stops the run
+        (the 8-DOF state, :func:`controller_view`, a copy); a non-finite command stops the run
         (``non_finite_state``).
     model, y0, p, dt, n_steps, nsub, d
         As for :func:`run_compiled` (``dt`` in s).
     lim : float
         Singularity threshold for both the pitch and the cable angle: ``lim_theta`` and
         ``lim_alpha`` of :func:`slungload.sim.kernels.check_state` (unitless).
-    cable, e, hyb, every, outs
+    cable, e, wref, wset, hyb, every, outs
         As for :func:`run_compiled`.
 
     Returns
@@ -251,11 +300,13 @@ def run_python(command: Callable[[int, float, np.ndarray], np.ndarray], model: i
     if ev != EVENT_NONE:
         return j, ev, 0
     for k in range(n_steps + 1):
-        Uc = np.ascontiguousarray(command(k, k * dt, y.copy()), dtype=float)
+        yc = np.empty(N_STATE)
+        controller_view(y, yc)
+        Uc = np.ascontiguousarray(command(k, k * dt, yc), dtype=float)
         if not np.all(np.isfinite(Uc)):
             return j, EV_NONFINITE, k
         ev, j, k_ev = finish_period(model, k, n_steps, every, dt, nsub, y, c, Uc, row_at(d, k),
-                                    p, Ua, work, lim, lim, cable, e, hyb, j, outs)
+                                    p, Ua, work, lim, lim, cable, e, wref, wset, hyb, j, outs)
         if ev != EVENT_NONE:
             return j, ev, k_ev
     return j, EVENT_NONE, n_steps

@@ -35,8 +35,9 @@ from slungload.environment.base import N_D, Disturbance, zero_rows
 from slungload.events import EVENT_NONE, event_from_code
 from slungload.models.base import Model
 from slungload.models.newton_euler import NewtonEulerModel
-from slungload.models.registry import model_code
-from slungload.models.state import N_STATE, PSI
+from slungload.models.registry import model_class, model_code
+from slungload.models.state import N_STATE, N_STATE_WINCH, PSI, R
+from slungload.models.winch_servo import MIN_LENGTH, NO_WINCH, Winch
 from slungload.params import Params
 from slungload.results import SimResult
 from slungload.sim.dispatch import require_current
@@ -138,6 +139,7 @@ def simulate(
     disturbances: Sequence[Disturbance] | Disturbance | None = None,
     cable: str = "hybrid",
     restitution: float = 0.0,
+    winch: Winch | None = None,
 ) -> SimResult:
     """Fly a controller along a reference.
 
@@ -156,7 +158,8 @@ def simulate(
         Simulated time (s), > 0.
     x0 : array_like, shape (n,), optional
         Initial state ``[q, q_dot]``; default at rest at the reference's start, level, the
-        load hanging.
+        load hanging. A 9-DOF model may also be given the 16 states of the taut cable:
+        the winch's initial length (or the plant's) and a zero rate are put in.
     dt : float
         Control period (s), default 1 ms (1 kHz); commands are held over it.
     substeps : int
@@ -182,6 +185,14 @@ def simulate(
     restitution : float
         Newton's restitution of the jerk that ends a slack phase, in [0, 1]; default 0
         (inelastic: the cable stays taut after it).
+    winch : Winch, optional
+        A winch paying the cable out and hauling it in
+        (:class:`~slungload.models.winch_servo.Winch`): the plant becomes its 9-DOF
+        counterpart (``newton_euler_winch``, ``lagrange_winch``; 18 states, the cable
+        length ``r`` the ninth coordinate), started at the winch's initial length. A
+        9-DOF model given no winch holds its initial length. The controller reads the
+        8-DOF state, and its own model keeps its nominal length; the winch's cable does
+        not go slack (see :mod:`slungload.models.winch_servo`).
 
     Returns
     -------
@@ -190,9 +201,18 @@ def simulate(
     """
     require_current()
     mdl = _as_model(model)
+    if winch is not None and not isinstance(winch, Winch):
+        raise ValueError(f"winch: expected a Winch (slungload.Winch), got "
+                         f"{type(winch).__name__}")
+    if winch is not None and mdl.layout.size == N_STATE:
+        if mdl.winch_model is None:
+            raise ValueError(f"winch: the model {mdl.name!r} has no 9-DOF counterpart with "
+                             "the cable length free")
+        mdl = model_class(mdl.winch_model)(mdl.params)
     cable_code = CABLE_MODELS[check.lookup("cable", cable, CABLE_MODELS)]
     restitution = check.in_range("restitution", restitution, 0.0, 1.0)
-    if cable_code == CABLE_MODELS["hybrid"] and mdl.layout.size != N_STATE:
+    if (cable_code == CABLE_MODELS["hybrid"] and mdl.layout.size != N_STATE
+            and mdl.layout.size != N_STATE_WINCH):
         raise ValueError(f"cable = 'hybrid': the model {mdl.name!r} has {mdl.layout.size} "
                          f"states; the hybrid cable needs the taut-cable layout ({N_STATE})"
                          "; use cable = 'taut'")
@@ -237,12 +257,27 @@ def simulate(
         raise ValueError(f"reference: the position {check.show(ref.pos[far[0]])} m at t = "
                          f"{t[far[0]]:g} s is beyond {MAX_POSITION:g} m from the origin on an "
                          "axis (the model is a flat, local world)")
-    if x0 is None:
+    if n_state == N_STATE_WINCH and (x0 is None or np.size(x0) == N_STATE):
+        # a taut-cable start for the 9-DOF model: r and its rate after q and q_dot
+        y0 = (initial_state(mdl.params, ref.pos[0], ref.yaw[0]) if x0 is None
+              else as_vector("x0", x0, N_STATE))
+        r0 = mdl.params.cable_length if winch is None else winch.initial_length(
+            mdl.params.cable_length)
+        y0 = np.concatenate([y0[:8], [r0], y0[8:], [0.0]])
+    elif x0 is None:
         y0 = initial_state(mdl.params, ref.pos[0], ref.yaw[0])
     else:
         y0 = as_vector("x0", x0, n_state)
     lim = math.cos(math.radians(margin))  # |sin(angle)| >= cos(margin) <=> within margin of 90
-    p = mdl.p
+    p = mdl.p.copy()  # a winch's servo writes its pull into it
+    if n_state == N_STATE_WINCH:
+        if winch is None:  # a 9-DOF model on its own holds its initial length
+            winch = Winch(reference=[[0.0, max(float(y0[R]), MIN_LENGTH)]])
+        if not y0[R] > 0.0:
+            raise ValueError(f"x0[{R}] = r = {y0[R]!r}: the cable length must be > 0 (m)")
+        wref, wset = np.ascontiguousarray(winch.sample(t)), winch.settings()
+    else:
+        wref, wset = np.zeros((1, 3)), NO_WINCH.copy()
     mcode = model_code(mdl)
     d = _rows(disturbances, t)
     out_k = np.empty(n_out, dtype=np.int64)
@@ -262,8 +297,8 @@ def simulate(
         code, comp = form
         n_rec, ev, k_end = run_compiled(
             mcode, y0, p, dt, n_steps, substeps, code, comp.gains, comp.state,
-            comp.model_params, ref_packed, d, lim, lim, cable_code, restitution, hyb, every,
-            outs,
+            comp.model_params, ref_packed, d, lim, lim, cable_code, restitution, wref, wset,
+            hyb, every, outs,
         )
     else:
         def command(k: int, tk: float, y: np.ndarray) -> np.ndarray:
@@ -279,7 +314,7 @@ def simulate(
             return Uc
 
         n_rec, ev, k_end = run_python(command, mcode, y0, p, dt, n_steps, substeps, d, lim,
-                                      cable_code, restitution, hyb, every, outs)
+                                      cable_code, restitution, wref, wset, hyb, every, outs)
     event = None
     if ev != EVENT_NONE:
         event = event_from_code(int(ev), float(k_end * dt))
