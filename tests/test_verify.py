@@ -66,6 +66,26 @@ def test_replay_case_passes_and_exercises_swing_and_attitude(results):
     assert np.abs(r.desired[:, 6:8]).max() > 0.05
 
 
+def test_winch_case_replays_the_9dof_flight_and_the_cable_moves(results):
+    r = results["winch"]
+    assert r.passed, r.summary_line()
+    assert r.desired.shape[1] == 9 and r.max_position_discrepancy_m < 1e-9
+    assert np.ptp(r.desired[:, 8]) > 0.45  # the winch paid out and hauled in half a metre
+    assert np.abs(r.desired[:, 6:8]).max() > 0.01
+
+
+def test_hybrid_case_replays_a_flight_through_slack_phases(results, params):
+    r = results["hybrid"]
+    assert r.passed, r.summary_line()
+    assert r.max_position_discrepancy_m < 1e-9
+    # the flight it replays does go slack: the paper's PID gains on the linear path
+    x0 = np.zeros(16)
+    x0[2] = 2.0
+    flown = sl.simulate(sl.LagrangeModel(params), sl.PIDController(params, "paper"),
+                        sl.trajectories.Linear(), 10.0, x0=x0)
+    assert flown.slack_phases >= 1 and flown.slack_time > 0.1
+
+
 # ---------------------------------------------------------------------------- the commands
 def test_hover_command_is_the_weight(params):
     U, res = inverse_dynamics_schedule(sl.LagrangeModel(params), Hover(), 5, DT)

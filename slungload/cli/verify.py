@@ -39,7 +39,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
             "Newton-Euler model open loop, and the path it flies is compared with the "
             "desired one. Cases: hover (z = 2 m, figure 3), takeoff (eq. 18 over 10 s, "
             "figure 4), replay (a closed-loop circle flown on the Lagrange model, its "
-            "command replayed on the Newton-Euler model). Prints one line per case; exit "
+            "command replayed on the Newton-Euler model), winch (the same with the 9-DOF "
+            "models and a winch paying out and hauling in, its pull replayed too), hybrid "
+            "(the paper's PID gains on the linear path, whose cable goes slack and jerks "
+            "taut, replayed through its slack phases). Prints one line per case; exit "
             "status 0 if every case passes, 1 if any exceeds its tolerance, 2 for bad "
             "input."
         ),

@@ -19,6 +19,17 @@ Cases (:data:`CASES`):
     the command it delivered is replayed open loop on the Newton-Euler model from the same
     initial state, and the two histories of all eight coordinates are compared. The paper's
     vertical paths leave attitude and swing at zero; this case exercises those terms.
+``"winch"``
+    Beyond the paper: the 9-DOF models (the cable length free). The model-based
+    controller flies the circle on the Lagrange winch model while the winch pays out
+    half a metre and hauls it back; the command and the winch's pull (held over each
+    period) are replayed open loop on the Newton-Euler winch model, and all nine
+    coordinates compared (r with the positions).
+``"hybrid"``
+    Beyond the paper: the hybrid taut/slack cable. The PID controller with the paper's
+    Table 1 gains flies the linear path on the Lagrange model; its cable goes slack and
+    jerks taut again. The command is replayed on the Newton-Euler model with the hybrid
+    cable, and the coordinates, the load's position and the slack phases compared.
 
 The ``slungload verify`` subcommand (:mod:`slungload.cli.verify`) runs the cases, prints
 one line per case and, with ``--out``, writes figures 3 and 4 and ``verify.json``.
@@ -30,7 +41,7 @@ import json
 import math
 import os
 from collections.abc import Callable, Iterable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -39,13 +50,16 @@ import numpy as np
 from slungload import validation as check
 from slungload.control.model_based import ModelBasedController
 from slungload.control.open_loop import OpenLoopSchedule
+from slungload.control.pid import PIDController
 from slungload.models.lagrange import LagrangeModel, lagrange_inverse_dynamics
 from slungload.models.newton_euler import NewtonEulerModel
 from slungload.models.state import PSI
+from slungload.models.winch import LagrangeWinchModel, NewtonEulerWinchModel
+from slungload.models.winch_servo import Winch
 from slungload.params import Params, require_params
 from slungload.results import SimResult, check_folder, write_atomic, write_files
 from slungload.sim import simulate
-from slungload.trajectories import Circle, Hover, TakeOff, Trajectory
+from slungload.trajectories import Circle, Hover, Linear, TakeOff, Trajectory
 
 __all__ = [
     "CASES",
@@ -67,7 +81,7 @@ __all__ = [
 ]
 
 #: The verification cases, in the order they run by default.
-CASES: tuple[str, ...] = ("hover", "takeoff", "replay")
+CASES: tuple[str, ...] = ("hover", "takeoff", "replay", "winch", "hybrid")
 
 #: Default largest allowed discrepancy: 1e-6 m for positions, 1e-6 rad for angles.
 DEFAULT_TOLERANCE = 1e-6
@@ -92,6 +106,7 @@ JSON_NAME = "verify.json"
 
 _POS = slice(0, 3)
 _ANG = slice(3, 8)
+_R = 8  # a winch model's cable length, compared with the positions
 
 
 # ---------------------------------------------------------------------------- result
@@ -105,17 +120,18 @@ class VerifyResult:
         The case, one of :data:`CASES`.
     t : ndarray, shape (N,)
         Control instants (s).
-    desired : ndarray, shape (N, 8)
+    desired : ndarray, shape (N, 8) or (N, 9)
         What the Newton-Euler model is compared with: the desired path ``q_d(t)`` for the
-        paper's cases, the Lagrange model's closed-loop flight for ``"replay"``
-        (m for x, y, z; rad for the angles).
-    ne : ndarray, shape (N, 8)
+        paper's cases, the Lagrange model's closed-loop flight for the others
+        (m for x, y, z and r; rad for the angles; 9 columns for ``"winch"``).
+    ne : ndarray, shape (N, 8) or (N, 9)
         The Newton-Euler model's coordinates under the open-loop command (m, rad).
     U : ndarray, shape (N, 4)
         The command applied, one row per control period (N, N m).
     max_position_discrepancy_m : float
         Largest ``|p_NE - p_desired|`` (Euclidean norm of the position difference) over the
-        run (m).
+        run (m); with a winch, or the load's position in ``"hybrid"``, the largest of
+        that and their differences.
     max_angle_discrepancy_rad : float
         Largest absolute difference of any of the five angles (attitude and cable) (rad).
     max_inverse_residual : float or None
@@ -350,6 +366,8 @@ def _discrepancies(a: np.ndarray, b: np.ndarray) -> tuple[float, float]:
     if a.shape[0] == 0:
         return math.nan, math.nan
     pos = float(np.max(np.linalg.norm(a[:, _POS] - b[:, _POS], axis=1)))
+    if a.shape[1] > _R:  # the winch's cable length
+        pos = max(pos, float(np.max(np.abs(a[:, _R] - b[:, _R]))))
     ang = float(np.max(np.abs(a[:, _ANG] - b[:, _ANG])))
     return pos, ang
 
@@ -402,10 +420,13 @@ def verify_case(
     the Newton-Euler model from the same initial state, and the two histories of all eight
     coordinates are compared (no inverse dynamics, so no residual).
 
+    The ``"winch"`` and ``"hybrid"`` cases are replays too, of the 9-DOF models under a
+    winch and of the hybrid cable through its slack phases (see the module).
+
     Parameters
     ----------
     name : str
-        ``"hover"``, ``"takeoff"`` or ``"replay"``.
+        One of :data:`CASES`.
     params : Params, optional
         Parameters of the Newton-Euler model (and of the Lagrange side unless
         ``inverse_params`` is given); default :meth:`Params.sadr2014`.
@@ -441,8 +462,8 @@ def verify_case(
     tol = check_number("tolerance", tolerance, allow_zero=True, unit="m")
     atol = tol if angle_tolerance is None else check_number(
         "angle_tolerance", angle_tolerance, allow_zero=True, unit="rad")
-    if case == "replay":
-        return _verify_replay(p_ne, p_lag, duration, dt, tol, atol)
+    if case in _REPLAYS:
+        return _REPLAYS[case](p_ne, p_lag, duration, dt, tol, atol)
 
     ne = NewtonEulerModel(p_ne)
     lag = LagrangeModel(p_lag)
@@ -472,20 +493,68 @@ def _verify_replay(p_ne: Params, p_lag: Params, duration: float, dt: float, tol:
     traj = Circle()
     flown = simulate(LagrangeModel(p_lag), ModelBasedController(p_lag), traj, duration,
                      dt=dt)
-    n = flown.t.size
     replay = simulate(NewtonEulerModel(p_ne), OpenLoopSchedule(flown.U), traj, duration,
                       x0=flown.state[0], dt=dt)
+    return _compare("replay", flown, replay, flown.q, replay.q, tol, atol, duration, dt,
+                    "Lagrange model under the model-based controller")
+
+
+def _verify_winch(p_ne: Params, p_lag: Params, duration: float, dt: float, tol: float,
+                  atol: float) -> VerifyResult:
+    traj = Circle()
+    r0 = p_lag.cable_length
+    winch = Winch(reference=[[0.1 * duration, r0], [0.45 * duration, r0 + 0.5],
+                             [0.8 * duration, r0]])
+    flown = simulate(LagrangeWinchModel(p_lag), ModelBasedController(p_lag), traj, duration,
+                     dt=dt, winch=winch)
+    pull = Winch(force=np.column_stack([flown.t, flown.tension]), initial_length=r0,
+                 max_force=max(float(flown.tension.max()), 1.0))
+    replay = simulate(NewtonEulerWinchModel(p_ne), OpenLoopSchedule(flown.U), traj, duration,
+                      x0=flown.state[0], dt=dt, winch=pull)
+    return _compare("winch", flown, replay, flown.q, replay.q, tol, atol, duration, dt,
+                    "Lagrange winch model under the model-based controller and the winch")
+
+
+def _verify_hybrid(p_ne: Params, p_lag: Params, duration: float, dt: float, tol: float,
+                   atol: float) -> VerifyResult:
+    traj = Linear()
+    x0 = np.zeros(16)  # the paper's start: at rest at (0, 0, 2) m, the load hanging
+    x0[2] = HOVER_ALTITUDE
+    flown = simulate(LagrangeModel(p_lag), PIDController(p_lag, "paper", dt=dt), traj,
+                     duration, x0=x0, dt=dt)
+    replay = simulate(NewtonEulerModel(p_ne), OpenLoopSchedule(flown.U), traj, duration,
+                      x0=flown.state[0], dt=dt)
+    # the load's position, valid slack or taut, joins the coordinates
+    a = np.hstack([flown.q, flown.load_position])
+    b = np.hstack([replay.q, replay.load_position])
+    m = min(flown.t.size, replay.t.size)
+    events = () if replay.slack_phases == flown.slack_phases else (
+        f"slack phases differ: {flown.slack_phases} on the Lagrange model, "
+        f"{replay.slack_phases} on the Newton-Euler model",)
+    res = _compare("hybrid", flown, replay, a[:, :8], b[:, :8], tol, atol, duration, dt,
+                   "Lagrange model, hybrid cable, under the paper's PID gains", events)
+    load = float(np.max(np.linalg.norm(a[:m, 8:] - b[:m, 8:], axis=1))) if m else math.nan
+    pos = max(res.max_position_discrepancy_m, load)
+    return replace(res, max_position_discrepancy_m=pos, passed=res.passed and _within(pos, tol))
+
+
+def _compare(name: str, flown: SimResult, replay: SimResult, a: np.ndarray,
+             b: np.ndarray, tol: float, atol: float, duration: float, dt: float, label: str,
+             extra_events: tuple[str, ...] = ()) -> VerifyResult:
+    n = flown.t.size
     m = min(n, replay.t.size)
-    pos, ang = _discrepancies(replay.q[:m], flown.q[:m])
-    events = _events(flown, replay)
+    pos, ang = _discrepancies(b[:m], a[:m])
+    events = _events(flown, replay) + tuple(extra_events)
     passed = _within(pos, tol) and _within(ang, atol) and not events and m == n
     return VerifyResult(
-        name="replay", t=flown.t[:m], desired=flown.q[:m].copy(), ne=replay.q[:m].copy(),
+        name=name, t=flown.t[:m], desired=a[:m].copy(), ne=b[:m].copy(),
         U=flown.U[:m].copy(), max_position_discrepancy_m=pos, max_angle_discrepancy_rad=ang,
         max_inverse_residual=None, tolerance=tol, angle_tolerance=atol, passed=passed,
-        reference_label="Lagrange model under the model-based controller",
-        duration=duration, dt=dt, events=events,
+        reference_label=label, duration=duration, dt=dt, events=events,
     )
+
+
+_REPLAYS = {"replay": _verify_replay, "winch": _verify_winch, "hybrid": _verify_hybrid}
 
 
 def run_verification(
