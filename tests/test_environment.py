@@ -275,3 +275,16 @@ def test_the_gust_scenario_swings_within_the_pulse_bounds():
     static = np.degrees(np.arctan(p.load_drag * 4.0**2 / (p.m_load * p.g)))
     assert res.swing_deg[res.t < 2.0].max() == 0.0
     assert static < res.swing_deg.max() < 2.0 * static
+
+
+def test_the_gust_response_figure_draws_swing_error_and_wind(tmp_path):
+    from slungload.report import figures as plots
+
+    sc = sl.load_scenario("gust")
+    runs = {c.upper(): sl.run_scenario(sc, controller=c, duration=6.0) for c in ("mba", "pid")}
+    t = runs["MBA"].t
+    wind = sum(d.sample(t) for d in sc.disturbances)[:, 0]
+    assert wind.max() == pytest.approx(4.0, rel=1e-6)  # the gust's peak (m/s)
+    path = plots.plot_gust_response(runs, t, wind, tmp_path / "s3.png", number="S3",
+                                    text="gust")
+    assert path.stat().st_size > 20_000

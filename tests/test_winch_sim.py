@@ -15,6 +15,8 @@ import slungload as sl
 from slungload.models.state import N_STATE_WINCH, R_DOT, R
 from slungload.models.winch import winch_energy
 from slungload.models.winch_servo import smoothstep_profile
+from slungload.paper.beyond import HOIST, adiabatic_invariant, hoisting_pendulum
+from slungload.report import figures as plots
 
 CALM = dict(k_l=0.0, k_r=0.0)
 
@@ -46,31 +48,25 @@ def test_energy_balance_with_the_winchs_work():
         assert err <= 1e-8 * np.abs(winch_work).max(), (model.name, err)
 
 
-def test_a_slowly_shortening_pendulum_keeps_its_adiabatic_invariant():
+def test_a_slowly_shortening_pendulum_keeps_its_adiabatic_invariant(tmp_path):
     """The quadrotor held (a 10 t body at its hover thrust), the cable hauled in from 2 m to
     1 m over 60 s: the swing's energy over its frequency, E / sqrt(g / r), stays the same
-    to 1 % (the amplitude grows as r^(-3/4))."""
-    p = sl.Params.sadr2014(m=1e4, inertia=(1e4, 1e4, 1e4), rotor_speed_max=1e6, **CALM)
-    U1 = (p.m + p.m_load) * p.g
-    winch = sl.Winch(reference=[[5.0, 2.0], [65.0, 1.0]])
-    res = sl.simulate(p, [U1, 0, 0, 0], duration=75.0, dt=2e-3, winch=winch,
-                      x0=_start(p, 2.0, alpha=0.08))
-    assert res.completed
-    r, a, ad = res.state[:, R], res.state[:, 6], res.state[:, 15]
-    # the swing's energy at the current length (the hoisting's own kinetic energy aside)
-    E = p.m_load * (0.5 * (r * ad) ** 2 + p.g * r * (1.0 - np.cos(a)))
-    J = E / np.sqrt(p.g / r)
-
-    def mean_over(t0, t1):
-        on = (res.t >= t0) & (res.t < t1)
-        return J[on].mean()
-
-    J0, J1 = mean_over(0.0, 5.0), mean_over(67.0, 75.0)
-    assert abs(r[-1] - 1.0) < 1e-3
-    assert J1 == pytest.approx(J0, rel=0.01)
-    amp0 = np.abs(a[res.t < 5.0]).max()
-    amp1 = np.abs(a[res.t > 67.0]).max()
-    assert amp1 / amp0 == pytest.approx(2.0 ** 0.75, rel=0.01)
+    to 1 % and the amplitude grows as r^(-3/4) (figure S4 of ``reproduce``)."""
+    res = hoisting_pendulum()
+    assert res.completed and res.model == "newton_euler_winch"
+    h = HOIST
+    J, before, after = adiabatic_invariant(res)
+    assert abs(res.state[-1, R] - h["r1"]) < 1e-3
+    assert np.abs(res.position - res.position[0]).max() < 1e-4  # the quadrotor is held
+    assert after == pytest.approx(before, rel=0.01)
+    a = res.state[:, 6]
+    amp0 = np.abs(a[res.t < h["start"]]).max()
+    amp1 = np.abs(a[res.t > h["end"] + 2.0]).max()
+    assert amp0 == pytest.approx(h["alpha0"], rel=1e-3)
+    assert amp1 / amp0 == pytest.approx((h["r0"] / h["r1"]) ** 0.75, rel=0.01)
+    path = plots.plot_hoisting_pendulum(res, h["alpha0"], h["r0"], tmp_path / "s4.png",
+                                        number="S4", text="hoisting")
+    assert path.stat().st_size > 20_000
 
 
 def test_a_constant_pull_hoists_with_the_closed_form_acceleration():

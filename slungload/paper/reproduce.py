@@ -10,7 +10,9 @@ Sections (each a function returning its part of the summary):
 - verification (paper section 2.2.4): figures 3 and 4;
 - flight (section 3.2): figures 7 to 12, plus figures S1 and S2 (the paper's gains, the
   slack phases they cause);
-- anti-swing (sections 3.3 and 3.4): figures 13 to 20 (see :mod:`slungload.antiswing`).
+- anti-swing (sections 3.3 and 3.4): figures 13 to 20 (see :mod:`slungload.antiswing`);
+- beyond the paper: figures S3 (a gust) and S4 (the hoisting pendulum), see
+  :mod:`slungload.paper.beyond`.
 """
 
 from __future__ import annotations
@@ -20,6 +22,7 @@ from collections.abc import Callable
 from pathlib import Path
 
 from slungload.paper.antiswing import section_antiswing
+from slungload.paper.beyond import section_beyond
 from slungload.paper.study import CONTROLLERS, CSV_EVERY, PRESETS, Report, fmt
 from slungload.results import SimResult, write_atomic
 
@@ -243,4 +246,6 @@ def reproduce(out_dir: str | Path, *, log: Callable[[str], None] = print) -> Pat
     section_flight(rep)
     log("anti-swing case studies (figures 13 to 20)")
     section_antiswing(rep)
+    log("beyond the paper: gust and hoisting pendulum (figures S3, S4)")
+    section_beyond(rep)
     return write_summary(rep, time.perf_counter() - t0)

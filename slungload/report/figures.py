@@ -441,3 +441,75 @@ def plot_slack_phases(results: dict[str, Any], path: str | os.PathLike, *,
     style_axes(axes[0], None, "swing angle (deg)", legend=False)
     style_axes(axes[1], "t (s)", "tension (N)", legend=False)
     return save_figure(fig, path)
+
+
+def plot_gust_response(results: dict[str, Any], t: Any, wind: Any,
+                       path: str | os.PathLike, *, number: int | str, text: str) -> Path:
+    """Swing (deg), position error (m) and the wind (m/s) against time (s).
+
+    Parameters
+    ----------
+    results : dict of str to SimResult
+        Hover flights through the same wind.
+    t : array_like, shape (N,)
+        Times of the wind samples (s).
+    wind : array_like, shape (N,)
+        The wind's speed along its direction (m/s).
+    path : path
+    number : int or str
+        The figure's number (``"S3"``).
+    text : str
+
+    Returns
+    -------
+    Path
+    """
+    fig, axes = new_figure(3, 1, title=paper_title(number, text))
+    for i, (label, res) in enumerate(results.items()):
+        color = _color(label, i)
+        axes[0].plot(res.t, res.swing_deg, label=label, color=color, linewidth=1.2)
+        err = np.linalg.norm(res.ref_pos - res.position, axis=1)
+        axes[1].plot(res.t, err, color=color, linewidth=1.2)
+    axes[2].plot(t, wind, color="0.3", linewidth=1.2)
+    style_axes(axes[0], None, "swing angle (deg)")
+    style_axes(axes[1], None, "position error (m)", legend=False)
+    style_axes(axes[2], "t (s)", "wind (m/s)", legend=False)
+    return save_figure(fig, path)
+
+
+def plot_hoisting_pendulum(res: Any, alpha0: float, r0: float, path: str | os.PathLike, *,
+                           number: int | str, text: str) -> Path:
+    """Cable angle (deg) with the adiabatic envelope, and cable length (m), against time.
+
+    The envelope is ``alpha0 (r0 / r)^(3/4)``: the amplitude a slowly hoisted pendulum
+    keeps by its adiabatic invariant.
+
+    Parameters
+    ----------
+    res : SimResult
+        A flight of a 9-DOF model (the cable length ``r`` in its state).
+    alpha0 : float
+        The swing's amplitude at the length r0 (rad).
+    r0 : float
+        The initial length (m).
+    path : path
+    number : int or str
+        The figure's number (``"S4"``).
+    text : str
+
+    Returns
+    -------
+    Path
+    """
+    r = res.state[:, res.layout.index("r")]
+    alpha = res.state[:, res.layout.index("alpha")]
+    env = np.degrees(alpha0) * (r0 / r) ** 0.75
+    fig, axes = new_figure(2, 1, title=paper_title(number, text))
+    axes[0].plot(res.t, np.degrees(alpha), color="C0", linewidth=0.8, label="alpha")
+    axes[0].plot(res.t, env, color="C3", linestyle="--", linewidth=1.2,
+                 label="adiabatic envelope alpha0 (r0 / r)^(3/4)")
+    axes[0].plot(res.t, -env, color="C3", linestyle="--", linewidth=1.2)
+    axes[1].plot(res.t, r, color="C2", linewidth=1.3)
+    style_axes(axes[0], None, "cable angle alpha (deg)")
+    style_axes(axes[1], "t (s)", "cable length r (m)", legend=False)
+    return save_figure(fig, path)
