@@ -10,6 +10,7 @@ horizontal cable, where the (alpha, beta) chart is singular.
 
 from __future__ import annotations
 
+import json
 import math
 
 import numpy as np
@@ -269,3 +270,17 @@ def test_the_cable_model_from_a_file_and_the_command_line(tmp_path, capsys):
                       "--duration", "3", "--cable", "taut", "--out", str(tmp_path / "o2")],
                      capsys)
     assert rc == 1 and "slack" in err
+
+
+def test_restitution_from_the_command_line(tmp_path, capsys):
+    out = tmp_path / "o"
+    rc, stdout, err = cli(["run", "hover", "--restitution", "1.5", "--out", str(out)], capsys)
+    assert_one_error_line(rc, stdout, err, "--restitution = 1.5: must be in [0, 1]")
+    assert not out.exists()
+    phases = {}
+    for e in ("0", "0.5"):
+        rc, _, _ = cli(["run", "linear", "--controller", "pid", "--gains", "paper",
+                        "--duration", "3", "--restitution", e, "--out", str(out / e)], capsys)
+        assert rc == 0
+        phases[e] = json.loads((out / e / "metrics.json").read_text())["slack_phases"]
+    assert phases["0.5"] > phases["0"] >= 1  # each rebound starts a slack phase

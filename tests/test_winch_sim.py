@@ -4,12 +4,12 @@ whose cable shortens slowly, closed forms of a hoisted load, and the servo's lim
 
 from __future__ import annotations
 
+import json
 import math
-import subprocess
-import sys
 
 import numpy as np
 import pytest
+from conftest import assert_one_error_line, cli
 
 import slungload as sl
 from slungload.models.state import N_STATE_WINCH, R_DOT, R
@@ -51,7 +51,7 @@ def test_energy_balance_with_the_winchs_work():
 def test_a_slowly_shortening_pendulum_keeps_its_adiabatic_invariant(tmp_path):
     """The quadrotor held (a 10 t body at its hover thrust), the cable hauled in from 2 m to
     1 m over 60 s: the swing's energy over its frequency, E / sqrt(g / r), stays the same
-    to 1 % and the amplitude grows as r^(-3/4) (figure S4 of ``reproduce``)."""
+    to 1 % and the amplitude grows as r^(-3/4) (figure S6 of ``reproduce``)."""
     res = hoisting_pendulum()
     assert res.completed and res.model == "newton_euler_winch"
     h = HOIST
@@ -65,7 +65,7 @@ def test_a_slowly_shortening_pendulum_keeps_its_adiabatic_invariant(tmp_path):
     assert amp0 == pytest.approx(h["alpha0"], rel=1e-3)
     assert amp1 / amp0 == pytest.approx((h["r0"] / h["r1"]) ** 0.75, rel=0.01)
     path = plots.plot_hoisting_pendulum(res, h["alpha0"], h["r0"], tmp_path / "s4.png",
-                                        number="S4", text="hoisting")
+                                        number="S6", text="hoisting")
     assert path.stat().st_size > 20_000
 
 
@@ -150,7 +150,7 @@ def test_bad_winch_input_is_refused_by_name(kwargs, words):
         sl.Winch(**kwargs)
 
 
-def test_a_scenario_winch_runs_and_bad_tables_exit_2(tmp_path):
+def test_a_scenario_winch_runs_and_bad_tables_exit_2(tmp_path, capsys):
     good = tmp_path / "hoist.toml"
     good.write_text(
         '[scenario]\nname = "hoist"\nduration = 4.0\ncontrol_rate = 500\n'
@@ -159,22 +159,23 @@ def test_a_scenario_winch_runs_and_bad_tables_exit_2(tmp_path):
         '[winch]\nreference = [[0.5, 1.0], [3.0, 1.6]]\nmax_rate = 0.8\n')
     sc = sl.load_scenario(good)
     assert sc.winch is not None and sc.winch.max_rate == 0.8
-    res = sl.run_scenario(sc)
-    assert res.completed and abs(res.state[-1, R] - 1.6) < 1e-2
-    bad = tmp_path / "bad.toml"
-    bad.write_text(good.read_text().replace("[[0.5, 1.0], [3.0, 1.6]]",
-                                            "[[3.0, 1.0], [0.5, 1.6]]"))
     out = tmp_path / "out"
-    proc = subprocess.run([sys.executable, "-m", "slungload", "run", str(bad), "--out",
-                           str(out)], capture_output=True, text=True)
-    assert proc.returncode == 2
-    lines = proc.stderr.strip().splitlines()
-    assert len(lines) == 1 and "[winch] reference" in lines[0] and "increasing" in lines[0]
-    assert not out.exists()
-    bad.write_text(good.read_text().replace("max_rate = 0.8", "max_rate = -0.8"))
-    proc = subprocess.run([sys.executable, "-m", "slungload", "run", str(bad), "--out",
-                           str(out)], capture_output=True, text=True)
-    assert proc.returncode == 2 and "max_rate" in proc.stderr and not out.exists()
+    rc, _, _ = cli(["run", str(good), "--out", str(out)], capsys)
+    assert rc == 0
+    header = (out / "trajectory.csv").read_text().splitlines()[0].split(",")
+    assert "r" in header and "r_dot" in header
+    metrics = json.loads((out / "metrics.json").read_text())
+    assert metrics["model"] == "newton_euler_winch" and metrics["completed"]
+    bad = tmp_path / "bad.toml"
+    for old, new, needle in [
+            ("[[0.5, 1.0], [3.0, 1.6]]", "[[3.0, 1.0], [0.5, 1.6]]",
+             "[winch] reference: times [3.0, 0.5] must be >= 0 and strictly increasing"),
+            ("max_rate = 0.8", "max_rate = -0.8", "[winch] max_rate = -0.8: must be > 0"),
+            ("max_rate = 0.8", "speed = 0.8", "[winch] unknown key 'speed'")]:
+        bad.write_text(good.read_text().replace(old, new))
+        rc, stdout, err = cli(["run", str(bad), "--out", str(tmp_path / "o2")], capsys)
+        assert_one_error_line(rc, stdout, err, needle)
+        assert not (tmp_path / "o2").exists()
 
 
 def test_paying_out_lowers_the_load_by_the_length_paid_out():

@@ -78,6 +78,9 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="cable model: hybrid (a slack cable lets the load fly free until it "
                         "jerks taut) or taut (a slack cable stops the run); default the "
                         "scenario's [cable], hybrid")
+    p.add_argument("--restitution", type=float, default=None, metavar="E",
+                   help="Newton's restitution of the hybrid cable's jerks, in [0, 1] (0: "
+                        "inelastic); default the scenario's [cable], 0")
     p.add_argument("--out", default=None, metavar="DIR",
                    help="output folder (default out/SCENARIO_CONTROLLER)")
     p.set_defaults(func=run)
@@ -101,6 +104,8 @@ def run(args: argparse.Namespace) -> int:
     sc = load_scenario(args.scenario)
     if args.duration is not None:
         check.positive("--duration", args.duration, "s", error=ScenarioError)
+    if args.restitution is not None:
+        check.in_range("--restitution", args.restitution, 0.0, 1.0, error=ScenarioError)
     params = None
     if args.cable_length is not None:
         with as_option("--cable-length", "cable_length"):
@@ -116,7 +121,8 @@ def run(args: argparse.Namespace) -> int:
     _check_out(out, sc, args.duration)  # before the flight: nothing is written on bad input
     res = run_scenario(sc, controller=args.controller, shaper=args.shaper, params=params,
                        gains=gains, duration=args.duration, model=args.model,
-                       shaper_tuning=args.shaper_tuning, cable=args.cable)
+                       shaper_tuning=args.shaper_tuning, cable=args.cable,
+                       restitution=args.restitution)
     metrics = res.metrics()
     metrics["scenario"] = res.info.get("scenario")
     metrics["shaper"] = res.info.get("shaper")

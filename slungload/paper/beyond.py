@@ -1,9 +1,9 @@
-"""Beyond the paper: the gust response and the hoisting pendulum (figures S3 and S4).
+"""Beyond the paper: the gust response and the hoisting pendulum (figures S5 and S6).
 
-- **Gust** (figure S3): the built-in ``gust`` scenario (hover through a 4 m/s 1-cosine gust,
+- **Gust** (figure S5): the built-in ``gust`` scenario (hover through a 4 m/s 1-cosine gust,
   a load with drag) flown by both controllers: the swing, the position error and the
   wind against time.
-- **Hoisting pendulum** (figure S4): the physics of a winch on its own, the quadrotor held
+- **Hoisting pendulum** (figure S6): the physics of a winch on its own, the quadrotor held
   (a 10 t body at its hover thrust, so that the pivot does not move) while the winch
   hauls a swinging load in from 2 m to 1 m over 60 s. For a slow change a pendulum keeps
   its adiabatic invariant ``E / omega`` (``omega = sqrt(g / r)``): the swing's energy
@@ -83,7 +83,14 @@ def adiabatic_invariant(res: SimResult) -> tuple[np.ndarray, float, float]:
 
 
 def section_beyond(rep: Report) -> None:
-    """Figures S3 (gust response) and S4 (hoisting pendulum), with their paragraphs."""
+    """Figures S5 (gust response) and S6 (hoisting pendulum), with their paragraphs.
+
+    Parameters
+    ----------
+    rep : Report
+        The reproduction being written: receives the figures, each run's files and table
+        row, and the paragraphs.
+    """
     from slungload.report import figures as plots
     from slungload.scenario import load_scenario, run_scenario
 
@@ -95,12 +102,12 @@ def section_beyond(rep: Report) -> None:
         runs[ctrl.upper()] = res
     t = next(iter(runs.values())).t
     wind = sum(d.sample(t) for d in sc.disturbances)[:, 0]
-    plots.plot_gust_response(runs, t, wind, rep.figure("figS3_gust_response.png"),
-                             number="S3", text="hover through a 1-cosine gust")
+    plots.plot_gust_response(runs, t, wind, rep.figure("figS5_gust_response.png"),
+                             number="S5", text="hover through a 1-cosine gust")
     m = {k: r.metrics() for k, r in runs.items()}
     end = {k: float(r.swing_deg[r.t > r.t[-1] - 3.0].max()) for k, r in runs.items()}
     rep.say(
-        "Figure S3: a 1-cosine gust (beyond the paper)",
+        "Figure S5: a 1-cosine gust (beyond the paper)",
         "Hover at (0, 0, 2) m through a 4 m/s gust along x, 3 s long from t = 2 s, the load a "
         "0.2 m sphere with C_d = 0.47. Largest swing "
         + ", ".join(f"{k} {v['max_swing_deg']:.2f} deg" for k, v in m.items())
@@ -119,12 +126,12 @@ def section_beyond(rep: Report) -> None:
     J, before, after = adiabatic_invariant(res)
     h = HOIST
     plots.plot_hoisting_pendulum(res, h["alpha0"], h["r0"],
-                                 rep.figure("figS4_hoisting_pendulum.png"), number="S4",
+                                 rep.figure("figS6_hoisting_pendulum.png"), number="S6",
                                  text="a swinging load hauled in slowly")
     amp0 = np.abs(res.state[res.t < h["start"], ALPHA]).max()
     amp1 = np.abs(res.state[res.t > h["end"] + 2.0, ALPHA]).max()
     rep.say(
-        "Figure S4: the hoisting pendulum (beyond the paper)",
+        "Figure S6: the hoisting pendulum (beyond the paper)",
         f"The winch hauls a load swinging at {np.degrees(h['alpha0']):.1f} deg in from "
         f"{h['r0']:g} m to {h['r1']:g} m over {h['end'] - h['start']:g} s, the quadrotor "
         "held. A slow change keeps the adiabatic invariant E / omega: measured "

@@ -8,10 +8,10 @@ and what was measured here.
 Sections (each a function returning its part of the summary):
 
 - verification (paper section 2.2.4): figures 3 and 4;
-- flight (section 3.2): figures 7 to 12, plus figures S1 and S2 (the paper's gains, the
+- flight (section 3.2): figures 7 to 12, plus figures S1 and S4 (the paper's gains, the
   slack phases they cause);
 - anti-swing (sections 3.3 and 3.4): figures 13 to 20 (see :mod:`slungload.antiswing`);
-- beyond the paper: figures S3 (a gust) and S4 (the hoisting pendulum), see
+- beyond the paper: figures S5 (a gust) and S6 (the hoisting pendulum), see
   :mod:`slungload.paper.beyond`.
 """
 
@@ -125,10 +125,10 @@ def section_flight(rep: Report) -> dict[str, SimResult]:
     mp, pp = runs["circle_mba_paper"], runs["circle_pid_paper"]
     lmp, lpp = runs["linear_mba_paper"], runs["linear_pid_paper"]
     slack_runs = {"MBA, Table 1, circle": mp, "PID, Table 1, linear path": lpp}
-    plots.plot_slack_phases(slack_runs, rep.figure("figS2_slack_phases_paper_gains.png"),
-                            number="S2", text="slack phases with Table 1's gains")
+    plots.plot_slack_phases(slack_runs, rep.figure("figS4_slack_phases_paper_gains.png"),
+                            number="S4", text="slack phases with Table 1's gains")
     rep.say(
-        "Figures S1 and S2: the paper's gains (Table 1) in a faithful simulation",
+        "Figures S1 and S4: the paper's gains (Table 1) in a faithful simulation",
         "With Kpt = Kpr = 100, Kdt = Kdr = 80 each loop of the MBA has the poles "
         "-40 +- sqrt(1500) = -1.27 and -78.7 rad/s: the attitude loop's slow pole is as "
         "slow as the position loop, so the cascade has no time-scale separation. Flown "
@@ -140,7 +140,7 @@ def section_flight(rep: Report) -> dict[str, SimResult]:
         + (f"the circle's RMS error over the last 20 s is "
            f"{pp.rms_error_over(20.0) * 1e3:.2f} mm" if pp.completed else
            f"the circle: {_outcome(pp)}")
-        + f", and the linear path: {_outcome(lpp)}. Figure S2 shades the slack phases. "
+        + f", and the linear path: {_outcome(lpp)}. Figure S4 shades the slack phases. "
         "The default presets ('tuned', critically damped loops with the attitude loop "
         "15 times faster than the position loop) are documented in the README.",
     )
@@ -246,6 +246,6 @@ def reproduce(out_dir: str | Path, *, log: Callable[[str], None] = print) -> Pat
     section_flight(rep)
     log("anti-swing case studies (figures 13 to 20)")
     section_antiswing(rep)
-    log("beyond the paper: gust and hoisting pendulum (figures S3, S4)")
+    log("beyond the paper: gust and hoisting pendulum (figures S5, S6)")
     section_beyond(rep)
     return write_summary(rep, time.perf_counter() - t0)

@@ -421,7 +421,7 @@ def plot_slack_phases(results: dict[str, Any], path: str | os.PathLike, *,
         Flights with the hybrid cable; each run's slack phases are shaded in its colour.
     path : path
     number : int or str
-        The figure's number (``"S2"`` for figures beyond the paper).
+        The figure's number (``"S4"`` for figures beyond the paper).
     text : str
 
     Returns
@@ -457,7 +457,7 @@ def plot_gust_response(results: dict[str, Any], t: Any, wind: Any,
         The wind's speed along its direction (m/s).
     path : path
     number : int or str
-        The figure's number (``"S3"``).
+        The figure's number (``"S5"``).
     text : str
 
     Returns
@@ -494,7 +494,7 @@ def plot_hoisting_pendulum(res: Any, alpha0: float, r0: float, path: str | os.Pa
         The initial length (m).
     path : path
     number : int or str
-        The figure's number (``"S4"``).
+        The figure's number (``"S6"``).
     text : str
 
     Returns
