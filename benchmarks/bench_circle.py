@@ -103,7 +103,7 @@ def _in_process() -> None:
     lim = math.cos(math.radians(5.0))  # simulate's default singularity margin
     outs = (np.empty(n + 1, dtype=np.int64), np.empty((n + 1, 16)), np.empty((n + 1, 4)),
             np.empty((n + 1, 4)), np.empty(n + 1), np.empty((n + 1, 6)),
-            np.empty(n + 1, dtype=np.bool_))
+            np.empty(n + 1, dtype=np.int8))
     d = zero_rows(n + 1)
     mcode = model_code(plant)
 

@@ -19,8 +19,8 @@ from conftest import assert_one_error_line, cli
 
 import slungload as sl
 from slungload.environment import Impulse
-from slungload.models.slack import LOAD_V, LOAD_X, N_FREE, jerk
-from slungload.models.state import ALPHA, ALPHA_DOT, VX, VZ, X, Z
+from slungload.models.slack import LOAD_V, LOAD_X, N_FREE, chart, jerk
+from slungload.models.state import ALPHA, ALPHA_DOT, BETA, VX, VZ, X, Z
 
 DT = 1e-3
 
@@ -284,3 +284,18 @@ def test_restitution_from_the_command_line(tmp_path, capsys):
         assert rc == 0
         phases[e] = json.loads((out / e / "metrics.json").read_text())["slack_phases"]
     assert phases["0.5"] > phases["0"] >= 1  # each rebound starts a slack phase
+
+
+@pytest.mark.parametrize("prev", [3.0, 3.0 + 2 * math.pi, -3.3, 0.2])
+def test_the_chart_of_a_free_state_keeps_beta_on_its_turn(prev):
+    """The chart written from the bodies' positions (slack, or off the chart) takes beta
+    within pi of its previous value: the same direction, no 2 pi jump in the record."""
+    c = np.zeros(N_FREE)
+    beta = math.pi + 0.05  # the load just past the top in the x-z plane
+    c[LOAD_X:LOAD_X + 3] = -np.array([math.sin(beta), 0.0, math.cos(beta)])
+    c[BETA] = prev
+    chart(c)
+    assert abs(c[BETA] - prev) <= math.pi
+    assert (math.sin(c[BETA]), math.cos(c[BETA])) == pytest.approx(
+        (math.sin(beta), math.cos(beta)), abs=1e-14)  # 2 pi turns added: rounding
+    assert c[ALPHA] == pytest.approx(0.0, abs=1e-15)

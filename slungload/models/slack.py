@@ -283,9 +283,10 @@ def chart(c: np.ndarray) -> None:
     """Write the cable's output entries of a free state from the bodies' positions.
 
     ``n = (p - p_L) / |p - p_L|`` in the (alpha, beta) chart, ``alpha = -asin(n_y)``,
-    ``beta = atan2(n_x, n_z)``, and their rates from ``n_dot`` (its part across ``n``
-    over the distance) on the chart's tangent vectors. Left as they are when the bodies
-    touch (no direction).
+    ``beta = atan2(n_x, n_z)`` taken within pi of the state's previous beta (so that beta
+    runs on continuously, as the chart's own integration does, rather than jump by
+    2 pi), and their rates from ``n_dot`` (its part across ``n`` over the distance) on the
+    chart's tangent vectors. Left as they are when the bodies touch (no direction).
 
     Parameters
     ----------
@@ -303,6 +304,9 @@ def chart(c: np.ndarray) -> None:
                      (wz - along * nz) / dist)
     alpha = -math.asin(min(1.0, max(-1.0, ny)))
     beta = math.atan2(nx, nz)
+    prev = c[BETA]
+    if math.isfinite(prev):  # the turn beta is on: no 2 pi jump
+        beta += 2.0 * math.pi * math.floor((prev - beta) / (2.0 * math.pi) + 0.5)
     ca, sa, cb, sb = math.cos(alpha), math.sin(alpha), math.cos(beta), math.sin(beta)
     Jn = cable_jacobian_sc(ca, sa, cb, sb)
     c[ALPHA] = alpha

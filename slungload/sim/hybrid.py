@@ -24,7 +24,11 @@ The switches, each at an RK4 step's start unless said otherwise:
   each trial the same RK4 step shortened, to 1e-13 r), the cable jerks taut there
   (:func:`slungload.models.slack.jerk`) and the rest of the step is flown in the mode it
   leaves. A rebound (restitution > 0) is logged as two switches at the same instant,
-  taut then slack, and starts a new slack phase.
+  taut then slack, and starts a new slack phase. A graze that begins and ends within
+  one step (the bodies farther apart than r only inside it) is not seen: the distance
+  it passes r by is at most ``a h^2 / 8`` (``a`` their relative acceleration along the
+  cable; 1.3e-6 m for 10 m/s^2 at h = 1 ms), and the speed apart it would have jerked
+  away at most ``a h / 2`` (5 mm/s).
 
 A flight that stays in the chart is the taut model's float for float (the same RK4
 steps, :func:`slungload.sim.kernels.rk4_step`). The record of the switches is ``hyb``

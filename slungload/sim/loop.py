@@ -9,7 +9,9 @@ The state they carry is ``c``, of :data:`slungload.models.slack.N_FREE` entries:
 model's state in its first ``N_STATE``, and with a hybrid cable gone slack the load's
 position and velocity after it (the controller and the record read the first
 ``N_STATE``). The record ``outs`` is the tuple ``(k, state, U_cmd, U, tension, load,
-taut)``, ``load`` the load's position and velocity; a hybrid cable's switches go into ``hyb``
+mode)``, ``load`` the load's position and velocity (written in the loop off the chart
+only; :func:`fill_chart_loads` computes the others after the run, out of the hot loop),
+``mode`` the cable's mode (int8); a hybrid cable's switches go into ``hyb``
 (:func:`slungload.sim.hybrid.hybrid_arrays`).
 
 A winch model (18 states, :mod:`slungload.models.winch`) has its servo's pull computed at
@@ -48,7 +50,7 @@ from slungload.sim.hybrid import (
 )
 from slungload.sim.kernels import actuate, check_state, saturate_into, work_arrays
 
-__all__ = ["run_compiled", "run_python", "finish_period", "controller_view"]
+__all__ = ["run_compiled", "run_python", "finish_period", "controller_view", "fill_chart_loads"]
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -69,6 +71,49 @@ def controller_view(y: np.ndarray, yc: np.ndarray) -> None:
     else:
         for i in range(N_STATE):
             yc[i] = y[i]
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _record(outs: tuple, j: int, k: int, y: np.ndarray, c: np.ndarray, Uc: np.ndarray,
+            Ua: np.ndarray, T: float, mode: float) -> None:
+    """Sample j of the record: element by element (no array views in the loop), the
+    load's position only off the chart (:func:`fill_chart_loads` computes the others)."""
+    out_k, out_y, out_Uc, out_Ua, out_T, out_L, out_mode = outs
+    out_k[j] = k
+    for i in range(y.shape[0]):
+        out_y[j, i] = y[i]
+    for i in range(4):
+        out_Uc[j, i] = Uc[i]
+        out_Ua[j, i] = Ua[i]
+    out_T[j] = T
+    out_mode[j] = int(mode)
+    if mode != MODE_CHART:
+        for i in range(6):
+            out_L[j, i] = c[LOAD_X + i]
+
+
+@njit(cache=True, error_model="numpy")
+def fill_chart_loads(states: np.ndarray, modes: np.ndarray, r: float,
+                     load: np.ndarray) -> None:
+    """The load's position and velocity of the samples recorded in the chart.
+
+    Parameters
+    ----------
+    states : ndarray, shape (N, n)
+        The recorded states (16, or 18 with a winch).
+    modes : ndarray, shape (N,)
+        Each sample's cable mode (:data:`slungload.sim.hybrid.MODE_CHART` ...).
+    r : float
+        The cable's length (m), for the taut-cable layout.
+    load : ndarray, shape (N, 6)
+        The record's load positions (m) and velocities (m/s); the chart rows are written.
+    """
+    for j in range(states.shape[0]):
+        if modes[j] == MODE_CHART:
+            if states.shape[1] == N_STATE_WINCH:
+                winch_load(states[j], load[j])
+            else:
+                taut_load(states[j], r, load[j])
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -157,21 +202,7 @@ def finish_period(model: int, k: int, n_steps: int, every: int, dt: float, nsub:
     if ev != EVENT_NONE:
         return ev, j, k
     if k % every == 0 or k == n_steps:
-        out_k, out_y, out_Uc, out_Ua, out_T, out_L, out_taut = outs
-        out_k[j] = k
-        out_y[j] = y
-        out_Uc[j] = Uc
-        out_Ua[j] = Ua
-        out_T[j] = T
-        if mode == MODE_CHART:
-            if y.shape[0] == N_STATE_WINCH:
-                winch_load(y, work[5])
-            else:
-                taut_load(y, p[I_R], work[5])
-            out_L[j] = work[5][:6]
-        else:
-            out_L[j] = c[LOAD_X:LOAD_X + 6]
-        out_taut[j] = mode != MODE_SLACK
+        _record(outs, j, k, y, c, Uc, Ua, T, mode)
         j += 1
     if k == n_steps:
         return EVENT_NONE, j, k

@@ -46,6 +46,7 @@ from slungload.sim.hybrid import (
     H_PHASES,
     H_SLACK_TIME,
     H_SWITCHES,
+    MODE_SLACK,
     SWITCH_LOG,
     hybrid_arrays,
 )
@@ -56,7 +57,7 @@ from slungload.sim.limits import (
     SINGULARITY_MARGIN_DEG,
     check_memory,
 )
-from slungload.sim.loop import run_compiled, run_python
+from slungload.sim.loop import fill_chart_loads, run_compiled, run_python
 from slungload.trajectories import Hover, Trajectory
 from slungload.validation import as_vector
 
@@ -286,8 +287,8 @@ def simulate(
     out_Ua = np.empty((n_out, 4))
     out_T = np.empty(n_out)
     out_L = np.empty((n_out, 6))
-    out_taut = np.empty(n_out, dtype=np.bool_)
-    outs = (out_k, out_y, out_Uc, out_Ua, out_T, out_L, out_taut)
+    out_mode = np.empty(n_out, dtype=np.int8)
+    outs = (out_k, out_y, out_Uc, out_Ua, out_T, out_L, out_mode)
     hyb = hybrid_arrays()
 
     ctrl.set_control_period(dt)
@@ -315,6 +316,7 @@ def simulate(
 
         n_rec, ev, k_end = run_python(command, mcode, y0, p, dt, n_steps, substeps, d, lim,
                                       cable_code, restitution, wref, wset, hyb, every, outs)
+    fill_chart_loads(out_y[:n_rec], out_mode[:n_rec], mdl.params.cable_length, out_L[:n_rec])
     event = None
     if ev != EVENT_NONE:
         event = event_from_code(int(ev), float(k_end * dt))
@@ -336,7 +338,7 @@ def simulate(
         event=event,
         layout=mdl.layout,
         load=out_L[:n_rec],
-        taut=out_taut[:n_rec],
+        taut=out_mode[:n_rec] != MODE_SLACK,
         cable=check.lookup("cable", cable, CABLE_MODELS),
         switch_t=switch_t[:n_switch].copy(),
         switch_taut=switch_taut[:n_switch].astype(bool),
