@@ -1,6 +1,7 @@
 """Speed of a flight in the real world: the 40 s MBA circle with the hybrid cable, a steady
 wind with moderate Dryden turbulence, and the load's drag, against the same circle calm
-with the paper's taut cable, timed alternately in one process.
+with the paper's taut cable, timed alternately in one process; and the calm circle flown
+by the 9-DOF model with a winch paying out half a metre and hauling it back.
 
 Both are ``slungload.simulate(plant, controller, circle, 40.0, ...)`` at 1 kHz, warm (after
 a first call, so compilation is excluded), Newton-Euler plant; the environment's flight
@@ -30,7 +31,7 @@ RT_TARGET = 800.0  # x real time, warm
 
 
 def flights() -> dict:
-    """The two timed flights, warmed up."""
+    """The timed flights, warmed up."""
     calm_p = sl.Params.sadr2014()
     windy_p = sl.Params.sadr2014(load_drag_coefficient=0.47, load_diameter=0.2)
     circle = sl.trajectories.Circle()
@@ -45,10 +46,16 @@ def flights() -> dict:
         return sl.simulate(sl.NewtonEulerModel(windy_p), sl.ModelBasedController(windy_p),
                            circle, DURATION, cable="hybrid", disturbances=wind)
 
-    for f in (calm, windy):
+    def winch() -> sl.SimResult:  # the 9-DOF model, the winch paying out and hauling in
+        w = sl.Winch(reference=[[5.0, 1.0], [15.0, 1.5], [30.0, 1.0]])
+        return sl.simulate(sl.NewtonEulerModel(calm_p), sl.ModelBasedController(calm_p),
+                           circle, DURATION, winch=w)
+
+    for f in (calm, windy, winch):
         res = f()
         assert res.completed, res.event
-    return {"calm, taut cable": calm, "hybrid cable, wind + Dryden + load drag": windy}
+    return {"calm, taut cable": calm, "hybrid cable, wind + Dryden + load drag": windy,
+            "calm, a winch (9-DOF model)": winch}
 
 
 def main() -> int:
@@ -65,7 +72,8 @@ def main() -> int:
         print(f"{name}: median {med[name] * 1e3:.1f} ms over {len(v)} runs (min "
               f"{min(v) * 1e3:.1f}, max {max(v) * 1e3:.1f}) -> "
               f"{DURATION / med[name]:.0f} x real time")
-    calm, windy = med.values()
+    calm, windy, winch = med.values()
+    print(f"winch / calm: {winch / calm:.2f} x the time")
     rt = DURATION / windy
     print(f"environment / calm: {windy / calm:.2f} x the time; "
           f"{rt:.0f} x real time, >= {RT_TARGET:.0f}x: "
