@@ -244,7 +244,10 @@ def _winch(src: str, table: dict | None) -> Winch | None:
     try:
         return Winch(**table)
     except ValueError as exc:
-        raise _err(src, f"[winch] {str(exc).removeprefix('winch ')}") from None
+        msg = str(exc)
+        msg = msg.replace("winch: ", ": ", 1) if msg.startswith("winch: ") else \
+            " " + msg.removeprefix("winch ")
+        raise _err(src, f"[winch]{msg}") from None
 
 
 #: The wind kinds an [environment] may give (the impacts are [[disturbance]] tables).

@@ -317,8 +317,12 @@ def _message(errors: list[dict], data: dict) -> str:
         want = _bounds(path, unit)
         unit = ""
     elif kind in ("too_short", "too_long"):
-        n = first["ctx"].get("min_length", first["ctx"].get("max_length"))
-        want = f"an array of {n} numbers"
+        ctx = first["ctx"]
+        if path and path[0] == "winch":  # arrays of [t, value] pairs
+            want = ("a [t, value] pair of 2 numbers" if isinstance(path[-1], int)
+                    else "an array of [t, value] pairs, at least one")
+        else:
+            want = f"an array of {ctx.get('min_length', ctx.get('max_length'))} numbers"
     else:
         wants = []
         for e in same:

@@ -102,8 +102,9 @@ def test_every_registered_model_hangs_still_at_hover_thrust():
         qd = np.zeros(mdl.layout.n_q)
         qdd = mdl.accelerations(q, qd, [p.hover_thrust, 0, 0, 0])
         assert np.max(np.abs(qdd)) < 1e-12, name
-        assert mdl.cable_tension(q, qd, [p.hover_thrust, 0, 0, 0]) == \
-            pytest.approx(p.m_load * p.g, rel=1e-12)
+        if mdl.layout.size == N_STATE:  # a winch model's tension is its input, set above
+            assert mdl.cable_tension(q, qd, [p.hover_thrust, 0, 0, 0]) == \
+                pytest.approx(p.m_load * p.g, rel=1e-12)
         assert models.model_code(mdl) == list(models.MODELS).index(name)
 
 

@@ -285,6 +285,6 @@ def test_the_gust_response_figure_draws_swing_error_and_wind(tmp_path):
     t = runs["MBA"].t
     wind = sum(d.sample(t) for d in sc.disturbances)[:, 0]
     assert wind.max() == pytest.approx(4.0, rel=1e-6)  # the gust's peak (m/s)
-    path = plots.plot_gust_response(runs, t, wind, tmp_path / "s3.png", number="S5",
+    path = plots.plot_gust_response(runs, t, wind, tmp_path / "s5.png", number="S5",
                                     text="gust")
     assert path.stat().st_size > 20_000

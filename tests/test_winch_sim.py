@@ -64,7 +64,7 @@ def test_a_slowly_shortening_pendulum_keeps_its_adiabatic_invariant(tmp_path):
     amp1 = np.abs(a[res.t > h["end"] + 2.0]).max()
     assert amp0 == pytest.approx(h["alpha0"], rel=1e-3)
     assert amp1 / amp0 == pytest.approx((h["r0"] / h["r1"]) ** 0.75, rel=0.01)
-    path = plots.plot_hoisting_pendulum(res, h["alpha0"], h["r0"], tmp_path / "s4.png",
+    path = plots.plot_hoisting_pendulum(res, h["alpha0"], h["r0"], tmp_path / "s6.png",
                                         number="S6", text="hoisting")
     assert path.stat().st_size > 20_000
 
@@ -128,6 +128,41 @@ def test_held_at_its_length_the_winch_flies_as_the_fixed_cable():
     np.testing.assert_allclose(res9l.state, res9.state, rtol=0, atol=1e-8)
 
 
+def test_the_simulator_refuses_what_the_winch_cannot_fly():
+    p = sl.Params.sadr2014()
+    with pytest.raises(ValueError, match=r"rate_gain = 3000 /s: with the control period dt "
+                                         r"= 0.001 s it must be below 1 / dt = 1000 /s"):
+        sl.simulate(p, "mba", duration=0.1, winch=sl.Winch(reference=[[0, 1]],
+                                                           rate_gain=3000.0))
+    with pytest.raises(ValueError, match=r"initial cable length r = 0.02 m .*>= 0.05 m"):
+        sl.simulate(sl.Params.sadr2014(cable_length=0.02), "mba", duration=0.1,
+                    winch=sl.Winch(force=[[0.0, 3.0]]))
+    with pytest.raises(ValueError, match=r"^winch: expected a Winch"):
+        sl.simulate(p, "mba", duration=0.1, winch=[[0.0, 1.0]])
+
+
+def test_a_python_controller_flies_a_winch_as_the_compiled_one_does():
+    """A Python controller reads the 8-DOF state (16 values) and flies the flight the
+    compiled open loop flies, float for float; a 16-entry start works with no reference."""
+    p = sl.Params.sadr2014()
+    U = [p.hover_thrust, 0.0, 0.0, 0.0]
+    seen = []
+
+    def f(t, state, ref):
+        seen.append(state.shape)
+        return U
+
+    winch = sl.Winch(reference=[[0.2, 1.0], [1.0, 1.3]])
+    x0 = sl.initial_state(p, [0.0, 0.0, 3.0])
+    x0[6] = 0.1
+    a = sl.simulate(p, f, duration=1.5, x0=x0, winch=winch)
+    b = sl.simulate(p, U, duration=1.5, x0=x0, winch=winch)
+    assert set(seen) == {(16,)} and a.state.shape[1] == 18
+    np.testing.assert_array_equal(a.state, b.state)
+    np.testing.assert_array_equal(a.tension, b.tension)
+    assert a.state[0, R] == 1.0 and abs(a.state[-1, R] - 1.3) < 1e-2
+
+
 def test_a_winch_reaching_the_quadrotor_stops_with_a_named_event():
     p = sl.Params.sadr2014(**CALM)
     res = sl.simulate(p, [(p.m + p.m_load) * p.g, 0, 0, 0], duration=2.0, dt=1e-3,
@@ -138,12 +173,21 @@ def test_a_winch_reaching_the_quadrotor_stops_with_a_named_event():
 
 @pytest.mark.parametrize("kwargs, words", [
     (dict(reference=[[0.0, 1.0], [2.0, 1.5], [1.0, 2.0]]), "strictly increasing"),
-    (dict(reference=[[0.0, 0.01]]), ">= 0.05 m"),
+    (dict(reference=[[0.0, 0.01]]), r"in \[0.05, 10000\] m"),
     (dict(reference=[[0.0, 1.0]], max_rate=-1.0), "max_rate"),
     (dict(reference=[[0.0, 1.0]], max_force=0.0), "max_force"),
     (dict(force=[[0.0, -1.0]]), "cannot push"),
     (dict(), "one of the two"),
     (dict(reference=[[0.0, 1.0, 2.0]]), "pairs of numbers"),
+    (dict(reference=[]), "pairs of numbers"),
+    (dict(reference=[[0.0, float("nan")]]), "finite"),
+    (dict(reference=[[0.0, True]]), "pairs of numbers"),
+    (dict(reference="1.0"), "pairs of numbers"),
+    (dict(reference=[[0.0, 1.0]], max_rate="1"), "max_rate = '1': must be a real number"),
+    (dict(reference=[[0.0, 1.0], [1e-300, 2.0]]), "at least 1e-06 s apart"),
+    (dict(reference=[[0.0, 1e9]]), r"in \[0.05, 10000\] m"),
+    (dict(force=[[0.0, 1.0], [0.0, 2.0]]), "strictly increasing"),
+    (dict(reference=[[0.0, 1.0]], initial_length=1.0), "only with a force input"),
 ])
 def test_bad_winch_input_is_refused_by_name(kwargs, words):
     with pytest.raises(ValueError, match=words):

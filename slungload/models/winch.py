@@ -78,7 +78,8 @@ from slungload.params import (
 
 __all__ = ["N_Q_WINCH", "I_WINCH_FORCE", "ne_winch_derivative", "lagrange_winch_derivative",
            "ne_winch_accelerations", "lagrange_winch_accelerations", "winch_energy",
-           "winch_load", "NewtonEulerWinchModel", "LagrangeWinchModel", "winch_params"]
+           "winch_load", "WinchModel", "NewtonEulerWinchModel", "LagrangeWinchModel",
+           "winch_params"]
 
 #: Where the winch's pull T_w (N) sits in a winch model's parameter array: after the
 #: plant's parameters (:data:`slungload.params.N_PARAM_ARRAY`).
@@ -349,8 +350,17 @@ def winch_energy(params: Params, q: object, qd: object) -> float:
     return float(gen.kinetic_energy(q, qd, p) + gen.potential_energy(q, p))
 
 
-class _WinchModel(Model):
-    """A 9-DOF model: the parameter array carries the winch's pull last (zero at rest)."""
+class WinchModel(Model):
+    """Base class of the 9-DOF models: the parameter array carries the winch's pull last.
+
+    The simulator runs the winch's servo for a model of this class (and only for one):
+    it writes the pull into ``p[I_WINCH_FORCE]`` at each control instant.
+
+    Parameters
+    ----------
+    params : Params
+        Physical parameters (``cable_length`` is only the initial length's default).
+    """
 
     layout = WINCH_CABLE
 
@@ -377,7 +387,7 @@ class _WinchModel(Model):
         return out[:3]
 
 
-class NewtonEulerWinchModel(_WinchModel):
+class NewtonEulerWinchModel(WinchModel):
     """The Newton-Euler model of the 9-DOF system, the cable length a coordinate.
 
     Parameters
@@ -397,7 +407,7 @@ class NewtonEulerWinchModel(_WinchModel):
     derivative = staticmethod(ne_winch_derivative)
 
 
-class LagrangeWinchModel(_WinchModel):
+class LagrangeWinchModel(WinchModel):
     """The Lagrange model of the 9-DOF system (SymPy-derived, r free).
 
     Parameters

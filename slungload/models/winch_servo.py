@@ -30,7 +30,12 @@ It is an ideal force servo: it knows the masses and evaluates ``A`` from the
 Newton-Euler 9-DOF model at the measured state (an internal model, whichever plant model
 flies). A cable pulls and never pushes: where the command would need a push the servo
 pulls nothing, and the line pays out at whatever rate the bodies' free flight takes it
-(the cable stays straight: a slack line beside a winch is not modelled). Defaults:
+(the cable stays straight: a slack line beside a winch is not modelled). ``max_rate``
+limits the rate the servo asks for, not the line's: with the pull at its limit, or at
+zero, the line runs at whatever rate the load takes it. A ``max_force`` below the load's
+weight cannot hold it (the line runs out); a force input above ``max_force`` is clipped
+to it. The loop is discrete: ``k_r dt`` and ``k_v dt`` must be below 1 (checked by
+:func:`slungload.simulate`). Defaults:
 ``k_r = 4 /s``, ``k_v = 20 /s`` (a rate loop five times faster than the length loop,
 well inside a 100 Hz control rate), ``max_rate = 1 m/s``, ``max_force = 20 N`` (about
 seven times the paper's load's weight).
@@ -49,7 +54,7 @@ from slungload.models.winch import I_WINCH_FORCE, ne_winch_derivative
 from slungload.params import I_M, I_ML
 
 __all__ = ["Winch", "winch_force", "smoothstep_profile", "W_MODE", "W_NONE", "W_LENGTH",
-           "W_FORCE", "NO_WINCH", "MIN_LENGTH"]
+           "W_FORCE", "NO_WINCH", "MIN_LENGTH", "MAX_LENGTH", "MIN_INTERVAL"]
 
 #: The servo's settings array: mode, k_r (1/s), k_v (1/s), max_rate (m/s), max_force (N).
 W_MODE, _W_KR, _W_KV, _W_RATE, _W_FORCE = range(5)
@@ -59,6 +64,10 @@ W_NONE, W_LENGTH, W_FORCE = -1.0, 0.0, 1.0
 NO_WINCH = np.array([W_NONE, 0.0, 0.0, 0.0, 0.0])
 #: The shortest cable a reference may ask for, and below which a flight stops (m).
 MIN_LENGTH = 0.05
+#: The longest (m), as for a cable of fixed length (:data:`slungload.params.RANGES`).
+MAX_LENGTH = 1e4
+#: The least time between two points of a reference or a force (s).
+MIN_INTERVAL = 1e-6
 
 
 def smoothstep_profile(points: np.ndarray, t: np.ndarray) -> np.ndarray:
@@ -119,18 +128,21 @@ class Winch:
                  max_rate: float = 1.0, max_force: float = 20.0, position_gain: float = 4.0,
                  rate_gain: float = 20.0, initial_length: float | None = None) -> None:
         if (reference is None) == (force is None):
-            raise ValueError("winch: give a length reference or a force, one of the two")
+            raise ValueError("winch: give a length reference or a force, one of the two "
+                             "(reference = [[t0, r0], ...] in s and m, or force = [[t0, T0], "
+                             "...] in s and N)")
         name = "reference" if force is None else "force"
         unit = "m" if force is None else "N"
         pts = check.array(f"winch {name}", reference if force is None else force,
                           (None, 2), f"[[t0, {'r0' if force is None else 'T0'}], ...] "
                           f"pairs of numbers (s, {unit})")
-        if np.any(pts[:, 0] < 0.0) or np.any(np.diff(pts[:, 0]) <= 0.0):
+        if np.any(pts[:, 0] < 0.0) or np.any(np.diff(pts[:, 0]) < MIN_INTERVAL):
             raise ValueError(f"winch {name}: times {check.show(pts[:, 0].tolist())} must be "
-                             ">= 0 and strictly increasing (s)")
-        if force is None and np.any(pts[:, 1] < MIN_LENGTH):
+                             f">= 0 and strictly increasing, at least {MIN_INTERVAL:g} s "
+                             "apart (s)")
+        if force is None and np.any((pts[:, 1] < MIN_LENGTH) | (pts[:, 1] > MAX_LENGTH)):
             raise ValueError(f"winch reference: lengths {check.show(pts[:, 1].tolist())} "
-                             f"must be >= {MIN_LENGTH} m")
+                             f"must be in [{MIN_LENGTH}, {MAX_LENGTH:g}] m")
         if force is not None and np.any(pts[:, 1] < 0.0):
             raise ValueError(f"winch force: tensions {check.show(pts[:, 1].tolist())} must "
                              "be >= 0 N (a cable cannot push)")
@@ -145,7 +157,7 @@ class Winch:
                 raise ValueError("winch initial_length: only with a force input (a "
                                  "reference starts at its first length)")
             initial_length = check.in_range("winch initial_length", initial_length,
-                                            MIN_LENGTH, 1e4, "m")
+                                            MIN_LENGTH, MAX_LENGTH, "m")
         self._initial = initial_length
 
     def __repr__(self) -> str:
@@ -169,6 +181,25 @@ class Winch:
         if self.mode == "length":
             return float(self.points[0, 1])
         return float(default if self._initial is None else self._initial)
+
+    def check_period(self, dt: float) -> None:
+        """Check that the servo's discrete loop is stable at the control period dt.
+
+        Parameters
+        ----------
+        dt : float
+            Control period (s).
+
+        Raises
+        ------
+        ValueError
+            If ``position_gain * dt`` or ``rate_gain * dt`` is 1 or more.
+        """
+        for name, k in (("position_gain", self.position_gain), ("rate_gain", self.rate_gain)):
+            if not k * dt < 1.0:
+                raise ValueError(f"winch {name} = {k:g} /s: with the control period dt = "
+                                 f"{dt:g} s it must be below 1 / dt = {1.0 / dt:g} /s (the "
+                                 "servo's loop is discrete)")
 
     def settings(self) -> np.ndarray:
         """The servo's settings, as the compiled :func:`winch_force` reads them.

@@ -531,6 +531,9 @@ def _verify_hybrid(p_ne: Params, p_lag: Params, duration: float, dt: float, tol:
     events = () if replay.slack_phases == flown.slack_phases else (
         f"slack phases differ: {flown.slack_phases} on the Lagrange model, "
         f"{replay.slack_phases} on the Newton-Euler model",)
+    if flown.slack_phases == 0:  # then the case would check nothing of the hybrid cable
+        events += ("the flight never went slack: the case needs a duration past the first "
+                   "slack phase (0.73 s)",)
     res = _compare("hybrid", flown, replay, a[:, :8], b[:, :8], tol, atol, duration, dt,
                    "Lagrange model, hybrid cable, under the paper's PID gains", events)
     load = float(np.max(np.linalg.norm(a[:m, 8:] - b[:m, 8:], axis=1))) if m else math.nan

@@ -33,7 +33,7 @@ from numba import njit
 from slungload.environment.base import row_at
 from slungload.events import EV_LENGTH, EV_NONFINITE, EV_SLACK, EVENT_NONE
 from slungload.models.slack import LOAD_X, N_FREE, leave_sphere, taut_load
-from slungload.models.state import ALPHA, N_Q, N_Q_WINCH, N_STATE, N_STATE_WINCH, R
+from slungload.models.state import ALPHA, N_Q, N_Q_WINCH, N_STATE, R
 from slungload.models.winch import I_WINCH_FORCE, winch_load
 from slungload.models.winch_servo import MIN_LENGTH, W_MODE, W_NONE, winch_force
 from slungload.params import I_R
@@ -54,17 +54,19 @@ __all__ = ["run_compiled", "run_python", "finish_period", "controller_view", "fi
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def controller_view(y: np.ndarray, yc: np.ndarray) -> None:
+def controller_view(y: np.ndarray, yc: np.ndarray, winch: bool) -> None:
     """The state a controller reads: the 8-DOF ``[q, q_dot]``, copied into yc.
 
     Parameters
     ----------
     y : ndarray, shape (16,) or (18,)
-        The model's state; a winch model's ninth coordinate and its rate are left out.
+        The model's state.
     yc : ndarray, shape (16,)
         Output.
+    winch : bool
+        y is a winch model's: its ninth coordinate and its rate are left out.
     """
-    if y.shape[0] == N_STATE_WINCH:
+    if winch:
         for i in range(N_Q):
             yc[i] = y[i]
             yc[N_Q + i] = y[N_Q_WINCH + i]
@@ -93,7 +95,7 @@ def _record(outs: tuple, j: int, k: int, y: np.ndarray, c: np.ndarray, Uc: np.nd
 
 
 @njit(cache=True, error_model="numpy")
-def fill_chart_loads(states: np.ndarray, modes: np.ndarray, r: float,
+def fill_chart_loads(states: np.ndarray, modes: np.ndarray, r: float, winch: bool,
                      load: np.ndarray) -> None:
     """The load's position and velocity of the samples recorded in the chart.
 
@@ -105,12 +107,14 @@ def fill_chart_loads(states: np.ndarray, modes: np.ndarray, r: float,
         Each sample's cable mode (:data:`slungload.sim.hybrid.MODE_CHART` ...).
     r : float
         The cable's length (m), for the taut-cable layout.
+    winch : bool
+        The states are a winch model's (the length is their ninth coordinate).
     load : ndarray, shape (N, 6)
         The record's load positions (m) and velocities (m/s); the chart rows are written.
     """
     for j in range(states.shape[0]):
         if modes[j] == MODE_CHART:
-            if states.shape[1] == N_STATE_WINCH:
+            if winch:
                 winch_load(states[j], load[j])
             else:
                 taut_load(states[j], r, load[j])
@@ -210,7 +214,7 @@ def finish_period(model: int, k: int, n_steps: int, every: int, dt: float, nsub:
                 e, lim_alpha, hyb)
     if y.shape[0] != N_STATE:  # another layout keeps to its chart: its singularity stops
         ev = check_state(y, lim_theta, lim_alpha)
-        if ev == EVENT_NONE and y.shape[0] == N_STATE_WINCH and not y[R] >= MIN_LENGTH:
+        if ev == EVENT_NONE and wset[W_MODE] != W_NONE and not y[R] >= MIN_LENGTH:
             ev = EV_LENGTH  # the winch hauled the load up to the quadrotor
         return ev, j, k + 1
     if hyb[0][H_MODE] == MODE_CHART and abs(math.sin(y[ALPHA])) >= lim_alpha:
@@ -285,7 +289,7 @@ def run_compiled(model: int, y0: np.ndarray, p: np.ndarray, dt: float, n_steps: 
     if ev != EVENT_NONE:
         return j, ev, 0
     for k in range(n_steps + 1):
-        controller_view(y, yc)
+        controller_view(y, yc, wset[W_MODE] != W_NONE)
         controller_update(kind, k * dt, yc, ref[k], gains, cstate, pm, dt, Uc)
         ev, j, k_ev = finish_period(model, k, n_steps, every, dt, nsub, y, c, Uc, row_at(d, k),
                                     p, Ua, work, lim_theta, lim_alpha, cable, e, wref, wset,
@@ -332,7 +336,7 @@ def run_python(command: Callable[[int, float, np.ndarray], np.ndarray], model: i
         return j, ev, 0
     for k in range(n_steps + 1):
         yc = np.empty(N_STATE)
-        controller_view(y, yc)
+        controller_view(y, yc, wset[W_MODE] != W_NONE)
         Uc = np.ascontiguousarray(command(k, k * dt, yc), dtype=float)
         if not np.all(np.isfinite(Uc)):
             return j, EV_NONFINITE, k

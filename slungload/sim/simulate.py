@@ -36,7 +36,8 @@ from slungload.events import EVENT_NONE, event_from_code
 from slungload.models.base import Model
 from slungload.models.newton_euler import NewtonEulerModel
 from slungload.models.registry import model_class, model_code
-from slungload.models.state import N_STATE, N_STATE_WINCH, PSI, R
+from slungload.models.state import N_STATE, PSI, R
+from slungload.models.winch import WinchModel
 from slungload.models.winch_servo import MIN_LENGTH, NO_WINCH, Winch
 from slungload.params import Params
 from slungload.results import SimResult
@@ -213,7 +214,7 @@ def simulate(
     cable_code = CABLE_MODELS[check.lookup("cable", cable, CABLE_MODELS)]
     restitution = check.in_range("restitution", restitution, 0.0, 1.0)
     if (cable_code == CABLE_MODELS["hybrid"] and mdl.layout.size != N_STATE
-            and mdl.layout.size != N_STATE_WINCH):
+            and not isinstance(mdl, WinchModel)):
         raise ValueError(f"cable = 'hybrid': the model {mdl.name!r} has {mdl.layout.size} "
                          f"states; the hybrid cable needs the taut-cable layout ({N_STATE})"
                          "; use cable = 'taut'")
@@ -245,8 +246,11 @@ def simulate(
     check_memory(f"duration = {duration:g} s",
                  _bytes_needed(n_steps, n_out, n_state) + rows_bytes,
                  "shorten the duration, lengthen dt or keep fewer samples (record_every)")
+    winch_run = isinstance(mdl, WinchModel)
+    if x0 is not None:  # a 9-DOF model may start from the taut cable's 16 states
+        x0 = as_vector("x0", x0, N_STATE if winch_run and np.size(x0) == N_STATE else n_state)
     if reference is None:
-        pos0 = (0.0, 0.0, 2.0) if x0 is None else as_vector("x0", x0, n_state)[:3]
+        pos0 = (0.0, 0.0, 2.0) if x0 is None else x0[:3]
         reference = Hover(position=pos0, duration=duration)
     if not isinstance(reference, Trajectory):
         raise ValueError(f"reference: expected a Trajectory, got {type(reference).__name__}")
@@ -258,24 +262,22 @@ def simulate(
         raise ValueError(f"reference: the position {check.show(ref.pos[far[0]])} m at t = "
                          f"{t[far[0]]:g} s is beyond {MAX_POSITION:g} m from the origin on an "
                          "axis (the model is a flat, local world)")
-    if n_state == N_STATE_WINCH and (x0 is None or np.size(x0) == N_STATE):
+    y0 = initial_state(mdl.params, ref.pos[0], ref.yaw[0]) if x0 is None else x0
+    if winch_run and y0.size == N_STATE:
         # a taut-cable start for the 9-DOF model: r and its rate after q and q_dot
-        y0 = (initial_state(mdl.params, ref.pos[0], ref.yaw[0]) if x0 is None
-              else as_vector("x0", x0, N_STATE))
         r0 = mdl.params.cable_length if winch is None else winch.initial_length(
             mdl.params.cable_length)
         y0 = np.concatenate([y0[:8], [r0], y0[8:], [0.0]])
-    elif x0 is None:
-        y0 = initial_state(mdl.params, ref.pos[0], ref.yaw[0])
-    else:
-        y0 = as_vector("x0", x0, n_state)
     lim = math.cos(math.radians(margin))  # |sin(angle)| >= cos(margin) <=> within margin of 90
     p = mdl.p.copy()  # a winch's servo writes its pull into it
-    if n_state == N_STATE_WINCH:
+    if winch_run:
+        if not y0[R] >= MIN_LENGTH:
+            raise ValueError(f"the initial cable length r = {float(y0[R])!r} m (x0[{R}], the "
+                             "winch's first length, or the plant's cable_length): must be "
+                             f">= {MIN_LENGTH} m for a winch")
         if winch is None:  # a 9-DOF model on its own holds its initial length
-            winch = Winch(reference=[[0.0, max(float(y0[R]), MIN_LENGTH)]])
-        if not y0[R] > 0.0:
-            raise ValueError(f"x0[{R}] = r = {y0[R]!r}: the cable length must be > 0 (m)")
+            winch = Winch(reference=[[0.0, float(y0[R])]])
+        winch.check_period(dt)
         wref, wset = np.ascontiguousarray(winch.sample(t)), winch.settings()
     else:
         wref, wset = np.zeros((1, 3)), NO_WINCH.copy()
@@ -316,7 +318,8 @@ def simulate(
 
         n_rec, ev, k_end = run_python(command, mcode, y0, p, dt, n_steps, substeps, d, lim,
                                       cable_code, restitution, wref, wset, hyb, every, outs)
-    fill_chart_loads(out_y[:n_rec], out_mode[:n_rec], mdl.params.cable_length, out_L[:n_rec])
+    fill_chart_loads(out_y[:n_rec], out_mode[:n_rec], mdl.params.cable_length, winch_run,
+                     out_L[:n_rec])
     event = None
     if ev != EVENT_NONE:
         event = event_from_code(int(ev), float(k_end * dt))
