@@ -74,13 +74,22 @@ from slungload.params import (
 )
 
 __all__ = ["N_FREE", "LOAD_X", "LOAD_V", "free_derivative", "sphere_derivative",
-           "onto_sphere", "leave_sphere", "chart", "separation", "jerk", "taut_load"]
+           "onto_sphere", "leave_sphere", "chart", "separation", "jerk", "taut_load",
+           "cable_end"]
 
 #: First index of the load's position and of its velocity in the free state.
 LOAD_X = N_STATE
 LOAD_V = N_STATE + 3
 #: Length of the free state.
 N_FREE = N_STATE + 6
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _line(c: np.ndarray) -> tuple:
+    """The distance from the quadrotor to the load (m) and the unit vector along it."""
+    rx, ry, rz = c[LOAD_X] - c[X], c[LOAD_X + 1] - c[Y], c[LOAD_X + 2] - c[Z]
+    dist = math.sqrt(rx * rx + ry * ry + rz * rz)
+    return dist, rx / dist, ry / dist, rz / dist
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -161,9 +170,7 @@ def sphere_derivative(t: float, c: np.ndarray, u: tuple, d: tuple, p: np.ndarray
     """
     m, mL = p[I_M], p[I_ML]
     free_derivative(t, c, u, d, p, dc)
-    rx, ry, rz = c[LOAD_X] - c[X], c[LOAD_X + 1] - c[Y], c[LOAD_X + 2] - c[Z]
-    dist = math.sqrt(rx * rx + ry * ry + rz * rz)
-    ux, uy, uz = rx / dist, ry / dist, rz / dist
+    dist, ux, uy, uz = _line(c)
     wx, wy, wz = c[LOAD_V] - c[VX], c[LOAD_V + 1] - c[VY], c[LOAD_V + 2] - c[VZ]
     along = (ux * (dc[LOAD_V] - dc[VX]) + uy * (dc[LOAD_V + 1] - dc[VY])
              + uz * (dc[LOAD_V + 2] - dc[VZ]))
@@ -195,9 +202,7 @@ def onto_sphere(c: np.ndarray, p: np.ndarray) -> None:
     """
     m, mL, r = p[I_M], p[I_ML], p[I_R]
     fq, fl = mL / (m + mL), m / (m + mL)
-    rx, ry, rz = c[LOAD_X] - c[X], c[LOAD_X + 1] - c[Y], c[LOAD_X + 2] - c[Z]
-    dist = math.sqrt(rx * rx + ry * ry + rz * rz)
-    ux, uy, uz = rx / dist, ry / dist, rz / dist
+    dist, ux, uy, uz = _line(c)
     gap = r - dist
     c[X] -= fq * gap * ux
     c[Y] -= fq * gap * uy
@@ -216,6 +221,37 @@ def onto_sphere(c: np.ndarray, p: np.ndarray) -> None:
 
 
 @njit(cache=True, error_model="numpy", inline="always")
+def cable_end(y: np.ndarray, r: float, r_dot: float, v: int, out: np.ndarray) -> None:
+    """The load's position ``p - r n`` and velocity ``v - r_dot n - r n_dot``.
+
+    The one formula of the load's place on a taut cable, for a cable of fixed length
+    (:func:`taut_load`) and for the winch's (:func:`slungload.models.winch.winch_load`).
+
+    Parameters
+    ----------
+    y : ndarray
+        A taut state: the eight coordinates first, their rates from index ``v``.
+    r, r_dot : float
+        Cable length (m) and its rate (m/s).
+    v : int
+        Where the rates start in y (``N_Q``, or 9 with a winch).
+    out : ndarray, shape (>= 6,)
+        Output: position (m) and velocity (m/s), world frame.
+    """
+    ca, sa = math.cos(y[ALPHA]), math.sin(y[ALPHA])
+    cb, sb = math.cos(y[BETA]), math.sin(y[BETA])
+    nx, ny, nz = cable_direction_sc(ca, sa, cb, sb)
+    Jn = cable_jacobian_sc(ca, sa, cb, sb)
+    ad, bd = y[v + ALPHA], y[v + BETA]
+    out[0] = y[X] - r * nx
+    out[1] = y[Y] - r * ny
+    out[2] = y[Z] - r * nz
+    out[3] = y[v] - r_dot * nx - r * (Jn[0] * ad + Jn[3] * bd)
+    out[4] = y[v + 1] - r_dot * ny - r * (Jn[1] * ad + Jn[4] * bd)
+    out[5] = y[v + 2] - r_dot * nz - r * (Jn[2] * ad + Jn[5] * bd)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
 def taut_load(y: np.ndarray, r: float, out: np.ndarray) -> None:
     """The load's position ``p - r n`` and velocity ``v - r n_dot`` of a taut state.
 
@@ -228,17 +264,7 @@ def taut_load(y: np.ndarray, r: float, out: np.ndarray) -> None:
     out : ndarray, shape (6,)
         Output: position (m) and velocity (m/s), world frame.
     """
-    ca, sa = math.cos(y[ALPHA]), math.sin(y[ALPHA])
-    cb, sb = math.cos(y[BETA]), math.sin(y[BETA])
-    nx, ny, nz = cable_direction_sc(ca, sa, cb, sb)
-    Jn = cable_jacobian_sc(ca, sa, cb, sb)
-    ad, bd = y[ALPHA_DOT], y[BETA_DOT]
-    out[0] = y[X] - r * nx
-    out[1] = y[Y] - r * ny
-    out[2] = y[Z] - r * nz
-    out[3] = y[VX] - r * (Jn[0] * ad + Jn[3] * bd)
-    out[4] = y[VY] - r * (Jn[1] * ad + Jn[4] * bd)
-    out[5] = y[VZ] - r * (Jn[2] * ad + Jn[5] * bd)
+    cable_end(y, r, 0.0, N_Q, out)
 
 
 @njit(cache=True, error_model="numpy")
@@ -293,11 +319,10 @@ def chart(c: np.ndarray) -> None:
     c : ndarray, shape (N_FREE,)
         A free state; its ALPHA, BETA, ALPHA_DOT, BETA_DOT entries are written.
     """
-    rx, ry, rz = c[X] - c[LOAD_X], c[Y] - c[LOAD_X + 1], c[Z] - c[LOAD_X + 2]
-    dist = math.sqrt(rx * rx + ry * ry + rz * rz)
+    dist, ux, uy, uz = _line(c)
     if not dist > 0.0:
         return
-    nx, ny, nz = rx / dist, ry / dist, rz / dist
+    nx, ny, nz = -ux, -uy, -uz
     wx, wy, wz = c[VX] - c[LOAD_V], c[VY] - c[LOAD_V + 1], c[VZ] - c[LOAD_V + 2]
     along = wx * nx + wy * ny + wz * nz
     ndx, ndy, ndz = ((wx - along * nx) / dist, (wy - along * ny) / dist,
@@ -347,8 +372,7 @@ def jerk(c: np.ndarray, p: np.ndarray, e: float, v_end: float) -> bool:
     dist, v_r = separation(c)
     if not v_r > 0.0:  # a cable never pushes
         return False
-    ux, uy, uz = ((c[LOAD_X] - c[X]) / dist, (c[LOAD_X + 1] - c[Y]) / dist,
-                  (c[LOAD_X + 2] - c[Z]) / dist)
+    _, ux, uy, uz = _line(c)
     taut = e * v_r < v_end
     impulse = (1.0 if taut else 1.0 + e) * m * mL / (m + mL) * v_r
     c[VX] += impulse / m * ux

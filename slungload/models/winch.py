@@ -50,6 +50,7 @@ from slungload.frames import (
 from slungload.models import _lagrange_winch_generated as gen
 from slungload.models.base import Model
 from slungload.models.newton_euler import attitude_accelerations
+from slungload.models.slack import cable_end
 from slungload.models.state import (
     ALPHA,
     BETA,
@@ -253,17 +254,7 @@ def winch_load(y: np.ndarray, out: np.ndarray) -> None:
     out : ndarray, shape (>= 6,)
         Output: position (m) and velocity (m/s), world frame.
     """
-    ca, sa = math.cos(y[ALPHA]), math.sin(y[ALPHA])
-    cb, sb = math.cos(y[BETA]), math.sin(y[BETA])
-    nx, ny, nz = cable_direction_sc(ca, sa, cb, sb)
-    Jn = cable_jacobian_sc(ca, sa, cb, sb)
-    ad, bd, r, rd = y[_V + ALPHA], y[_V + BETA], y[R], y[_V + R]
-    out[0] = y[0] - r * nx
-    out[1] = y[1] - r * ny
-    out[2] = y[2] - r * nz
-    out[3] = y[_V] - rd * nx - r * (Jn[0] * ad + Jn[3] * bd)
-    out[4] = y[_V + 1] - rd * ny - r * (Jn[1] * ad + Jn[4] * bd)
-    out[5] = y[_V + 2] - rd * nz - r * (Jn[2] * ad + Jn[5] * bd)
+    cable_end(y, y[R], y[_V + R], _V, out)
 
 
 def _inputs(q: object, qd: object, U: object, d: object) -> tuple:

@@ -211,7 +211,8 @@ def simulate(
             raise ValueError(f"winch: the model {mdl.name!r} has no 9-DOF counterpart with "
                              "the cable length free")
         mdl = model_class(mdl.winch_model)(mdl.params)
-    cable_code = CABLE_MODELS[check.lookup("cable", cable, CABLE_MODELS)]
+    cable = check.lookup("cable", cable, CABLE_MODELS)
+    cable_code = CABLE_MODELS[cable]
     restitution = check.in_range("restitution", restitution, 0.0, 1.0)
     if (cable_code == CABLE_MODELS["hybrid"] and mdl.layout.size != N_STATE
             and not isinstance(mdl, WinchModel)):
@@ -342,7 +343,7 @@ def simulate(
         layout=mdl.layout,
         load=out_L[:n_rec],
         taut=out_mode[:n_rec] != MODE_SLACK,
-        cable=check.lookup("cable", cable, CABLE_MODELS),
+        cable=cable,
         switch_t=switch_t[:n_switch].copy(),
         switch_taut=switch_taut[:n_switch].astype(bool),
         slack_time=float(head[H_SLACK_TIME]),
