@@ -41,7 +41,7 @@ from slungload.models.registry import model_code  # noqa: E402
 from slungload.models.winch_servo import NO_WINCH  # noqa: E402
 from slungload.scenario import load_scenario  # noqa: E402
 from slungload.sim.hybrid import CABLE_MODELS, hybrid_arrays  # noqa: E402
-from slungload.sim.loop import run_compiled  # noqa: E402
+from slungload.sim.loop import loop_arrays, run_compiled  # noqa: E402
 
 DURATION = 40.0
 REPEATS = 9
@@ -112,7 +112,7 @@ def _in_process() -> None:
         n_rec, ev, _ = run_compiled(mcode, x0, plant.p, sc.dt, n, sc.substeps, code,
                                     comp.gains, comp.state, comp.model_params, ref_packed, d,
                                     lim, lim, CABLE_MODELS["hybrid"], 0.0, np.zeros((1, 3)),
-                                    NO_WINCH, hybrid_arrays(), 1, outs)
+                                    NO_WINCH, hybrid_arrays(), 1, outs, loop_arrays(16))
         assert ev == 0 and n_rec == n + 1
 
     loop()

@@ -38,6 +38,7 @@ from slungload.models.winch import I_WINCH_FORCE, winch_load
 from slungload.models.winch_servo import MIN_LENGTH, W_MODE, W_NONE, winch_force
 from slungload.params import I_R
 from slungload.sim._dispatch import controller_update
+from slungload.sim.borrow import borrowed
 from slungload.sim.hybrid import (
     CABLE_HYBRID,
     H_MODE,
@@ -50,7 +51,29 @@ from slungload.sim.hybrid import (
 )
 from slungload.sim.kernels import actuate, check_state, saturate_into, work_arrays
 
-__all__ = ["run_compiled", "run_python", "finish_period", "controller_view", "fill_chart_loads"]
+__all__ = ["run_compiled", "run_python", "finish_period", "controller_view", "fill_chart_loads",
+           "loop_arrays"]
+
+
+def loop_arrays(n: int) -> tuple:
+    """The compiled loop's own arrays, made by its caller (who holds them for the run).
+
+    Parameters
+    ----------
+    n : int
+        The model's number of states.
+
+    Returns
+    -------
+    tuple of ndarray
+        The state ``c`` (``n + 6`` entries, zero: room for a slack load's position and
+        velocity), the six scratch arrays of the integrator
+        (:func:`slungload.sim.kernels.work_arrays`), the command, the delivered command,
+        and the controller's view of the state (:func:`controller_view`).
+    """
+    m = n + N_FREE - N_STATE
+    return (np.zeros(m), *(np.empty(m) for _ in range(6)), np.empty(4), np.empty(4),
+            np.empty(N_STATE))
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -230,8 +253,11 @@ def run_compiled(model: int, y0: np.ndarray, p: np.ndarray, dt: float, n_steps: 
                  nsub: int, kind: int, gains: np.ndarray, cstate: np.ndarray,
                  pm: np.ndarray, ref: np.ndarray, d: np.ndarray, lim_theta: float,
                  lim_alpha: float, cable: int, e: float, wref: np.ndarray, wset: np.ndarray,
-                 hyb: tuple, every: int, outs: tuple) -> tuple:
+                 hyb: tuple, every: int, outs: tuple, scratch: tuple) -> tuple:
     """The whole closed loop in compiled code, with a compiled controller.
+
+    Every array it is given is used :func:`~slungload.sim.borrow.borrowed`, without
+    reference counting, which the caller's holding them for the call makes safe.
 
     Parameters
     ----------
@@ -269,6 +295,8 @@ def run_compiled(model: int, y0: np.ndarray, p: np.ndarray, dt: float, n_steps: 
         Record every ``every``-th instant (and the last).
     outs : tuple of 7 ndarray
         The record (see the module), filled.
+    scratch : tuple of 10 ndarray
+        The loop's own arrays (:func:`loop_arrays`).
 
     Returns
     -------
@@ -276,14 +304,15 @@ def run_compiled(model: int, y0: np.ndarray, p: np.ndarray, dt: float, n_steps: 
         Number of samples recorded, the event code (0 for none) and the step at which the
         run ended (``n_steps`` if it completed).
     """
+    p, gains, cstate, pm, ref, d = (borrowed(p), borrowed(gains), borrowed(cstate),
+                                    borrowed(pm), borrowed(ref), borrowed(d))
+    wref, wset, hyb, outs = borrowed(wref), borrowed(wset), borrowed(hyb), borrowed(outs)
     n = y0.shape[0]
-    c = np.zeros(n + N_FREE - N_STATE)  # room for a slack load's position and velocity
+    c = borrowed(scratch[0])
     c[:n] = y0
     y = c[:n]
-    work = work_arrays(c.shape[0])
-    Uc = np.empty(4)
-    Ua = np.empty(4)
-    yc = np.empty(N_STATE)
+    work = borrowed((scratch[1], scratch[2], scratch[3], scratch[4], scratch[5], scratch[6]))
+    Uc, Ua, yc = borrowed(scratch[7]), borrowed(scratch[8]), borrowed(scratch[9])
     j = 0
     ev = check_state(y, lim_theta, lim_alpha)
     if ev != EVENT_NONE:

@@ -58,7 +58,7 @@ from slungload.sim.limits import (
     SINGULARITY_MARGIN_DEG,
     check_memory,
 )
-from slungload.sim.loop import fill_chart_loads, run_compiled, run_python
+from slungload.sim.loop import fill_chart_loads, loop_arrays, run_compiled, run_python
 from slungload.trajectories import Hover, Trajectory
 from slungload.validation import as_vector
 
@@ -302,7 +302,7 @@ def simulate(
         n_rec, ev, k_end = run_compiled(
             mcode, y0, p, dt, n_steps, substeps, code, comp.gains, comp.state,
             comp.model_params, ref_packed, d, lim, lim, cable_code, restitution, wref, wset,
-            hyb, every, outs,
+            hyb, every, outs, loop_arrays(n_state),
         )
     else:
         def command(k: int, tk: float, y: np.ndarray) -> np.ndarray:
