@@ -10,18 +10,25 @@ alternate runs each. Target: the environment's flight at least 800 times faster 
 time; the ratio of the two is printed.
 
 Run: ``python benchmarks/bench_environment.py`` (about a minute after compiling).
+``--before OTHER_CHECKOUT`` also times the calm circle of another checkout (loaded beside
+this one as in ``bench_ab.py``, e.g. the tree before the real-world physics), alternated
+with the others, and prints the environment's flight as a multiple of it.
 """
 
 from __future__ import annotations
 
+import argparse
 import os
 import statistics
 import sys
+import tempfile
 import time
+from pathlib import Path
 
 sys.path.insert(0, os.path.dirname(__file__))
 
 from _common import machine  # noqa: E402
+from bench_ab import load_old  # noqa: E402
 
 import slungload as sl  # noqa: E402
 
@@ -59,8 +66,28 @@ def flights() -> dict:
 
 
 def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--before", type=Path, help="another checkout: time its calm circle too")
+    args = ap.parse_args()
     print("machine:", machine())
-    fs = flights()
+    with tempfile.TemporaryDirectory() as tmp:
+        return _timed(flights(), args.before, Path(tmp))
+
+
+def _timed(fs: dict, before: Path | None, tmp: Path) -> int:
+    """Time the flights alternately (and the other checkout's calm circle); print."""
+    old_name = None
+    if before is not None:
+        old = load_old(before.resolve(), tmp)
+        p, circle = old.Params.sadr2014(), old.trajectories.Circle()
+
+        def old_calm() -> None:  # the public API every version has
+            old.simulate(old.NewtonEulerModel(p), old.ModelBasedController(p), circle,
+                         DURATION)
+
+        old_calm()
+        old_name = f"calm, {before.name} (the other checkout)"
+        fs = {**fs, old_name: old_calm}
     times: dict[str, list[float]] = {k: [] for k in fs}
     for _ in range(REPEATS):
         for name, f in fs.items():
@@ -72,7 +99,9 @@ def main() -> int:
         print(f"{name}: median {med[name] * 1e3:.1f} ms over {len(v)} runs (min "
               f"{min(v) * 1e3:.1f}, max {max(v) * 1e3:.1f}) -> "
               f"{DURATION / med[name]:.0f} x real time")
-    calm, windy, winch = med.values()
+    calm, windy, winch = (med[k] for k in list(fs)[:3])
+    if old_name is not None:
+        print(f"environment / calm of the other checkout: {windy / med[old_name]:.2f} x the time")
     print(f"winch / calm: {winch / calm:.2f} x the time")
     rt = DURATION / windy
     print(f"environment / calm: {windy / calm:.2f} x the time; "
