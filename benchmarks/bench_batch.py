@@ -34,7 +34,7 @@ SEED = 2014
 def fly(m_load: float) -> tuple[bool, float]:
     """One circle flight with the given load mass; (completed, RMS position error in m)."""
     p = sl.Params.sadr2014(m_load=float(m_load))
-    res = sl.run_scenario("circle", controller="mba", params=p)
+    res = sl.run_scenario("circle", controller="mba", params=p, controller_params=p)
     err = res.state[:, :3] - res.reference[:, :3]
     return bool(res.completed), float(np.sqrt(np.mean(np.sum(err**2, axis=1))))
 

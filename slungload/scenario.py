@@ -149,6 +149,9 @@ class Scenario:
         Restitution of the cable's jerks, in [0, 1] (default 0).
     winch : Winch or None
         The ``[winch]``, built; None for a cable of fixed length.
+    controller_params : Params
+        What the controller believes of the plant, and what a shaper is designed for:
+        ``params`` with the ``[controller.model]`` overrides (``params`` itself if none).
     """
 
     name: str
@@ -170,6 +173,11 @@ class Scenario:
     cable: str = "hybrid"
     restitution: float = 0.0
     winch: Winch | None = None
+    controller_params: Params | None = None
+
+    def __post_init__(self) -> None:
+        if self.controller_params is None:  # the controller knows the plant
+            self.controller_params = self.params
 
 
 def _err(src: str, msg: str) -> ScenarioError:
@@ -205,6 +213,13 @@ def load_scenario(scenario: str | Path) -> Scenario:
         params = Params.sadr2014(**data.get("params", {}), **load)
     except ParamError as exc:
         raise _err(src, f"[params] {exc}") from None
+    believed = data["controller"].get("model")
+    cparams = params
+    if believed is not None:
+        try:
+            cparams = Params.sadr2014(**{**data.get("params", {}), **believed}, **load)
+        except ParamError as exc:
+            raise _err(src, f"[controller.model] {exc}") from None
     tspec = dict(data["trajectory"])
     kind = tspec.pop("kind")
     try:
@@ -217,7 +232,7 @@ def load_scenario(scenario: str | Path) -> Scenario:
     _make_gains(ckind, gains, src)  # validate now
     shaper = data.get("shaper")
     if shaper is not None:
-        _shaper_check(sc_src=src, table=shaper, params=params)
+        _shaper_check(sc_src=src, table=shaper, params=cparams)
     dt = 1.0 / meta.control_rate
     if meta.duration is not None and meta.duration < dt:
         raise _err(src, f"[scenario] duration = {meta.duration:g}: must be at least one "
@@ -234,6 +249,7 @@ def load_scenario(scenario: str | Path) -> Scenario:
                            error=ScenarioError),
         restitution=doc.cable.restitution,
         winch=_winch(src, data.get("winch")),
+        controller_params=cparams,
     )
 
 
@@ -347,6 +363,7 @@ def run_scenario(
     shaper: Any = None,
     *,
     params: Params | None = None,
+    controller_params: Params | None = None,
     gains: str | dict | Gains | None = None,
     duration: float | None = None,
     model: str | None = None,
@@ -374,7 +391,13 @@ def run_scenario(
         the scenario's [shaper] table says otherwise), a ready :class:`Shaper` (used as
         it is, e.g. deliberately mis-tuned), or ``"none"``. Default: the scenario's.
     params : Params, optional
-        Overrides the scenario's plant parameters (the controller's model uses them too).
+        Overrides the scenario's plant parameters: the true plant only. The controller
+        keeps its own model of the plant, and a shaper given by name is designed for it.
+    controller_params : Params, optional
+        What the controller believes of the plant (its model's parameters, and a shaper's
+        design); default the scenario's (``[params]`` with the ``[controller.model]``
+        overrides), whatever ``params`` says. Give the same as ``params`` for a controller
+        that knows the plant it flies. Only for a controller given by name.
     gains : str, dict or Gains, optional
         Overrides the scenario's gains (preset name or gain values).
     duration : float, optional
@@ -406,8 +429,11 @@ def run_scenario(
     """
     sc = scenario if isinstance(scenario, Scenario) else load_scenario(scenario)
     p = sc.params if params is None else params
-    if not isinstance(p, Params):
-        raise ScenarioError(f"params: expected a slungload.Params, got {type(p).__name__}")
+    pc = sc.controller_params if controller_params is None else controller_params
+    for name, value in (("params", p), ("controller_params", pc)):
+        if not isinstance(value, Params):
+            raise ScenarioError(f"{name}: expected a slungload.Params, got "
+                                f"{type(value).__name__}")
     if not MIN_CONTROL_RATE <= 1.0 / sc.dt <= MAX_CONTROL_RATE:
         raise ScenarioError(f"control_rate = {1.0 / sc.dt:g} Hz: must be in "
                             f"[{MIN_CONTROL_RATE:g}, {MAX_CONTROL_RATE:g}] Hz "
@@ -428,16 +454,18 @@ def run_scenario(
             g = sc.gains if ckind == sc.controller else "tuned"
         gobj = _make_gains(ckind, g)
         gains_used = gobj.as_dict()
-        ctrl = controllers.controller_class(ckind)(p, gobj, dt=sc.dt)
+        ctrl = controllers.controller_class(ckind)(pc, gobj, dt=sc.dt)
     elif callable(controller) or check.is_sequence(controller):
         ctrl = controllers.as_controller(controller)
     else:
         raise ScenarioError(f"controller = {check.show(controller)}: allowed are a name ("
                             + ", ".join(CONTROLLERS) + "), a Controller, a function "
                             "f(t, state, ref) -> U or a constant command [U1..U4]")
-    if gains is not None and gains_used is None:
-        raise ScenarioError("gains: only for a controller given by name; a Controller "
-                            "instance or a function carries its own")
+    if gains_used is None:
+        for name, value in (("gains", gains), ("controller_params", controller_params)):
+            if value is not None:
+                raise ScenarioError(f"{name}: only for a controller given by name; a "
+                                    "Controller instance or a function carries its own")
 
     shaper_tuning = check.lookup("shaper_tuning", shaper_tuning, SHAPER_TUNINGS,
                                  error=ScenarioError)
@@ -445,8 +473,8 @@ def run_scenario(
     if shaper_tuning == "closed-loop":
         from slungload.analysis import swing_mode
 
-        mode = swing_mode(p, ctrl, dt=sc.dt, model=mname)
-    traj, shaper_obj = _shaped(sc, p, shaper, mode)
+        mode = swing_mode(pc, ctrl, dt=sc.dt, model=mname)  # designed for the belief
+    traj, shaper_obj = _shaped(sc, pc, shaper, mode)
     if duration is not None:
         dur = check.positive("duration", duration, "s", error=ScenarioError)
     else:
@@ -486,6 +514,7 @@ def run_scenario(
         {"frequency_rad_s": mode[0], "damping": mode[1]},
         "gains": gains_used,
         "params": p.as_dict(),
+        "controller_params": pc.as_dict(),
         "trajectory": sc.trajectory_spec,
         "environment": sc.environment_spec if disturbances is None else
         [type(x).__name__ for x in disturbances],

@@ -121,12 +121,16 @@ class TrajectoryTable(BaseModel):
 
 
 class ControllerTable(_Table):
-    """``[controller]``: the kind and its gains."""
+    """``[controller]``: the kind, its gains and what it believes of the plant."""
 
     kind: str = Field(description="One of " + ", ".join(controllers.CONTROLLERS))
     gains: str | dict[str, Any] = Field(
         "tuned", description="A preset name (tuned, paper) or a table of gain values "
                              "(checked by the controller's gains class)")
+    model: ParamsTable | None = Field(  # type: ignore[valid-type]
+        None, description="[controller.model]: the controller's own model of the plant, as "
+                          "[params] keys overriding the plant's [params] (default: none, the "
+                          "controller knows the plant); a shaper is designed for it too")
 
 
 class ShaperTable(_Table):
@@ -303,12 +307,12 @@ def _message(errors: list[dict], data: dict) -> str:
                     + ", ".join(f"[{s}]" for s in ScenarioFile.model_fields))
         table = _table_of(path[:-1])
         allowed = ", ".join(table.model_fields) if table is not None else ""
-        return (f"[{path[0]}] unknown key {check.show(path[-1], 40)}"
+        return (f"{_section(path[:-1], table=True)[0]} unknown key {check.show(path[-1], 40)}"
                 + (f"; allowed are {allowed}" if allowed else ""))
     if kind == "missing":
         if len(path) < len(first["loc"]) and len(first["loc"]) == 1:
             return f"missing section [{first['loc'][0]}]"
-        return f"[{path[0]}] missing key {first['loc'][len(path)]!r}"
+        return f"{_section(path, table=True)[0]} missing key {first['loc'][len(path)]!r}"
     unit = _unit(path)
     if kind == "float_type" and check.is_number(value) and not math.isfinite(
             _safe_float(value)):
@@ -361,12 +365,24 @@ def _data_path(loc: tuple, data: Any) -> tuple[tuple, Any]:
     return tuple(path), node
 
 
+def _section(path: tuple, table: bool = False) -> tuple[str, tuple]:
+    """The section a path lies in, as a TOML header (``[controller.model]``), and the rest.
+
+    ``table``: the path names a table itself (its last key is part of the header).
+    """
+    n = 1
+    while (n < len(path) - (0 if table else 1) and isinstance(path[n], str)
+           and _table_of(path[:n + 1]) is not None):
+        n += 1  # a table within the section: [controller.model]
+    return "[" + ".".join(str(p) for p in path[:n]) + "]", path[n:]
+
+
 def _label(path: tuple) -> str:
     if not path:
         return "the document"
-    head = f"[{path[0]}]"
+    head, parts = _section(path)
     rest = ""
-    for part in path[1:]:
+    for part in parts:
         rest += f"[{part}]" if isinstance(part, int) else (f".{part}" if rest else f" {part}")
     return head + rest
 
@@ -386,10 +402,11 @@ def _table_of(path: tuple) -> type[BaseModel] | None:
 
 def _field(path: tuple) -> Any:
     keys = [p for p in path if not isinstance(p, int)]  # [[arrays]] of tables: their keys
-    table = _table_of(tuple(keys[:1]))
-    if table is None or len(keys) < 2:
+    n = len(_section(tuple(keys))[0][1:-1].split("."))  # the keys naming the section
+    table = _table_of(tuple(keys[:n]))
+    if table is None or len(keys) <= n:
         return None
-    return table.model_fields.get(keys[1])
+    return table.model_fields.get(keys[n])
 
 
 def _extra(path: tuple) -> dict:

@@ -75,7 +75,8 @@ def test_mistuned_shaper_leaves_more_swing(params):
     sh = sl.shaping.design("zvd", cable_length=1.0)
     base = run_scenario("line_curve_line", params=p15, shaper="none").metrics()
     bad = run_scenario("line_curve_line", params=p15, shaper=sh).metrics()
-    good = run_scenario("line_curve_line", params=p15, shaper="zvd").metrics()
+    good = run_scenario("line_curve_line", params=p15, controller_params=p15,
+                        shaper="zvd").metrics()  # designed for the cable it flies
     ratio = bad["residual_swing_settled_deg"] / base["residual_swing_settled_deg"]
     w = np.sqrt(9.80665 / 1.5) / np.sqrt(9.80665 / 1.0)
     assert ratio == pytest.approx(np.cos(np.pi * w / 2) ** 2, abs=0.03)

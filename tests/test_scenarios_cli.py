@@ -237,6 +237,12 @@ _BAD_TOML = {
     "syntax_error": (_BASE + "x = = 3\n", ("TOML", f"line {_SYNTAX_LINE}")),
     "negative_gain": (_BASE + "gains = { kp_pos = -1.0 }\n", ("kp_pos",)),
     "negative_mass": (_BASE + "\n[params]\nm = -1\n", ("[params]", "m = -1")),
+    "believed_unknown_key": (_BASE + "\n[controller.model]\nm_lod = 0.2\n",
+                             ("[controller.model] unknown key 'm_lod'",)),
+    "believed_negative_mass": (_BASE + "\n[controller.model]\nm_load = -1\n",
+                               ("[controller.model] m_load = -1",)),
+    "believed_rotors_too_weak": (_BASE + "\n[controller.model]\nrotor_speed_max = 10.0\n",
+                                 ("[controller.model]", "rotor_speed_max")),
 }
 
 

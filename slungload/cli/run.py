@@ -106,10 +106,11 @@ def run(args: argparse.Namespace) -> int:
         check.positive("--duration", args.duration, "s", error=ScenarioError)
     if args.restitution is not None:
         check.in_range("--restitution", args.restitution, 0.0, 1.0, error=ScenarioError)
-    params = None
-    if args.cable_length is not None:
+    params = cparams = None
+    if args.cable_length is not None:  # the cable, and the controller knows it
         with as_option("--cable-length", "cable_length"):
             params = sc.params.replace(cable_length=args.cable_length)
+            cparams = sc.controller_params.replace(cable_length=args.cable_length)
     gains = args.gains
     if gains is not None:
         presets = controller_class(args.controller or sc.controller).gains_class.PRESETS
@@ -120,8 +121,8 @@ def run(args: argparse.Namespace) -> int:
     out = Path(args.out) if args.out is not None else Path("out") / f"{sc.name}_{ctrl_name}"
     _check_out(out, sc, args.duration)  # before the flight: nothing is written on bad input
     res = run_scenario(sc, controller=args.controller, shaper=args.shaper, params=params,
-                       gains=gains, duration=args.duration, model=args.model,
-                       shaper_tuning=args.shaper_tuning, cable=args.cable,
+                       controller_params=cparams, gains=gains, duration=args.duration,
+                       model=args.model, shaper_tuning=args.shaper_tuning, cable=args.cable,
                        restitution=args.restitution)
     metrics = res.metrics()
     metrics["scenario"] = res.info.get("scenario")
@@ -130,6 +131,7 @@ def run(args: argparse.Namespace) -> int:
     metrics["shaper_tuning"] = res.info.get("shaper_tuning")
     metrics["identified_swing_mode"] = res.info.get("identified_swing_mode")
     metrics["params"] = res.info.get("params")  # everything needed to fly it again
+    metrics["controller_params"] = res.info.get("controller_params")
     metrics["trajectory"] = res.info.get("trajectory")
     metrics["environment"] = res.info.get("environment")
     text = json.dumps(metrics, indent=2) + "\n"

@@ -50,7 +50,8 @@ def shaper_study(scenario: str, controller: str = "mba",
     shapers : tuple of str
         Shaper names (options allowed).
     params : Params, optional
-        Plant parameters; default the scenario's.
+        Plant parameters (the plant only: the controller keeps the scenario's model);
+        default the scenario's.
 
     Returns
     -------
