@@ -14,7 +14,7 @@ from slungload._compile_cache import configure as _configure_cache  # noqa: E402
 
 _configure_cache()  # before any compiled function is defined
 
-from slungload import environment, shaping, trajectories  # noqa: E402
+from slungload import environment, shaping, sweep, trajectories  # noqa: E402
 from slungload.control.base import Controller, ReferenceSample  # noqa: E402
 from slungload.control.model_based import MBAGains, ModelBasedController  # noqa: E402
 from slungload.control.open_loop import ConstantCommand, OpenLoopSchedule  # noqa: E402
@@ -57,5 +57,6 @@ __all__ = [
     "environment",
     "shaping",
     "simulate",
+    "sweep",
     "trajectories",
 ]

@@ -1,0 +1,178 @@
+"""The runs of a study: what one run is, how it is flown, and how many are sent out.
+
+A :class:`RunSpec` is plain data (the scenario, the factor values, the seed, the id): it
+pickles, so any :class:`concurrent.futures.Executor` can carry it to a worker, a local
+process pool or a Dask cluster (``client.get_executor()``). :func:`run_one` flies it and
+gives its row: the id, the seed, each factor's value under its own name, each metric of
+:meth:`slungload.SimResult.metrics`, and ``event`` and ``error``. A run that raises is a row
+with the error's message, and the study goes on. :func:`run_many` sends the runs in chunks,
+so that scheduling costs stay small against the flights, and gives the rows back in the
+order of the specs, whatever the executor.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+from collections.abc import Iterable, Sequence
+from concurrent.futures import Executor
+from dataclasses import dataclass
+from typing import Any
+
+from slungload import validation as check
+from slungload.control import registry as controllers
+from slungload.scenario import Scenario, load_scenario, run_scenario
+from slungload.shaping.registry import design_from_spec
+from slungload.sweep.spec import Study, run_seed
+
+__all__ = ["RunSpec", "run_specs", "run_one", "run_many", "ROW_KEYS"]
+
+#: The keys every row has, before the factors and the metrics.
+ROW_KEYS = ("run_id", "seed", "event", "error")
+
+
+@dataclass(frozen=True)
+class RunSpec:
+    """One run of a study.
+
+    Parameters
+    ----------
+    scenario : str
+        A built-in scenario name or a scenario file's path.
+    values : tuple of (str, value) pairs
+        The factors' values (see :mod:`slungload.sweep.spec`), in the study's order.
+    seed : int
+        The run's seed (:func:`~slungload.sweep.spec.run_seed`).
+    run_id : int
+        The run's id in its study.
+    """
+
+    scenario: str
+    values: tuple = ()
+    seed: int = 0
+    run_id: int = 0
+
+
+def run_specs(study: Study) -> list[RunSpec]:
+    """Every run of a study, in the order of their ids.
+
+    Parameters
+    ----------
+    study : Study
+        A parsed study (:func:`~slungload.sweep.spec.load_study`).
+
+    Returns
+    -------
+    list of RunSpec
+    """
+    return [RunSpec(study.scenario, tuple(study.values(i).items()), run_seed(study.seed, i), i)
+            for i in range(study.n_runs)]
+
+
+@functools.lru_cache(maxsize=16)
+def _scenario(name: str) -> Scenario:
+    return load_scenario(name)  # read once per process, never changed
+
+
+def _fly(spec: RunSpec) -> dict:
+    """The run's metrics; raises on bad input, as run_scenario does."""
+    sc = _scenario(spec.scenario)
+    values = dict(spec.values)
+    plant, believed, initial, gains = {}, {}, {}, {}
+    kind = values.get("controller.kind", sc.controller)
+    shaper = values.get("shaper.kind")
+    for name, v in values.items():
+        if name.startswith("params."):
+            plant[name[len("params."):]] = v
+        elif name.startswith("controller.model."):
+            believed[name[len("controller.model."):]] = v
+        elif name.startswith("initial."):
+            initial[name[len("initial."):]] = v
+        elif name.startswith("gains."):
+            gains[name[len("gains."):]] = v
+    p = sc.params.replace(**plant)
+    pc = sc.controller_params.replace(**believed)
+    if gains:
+        base = controllers.make_gains(kind, sc.gains if kind == sc.controller else "tuned")
+        table = base.as_dict()
+        for g, v in gains.items():
+            if g not in table:
+                raise ValueError(f"gains.{g}: not a gain of {kind}; its gains are "
+                                 + ", ".join(table))
+            table[g] = [v] * len(table[g]) if isinstance(table[g], list) else v
+        gains_arg: Any = table
+    else:
+        gains_arg = None
+    if "shaper.design_cable_length" in values:
+        spec_kind = shaper if shaper is not None else (sc.shaper or {}).get("kind")
+        if spec_kind is None or spec_kind == "none":
+            raise ValueError("shaper.design_cable_length: the run has no shaper to design")
+        damping = (sc.shaper or {}).get("damping", 0.0)
+        shaper = design_from_spec(spec_kind, cable_length=values["shaper.design_cable_length"],
+                                  damping=damping, g=pc.g)
+    if initial:
+        sc = dataclasses.replace(sc, initial={**sc.initial, **initial})
+    res = run_scenario(sc, controller=kind, shaper=shaper, params=p, controller_params=pc,
+                       gains=gains_arg)
+    return res.metrics()
+
+
+def run_one(spec: RunSpec) -> dict:
+    """Fly one run and give its row.
+
+    Parameters
+    ----------
+    spec : RunSpec
+        The run.
+
+    Returns
+    -------
+    dict
+        ``run_id``, ``seed``, each factor's value under its name, each metric (None for a
+        run that raised), ``event`` (the event's name, None if it completed) and ``error``
+        (the message of what it raised, None if nothing).
+    """
+    row: dict = {"run_id": spec.run_id, "seed": spec.seed, **dict(spec.values)}
+    try:
+        metrics = _fly(spec)
+    except Exception as exc:  # a failed run is a row; the study goes on
+        row.update(event=None, error=f"{type(exc).__name__}: {exc}")
+        return row
+    event = metrics.pop("event", None)
+    row.update(metrics)
+    row.update(event=None if event is None else str(event), error=None)
+    return row
+
+
+def _chunk(specs: Sequence[RunSpec]) -> list[dict]:
+    return [run_one(s) for s in specs]
+
+
+def run_many(specs: Iterable[RunSpec], executor: Executor | None = None,
+             chunk_size: int = 16) -> list[dict]:
+    """Fly many runs, here or through an executor, and give their rows in order.
+
+    Parameters
+    ----------
+    specs : iterable of RunSpec
+        The runs.
+    executor : concurrent.futures.Executor, optional
+        Where to fly them: a ``ProcessPoolExecutor``, Dask's ``client.get_executor()``...
+        Default: here, one after the other.
+    chunk_size : int
+        Runs sent to a worker at a time (>= 1): large enough that sending them costs
+        little against flying them.
+
+    Returns
+    -------
+    list of dict
+        One row per run (:func:`run_one`), in the order of ``specs``.
+    """
+    chunk_size = check.integer("chunk_size", chunk_size, 1)
+    specs = list(specs)
+    if not all(isinstance(s, RunSpec) for s in specs):
+        raise ValueError("specs: expected RunSpec objects (slungload.sweep.RunSpec)")
+    if executor is None:
+        return _chunk(specs)
+    chunks = [specs[i:i + chunk_size] for i in range(0, len(specs), chunk_size)]
+    return [row for rows in executor.map(_chunk, chunks) for row in rows]
