@@ -25,10 +25,7 @@ from slungload.scenario import Scenario, load_scenario, run_scenario
 from slungload.shaping.registry import design_from_spec
 from slungload.sweep.spec import Study, run_seed
 
-__all__ = ["RunSpec", "run_specs", "run_one", "run_many", "ROW_KEYS"]
-
-#: The keys every row has, before the factors and the metrics.
-ROW_KEYS = ("run_id", "seed", "event", "error")
+__all__ = ["RunSpec", "run_specs", "run_one", "run_many"]
 
 
 @dataclass(frozen=True)
