@@ -125,3 +125,16 @@ def test_a_bad_intensity_in_a_file_is_refused(tmp_path, capsys):
     assert_one_error_line(rc, stdout, err, "[environment] wind: intensity = 'extreme'",
                           "light, moderate, severe")
     assert not out.exists()
+
+
+def test_sampled_filter_is_kept_read_only() -> None:
+    """A turbulence met before reuses its sampled filter (no scipy call, no BLAS threads
+    woken), and nobody can change the kept matrices."""
+    from slungload.environment.turbulence import _sampled_filter
+
+    first = _sampled_filter(1.5, 200.0, 8.0, False, 1e-3)
+    again = _sampled_filter(1.5, 200.0, 8.0, False, 1e-3)
+    assert all(a is b for a, b in zip(first, again, strict=True))
+    for m in first:
+        with pytest.raises(ValueError):
+            m.flat[0] = 0.0

@@ -32,9 +32,18 @@ from the filter's stationary distribution. The samples therefore have the contin
 process's variance and autocovariance at the control instants exactly, from the first
 instant, at any control rate; the recursion runs compiled. One ``seed`` gives one
 realisation, bit for bit.
+
+No numpy matrix product touches the long arrays (the increments, the turn by the
+heading): numpy hands a tall product to OpenBLAS, which starts its threads for it and
+leaves them spinning for a while after, on another core. Measured on a 2-core machine, a
+pool of two processes flew windy circles 0.91 times as fast as one process with those
+threads, and 1.71 times with OpenBLAS held to one thread. The increments are made in the
+compiled recursion and the heading is turned column by column.
 """
 
 from __future__ import annotations
+
+import functools
 
 import numpy as np
 from numba import njit
@@ -145,6 +154,24 @@ def _discrete(a: np.ndarray, b: np.ndarray,
     return phi, _sqrt(qd), _sqrt(p)
 
 
+@functools.lru_cache(maxsize=256)
+def _sampled_filter(sigma: float, scale_length: float, airspeed: float, longitudinal: bool,
+                    dt: float) -> tuple[np.ndarray, ...]:
+    """One component's filter sampled every dt: Phi, the increment and stationary factors,
+    and C; read-only, and kept for the next turbulence with the same parameters.
+
+    A run does not call scipy's linear algebra for a turbulence it has met before: beside
+    its own cost, each call wakes OpenBLAS's threads, which then spin on the other core
+    for a while (measured: the same windy circle 81.5 ms with a call per flight, 62.7 ms
+    without; a pool of two processes 0.99 and 1.79 times as fast as one).
+    """
+    a, b, c = _filter(sigma, scale_length, airspeed, longitudinal)
+    out = (*_discrete(a, b, dt), c)
+    for m in out:
+        m.setflags(write=False)
+    return out
+
+
 def _sqrt(cov: np.ndarray) -> np.ndarray:
     """A factor ``S`` with ``S S^T = cov`` for a symmetric positive semidefinite ``cov``."""
     vals, vecs = np.linalg.eigh(0.5 * (cov + cov.T))
@@ -152,10 +179,20 @@ def _sqrt(cov: np.ndarray) -> np.ndarray:
 
 
 @njit(cache=True, error_model="numpy")
-def _recurse(phi: np.ndarray, x0: np.ndarray, inc: np.ndarray, c: np.ndarray) -> np.ndarray:
-    """Outputs ``y_k = C x_k`` of ``x_{k+1} = Phi x_k + inc_k`` from ``x_0``."""
-    n_samples, n = inc.shape[0] + 1, x0.shape[0]
-    x = x0.copy()
+def _recurse(phi: np.ndarray, s0: np.ndarray, z0: np.ndarray, sq: np.ndarray,
+             z: np.ndarray, c: np.ndarray) -> np.ndarray:
+    """Outputs ``y_k = C x_k`` of ``x_{k+1} = Phi x_k + S z_k`` from ``x_0 = S0 z0``.
+
+    ``z0`` and the rows of ``z`` are standard normal draws; ``S0`` and ``S`` factor the
+    stationary and the per-period covariances.
+    """
+    n_samples, n = z.shape[0] + 1, z0.shape[0]
+    x = np.empty(n)
+    for i in range(n):
+        s = 0.0
+        for j in range(n):
+            s += s0[i, j] * z0[j]
+        x[i] = s
     xn = np.empty(n)
     y = np.empty(n_samples)
     for k in range(n_samples):
@@ -165,7 +202,9 @@ def _recurse(phi: np.ndarray, x0: np.ndarray, inc: np.ndarray, c: np.ndarray) ->
         y[k] = s
         if k + 1 < n_samples:
             for i in range(n):
-                s = inc[k, i]
+                s = 0.0
+                for j in range(n):
+                    s += sq[i, j] * z[k, j]
                 for j in range(n):
                     s += phi[i, j] * x[j]
                 xn[i] = s
@@ -247,11 +286,11 @@ class Dryden(Disturbance):
         for i in range(3):
             if self.sigma[i] == 0.0:
                 continue
-            a, b, c = _filter(self.sigma[i], self.scale_length[i], self.airspeed, i == 0)
-            phi, inc_factor, stationary = _discrete(a, b, dt)
-            x0 = stationary @ rng.standard_normal(a.shape[0])
-            inc = rng.standard_normal((t.size - 1, a.shape[0])) @ inc_factor.T
-            out[:, i] = _recurse(phi, x0, np.ascontiguousarray(inc), c)
+            phi, inc_factor, stationary, c = _sampled_filter(
+                float(self.sigma[i]), float(self.scale_length[i]), self.airspeed, i == 0, dt)
+            z0 = rng.standard_normal(phi.shape[0])
+            z = rng.standard_normal((t.size - 1, phi.shape[0]))
+            out[:, i] = _recurse(phi, stationary, z0, inc_factor, z, c)
         return out
 
     def sample(self, t: np.ndarray) -> np.ndarray:
@@ -272,5 +311,7 @@ class Dryden(Disturbance):
         axes = np.array([[np.cos(h), np.sin(h), 0.0], [-np.sin(h), np.cos(h), 0.0],
                          [0.0, 0.0, 1.0]])
         rows = np.zeros((uvw.shape[0], N_D))
-        rows[:, D_WIND:D_WIND + 3] = uvw @ axes
+        for j in range(3):  # world axis j (column by column: see the module)
+            rows[:, D_WIND + j] = (uvw[:, 0] * axes[0, j] + uvw[:, 1] * axes[1, j]
+                                   + uvw[:, 2] * axes[2, j])
         return rows
