@@ -33,12 +33,14 @@ process's variance and autocovariance at the control instants exactly, from the 
 instant, at any control rate; the recursion runs compiled. One ``seed`` gives one
 realisation, bit for bit.
 
-No numpy matrix product touches the long arrays (the increments, the turn by the
-heading): numpy hands a tall product to OpenBLAS, which starts its threads for it and
-leaves them spinning for a while after, on another core. Measured on a 2-core machine, a
-pool of two processes flew windy circles 0.91 times as fast as one process with those
-threads, and 1.71 times with OpenBLAS held to one thread. The increments are made in the
-compiled recursion and the heading is turned column by column.
+A flight calls no BLAS: OpenBLAS starts its threads for a call and leaves them spinning
+for a while after it, on another core. Measured on a 2-core machine, with the
+discretisation computed in every flight, a pool of two processes flew windy circles 0.88
+to 0.99 times as fast as one process (1.71 to 1.96 times with OpenBLAS held to one
+thread). So each component's sampled filter is kept for the next turbulence with the same
+parameters (:func:`_sampled_filter`), the increments are summed in the compiled recursion
+and the heading is turned column by column, not by numpy's matrix product (that change
+alone measured no faster; it leaves no BLAS call in a flight).
 """
 
 from __future__ import annotations
