@@ -51,7 +51,7 @@ from numba import njit
 from slungload import validation as check
 from slungload.models.state import R_DOT, R
 from slungload.models.winch import I_WINCH_FORCE, ne_winch_derivative
-from slungload.params import I_M, I_ML
+from slungload.params import I_M, I_ML, RANGES
 
 __all__ = ["Winch", "winch_force", "smoothstep_profile", "W_MODE", "W_NONE", "W_LENGTH",
            "W_FORCE", "NO_WINCH", "MIN_LENGTH", "MAX_LENGTH", "MIN_INTERVAL"]
@@ -65,7 +65,7 @@ NO_WINCH = np.array([W_NONE, 0.0, 0.0, 0.0, 0.0])
 #: The shortest cable a reference may ask for, and below which a flight stops (m).
 MIN_LENGTH = 0.05
 #: The longest (m), as for a cable of fixed length (:data:`slungload.params.RANGES`).
-MAX_LENGTH = 1e4
+MAX_LENGTH = RANGES["cable_length"][1]
 #: The least time between two points of a reference or a force (s).
 MIN_INTERVAL = 1e-6
 

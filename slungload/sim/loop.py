@@ -72,8 +72,7 @@ def loop_arrays(n: int) -> tuple:
         and the controller's view of the state (:func:`controller_view`).
     """
     m = n + N_FREE - N_STATE
-    return (np.zeros(m), *(np.empty(m) for _ in range(6)), np.empty(4), np.empty(4),
-            np.empty(N_STATE))
+    return (np.zeros(m), *work_arrays(m), np.empty(4), np.empty(4), np.empty(N_STATE))
 
 
 @njit(cache=True, error_model="numpy", inline="always")

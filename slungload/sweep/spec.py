@@ -64,6 +64,7 @@ FACTORS = ("params.NAME", "controller.model.NAME", "controller.kind", "gains.NAM
            "shaper.kind", "shaper.design_cable_length", "initial.alpha", "initial.beta",
            "initial.yaw")
 _TEXT_FACTORS = ("controller.kind", "shaper.kind")
+_WHOLE_NAMES = tuple(f for f in FACTORS if not f.endswith(".NAME"))
 MAX_RUNS = 10_000_000
 
 
@@ -216,8 +217,7 @@ def _check_name(name: str) -> None:
     """Refuse a factor name nothing answers to (the controller's gains are checked when
     the run is built)."""
     head, _, field = name.rpartition(".")
-    if name in ("controller.kind", "shaper.kind", "shaper.design_cable_length",
-                "initial.alpha", "initial.beta", "initial.yaw"):
+    if name in _WHOLE_NAMES:
         return
     if head in ("params", "controller.model") and field in _PARAM_FIELDS:
         return
@@ -322,7 +322,7 @@ def load_study(spec: str | Path | dict) -> Study:
         raise SweepError(f"{src}: [sweep] scenario = {check.show(scenario, 40)}: must be a "
                          "name or a path")
     try:
-        load_scenario(scenario)
+        base = load_scenario(scenario)
     except ScenarioError as exc:
         raise SweepError(f"{src}: [sweep] {exc}") from None
     table = data.get("factors", {})
@@ -346,7 +346,7 @@ def load_study(spec: str | Path | dict) -> Study:
     study = Study(scenario=scenario, factors=factors, runs=int(runs), seed=int(seed))
     if study.n_runs > MAX_RUNS:
         raise SweepError(f"{src}: the study makes {study.n_runs} runs, more than {MAX_RUNS}")
-    kinds = {load_scenario(scenario).controller}
+    kinds = {base.controller}
     for f in factors:
         if f.name == "controller.kind":
             for v in f.args:
