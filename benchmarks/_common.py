@@ -40,6 +40,21 @@ def median_time(fn: Callable[[], object], repeats: int = 7) -> tuple[float, list
     return statistics.median(times), times
 
 
+def alternated_times(fns: dict, repeats: int) -> dict:
+    """Wall times (s) of each ``fns[key]()``, called in turn, ``repeats`` rounds.
+
+    Alternating the calls, run after run, lets a drift of the machine's speed hit every
+    function alike.
+    """
+    times: dict = {k: [] for k in fns}
+    for _ in range(repeats):
+        for key, fn in fns.items():
+            t0 = time.perf_counter()
+            fn()
+            times[key].append(time.perf_counter() - t0)
+    return times
+
+
 def fresh_process_seconds(code: str, env: dict | None = None) -> float:
     """Wall time (s) of a new Python process running ``code``."""
     t0 = time.perf_counter()

@@ -24,11 +24,10 @@ import shutil
 import statistics
 import sys
 import tempfile
-import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _common import machine  # noqa: E402
+from _common import alternated_times, machine  # noqa: E402
 
 
 def load_old(repo: Path, work: Path):
@@ -75,13 +74,8 @@ def main() -> int:
         import slungload as new
 
         versions = {"old": flights(old), "new": flights(new)}
-        times: dict[tuple[str, int], list[float]] = {}
-        for _ in range(args.runs):
-            for name, fs in versions.items():
-                for i, f in enumerate(fs):
-                    t0 = time.perf_counter()
-                    f()
-                    times.setdefault((name, i), []).append(time.perf_counter() - t0)
+        fns = {(name, i): f for name, fs in versions.items() for i, f in enumerate(fs)}
+        times = alternated_times(fns, args.runs)
     for i, label in enumerate(("open loop, 30 s", "MBA circle, 40 s")):
         o, n = times[("old", i)], times[("new", i)]
         print(f"{label}: old min {min(o) * 1e3:.2f} ms (median {statistics.median(o) * 1e3:.2f}),"

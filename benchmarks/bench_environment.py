@@ -22,12 +22,11 @@ import os
 import statistics
 import sys
 import tempfile
-import time
 from pathlib import Path
 
 sys.path.insert(0, os.path.dirname(__file__))
 
-from _common import machine  # noqa: E402
+from _common import alternated_times, machine  # noqa: E402
 from bench_ab import load_old  # noqa: E402
 
 import slungload as sl  # noqa: E402
@@ -88,12 +87,7 @@ def _timed(fs: dict, before: Path | None, tmp: Path) -> int:
         old_calm()
         old_name = f"calm, {before.name} (the other checkout)"
         fs = {**fs, old_name: old_calm}
-    times: dict[str, list[float]] = {k: [] for k in fs}
-    for _ in range(REPEATS):
-        for name, f in fs.items():
-            t0 = time.perf_counter()
-            f()
-            times[name].append(time.perf_counter() - t0)
+    times = alternated_times(fs, REPEATS)
     med = {k: statistics.median(v) for k, v in times.items()}
     for name, v in times.items():
         print(f"{name}: median {med[name] * 1e3:.1f} ms over {len(v)} runs (min "

@@ -11,11 +11,10 @@ from __future__ import annotations
 import os
 import statistics
 import sys
-import time
 
 sys.path.insert(0, os.path.dirname(__file__))
 
-from _common import machine  # noqa: E402
+from _common import alternated_times, machine  # noqa: E402
 
 import slungload as sl  # noqa: E402
 
@@ -35,13 +34,7 @@ def main() -> int:
                for e in STRIDES}
     for f in flights.values():
         assert f().completed
-    times: dict[int, list[float]] = {e: [] for e in STRIDES}
-    for _ in range(REPEATS):
-        for e, f in flights.items():
-            t0 = time.perf_counter()
-            f()
-            times[e].append(time.perf_counter() - t0)
-    for e, v in times.items():
+    for e, v in alternated_times(flights, REPEATS).items():
         med = statistics.median(v)
         print(f"record_every = {e:>4}: median {med * 1e3:.1f} ms (min {min(v) * 1e3:.1f}) over "
               f"{len(v)} runs -> {DURATION / med:.0f} x real time")
