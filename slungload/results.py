@@ -37,8 +37,9 @@ from slungload.params import Params
 from slungload.trajectories.base import R_POS, R_YAW
 
 __all__ = ["SimResult", "Event", "event_from_code", "write_atomic", "write_files", "check_folder",
+           "replace_atomically",
            "EVENT_NONE",
-           "CSV_COLUMNS", "csv_columns"]
+           "CSV_COLUMNS", "csv_columns", "METRIC_KINDS"]
 
 #: Rows of trajectory.csv formatted at a time (bounds the memory a long run's file needs).
 _CSV_CHUNK = 100_000
@@ -67,6 +68,19 @@ def csv_columns(layout: StateLayout = TAUT_CABLE) -> tuple[str, ...]:
 #: Column names of trajectory.csv for the taut-cable models.
 CSV_COLUMNS = csv_columns(TAUT_CABLE)
 
+#: The keys of :meth:`SimResult.metrics` and what each holds: ``"float"`` (None when it
+#: does not apply), ``"int"``, ``"bool"``, ``"str"``, or ``"event"`` (a dict or None). A
+#: table of many runs (:mod:`slungload.sweep`) takes its columns' types from here.
+METRIC_KINDS = {
+    "rms_position_error_m": "float", "max_position_error_m": "float",
+    "final_position_error_m": "float", "max_swing_deg": "float",
+    "residual_swing_deg": "float", "residual_swing_settled_deg": "float",
+    "rms_swing_deg": "float", "reach_time_s": "float", "reach_tolerance_m": "float",
+    "max_tilt_deg": "float", "min_tension_N": "float", "slack_time_s": "float",
+    "slack_phases": "int", "cable": "str", "duration_s": "float", "rest_time_s": "float",
+    "completed": "bool", "event": "event", "model": "str", "controller": "str",
+}
+
 
 def write_atomic(path: str | os.PathLike, text: str) -> None:
     """Write text to path through a temporary file, so a failure leaves nothing half-written.
@@ -93,6 +107,34 @@ def _replacing(path: Path) -> Iterator[TextIO]:
     try:
         with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as fh:
             yield fh
+        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes 0600; give the usual mode
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def replace_atomically(path: str | os.PathLike, write: Callable[[Path], object]) -> None:
+    """Write a file of any kind so that a failure, or a kill, leaves nothing half-written.
+
+    ``write`` writes a hidden temporary file in the same folder, which is then given the
+    usual mode and renamed onto ``path`` (``os.replace``, atomic); if ``write`` raises, the
+    temporary file is removed and ``path`` is untouched. A kill leaves at most the hidden
+    ``.NAME.*.tmp`` file.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file; its folder must exist. Replaced if it exists.
+    write : callable
+        Writes the contents at the temporary path it is given.
+    """
+    path = Path(path)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    os.close(fd)
+    try:
+        write(Path(tmp))
         os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes 0600; give the usual mode
         os.replace(tmp, path)
     except BaseException:

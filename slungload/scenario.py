@@ -81,6 +81,8 @@ __all__ = [
     "ScenarioError",
     "load_scenario",
     "run_scenario",
+    "build_disturbances",
+    "scenario_text",
     "builtin_scenarios",
     "CONTROLLERS",
 ]
@@ -268,6 +270,49 @@ def _winch(src: str, table: dict | None) -> Winch | None:
 
 #: The wind kinds an [environment] may give (the impacts are [[disturbance]] tables).
 WIND_KINDS = ("constant", "gust", "dryden")
+
+
+def build_disturbances(environment_spec: dict, src: str = "environment") -> list[Disturbance]:
+    """The winds and impacts of a scenario's ``environment_spec``, built and checked.
+
+    Parameters
+    ----------
+    environment_spec : dict
+        ``{"environment": {"wind": ...}, "disturbance": [...]}`` as a scenario file gives
+        them (:attr:`Scenario.environment_spec`), possibly changed.
+    src : str
+        What to name in an error message.
+
+    Returns
+    -------
+    list of Disturbance
+
+    Raises
+    ------
+    ScenarioError
+        One line naming the table and the field.
+    """
+    return _disturbances(src, environment_spec)
+
+
+def scenario_text(scenario: str | Path) -> str:
+    """The TOML text of a built-in scenario or a scenario file.
+
+    Parameters
+    ----------
+    scenario : str or Path
+        A built-in name or a file's path.
+
+    Returns
+    -------
+    str
+
+    Raises
+    ------
+    ScenarioError
+        If there is no such scenario or the file cannot be read.
+    """
+    return _read(scenario)[0]
 
 
 def _disturbances(src: str, data: dict) -> list[Disturbance]:

@@ -36,6 +36,8 @@ __all__ = [
     "name_key",
     "lookup",
     "load_classes",
+    "MissingExtra",
+    "require",
 ]
 
 
@@ -506,3 +508,37 @@ def load_classes(table: Mapping[str, str]) -> dict[str, type]:
                              f"{cls.name!r}; make its name attribute {name!r}")
         out[name] = cls
     return out
+
+
+class MissingExtra(ImportError):
+    """An optional dependency is not installed; the message says which extra brings it."""
+
+
+def require(module: str, extra: str, what: str) -> Any:
+    """Import an optional dependency, or say in one line how to install it.
+
+    Parameters
+    ----------
+    module : str
+        The module to import (``"pyarrow"``, ``"dask.distributed"``, ...).
+    extra : str
+        The package's extra that installs it (``pip install "slungload[EXTRA]"``).
+    what : str
+        What needs it, for the message.
+
+    Returns
+    -------
+    module
+        The imported module.
+
+    Raises
+    ------
+    MissingExtra
+        If it cannot be imported.
+    """
+    try:
+        return importlib.import_module(module)
+    except ImportError as exc:
+        raise MissingExtra(f"{what} needs {module.partition('.')[0]}, which is not installed "
+                           f"({exc}); install it with: pip install \"slungload[{extra}]\""
+                           ) from None

@@ -6,7 +6,8 @@ arguments and returning an exit status), and ``run(args)``; the module is listed
 ``COMMANDS`` below. Argument parsing and exit codes live here, the work below.
 
 Bad input anywhere (a ``ValueError`` with a message naming the field, a missing file) ends
-the process with one line on stderr and exit status 2, never a traceback.
+the process with one line on stderr and exit status 2, never a traceback; so does a
+command that needs an optional extra that is not installed (the line says what to install).
 """
 
 from __future__ import annotations
@@ -14,6 +15,8 @@ from __future__ import annotations
 import argparse
 import importlib
 import sys
+
+from slungload.validation import MissingExtra
 
 __all__ = ["main", "build_parser", "UsageError", "COMMANDS"]
 
@@ -24,6 +27,7 @@ COMMANDS = (
     "slungload.cli.reproduce",
     "slungload.cli.shaper",
     "slungload.cli.modes",
+    "slungload.cli.sweep",
 )
 
 EXIT_BAD_INPUT = 2
@@ -79,7 +83,7 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     try:
         return int(args.func(args) or 0)
-    except (ValueError, OSError) as exc:
+    except (ValueError, OSError, MissingExtra) as exc:
         msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
         if len(msg) > MAX_MESSAGE:  # a safety net: the checks cut what they echo already
             msg = msg[:MAX_MESSAGE - 3] + "..."

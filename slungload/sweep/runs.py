@@ -21,11 +21,12 @@ from typing import Any
 
 from slungload import validation as check
 from slungload.control import registry as controllers
-from slungload.scenario import Scenario, load_scenario, run_scenario
+from slungload.results import METRIC_KINDS, SimResult, csv_columns
+from slungload.scenario import Scenario, build_disturbances, load_scenario, run_scenario
 from slungload.shaping.registry import design_from_spec
-from slungload.sweep.spec import Study, run_seed
+from slungload.sweep.spec import Study, run_seed, with_environment
 
-__all__ = ["RunSpec", "run_specs", "run_one", "run_many"]
+__all__ = ["RunSpec", "run_specs", "run_spec", "run_one", "run_chunk", "run_many"]
 
 
 @dataclass(frozen=True)
@@ -42,12 +43,15 @@ class RunSpec:
         The run's seed (:func:`~slungload.sweep.spec.run_seed`).
     run_id : int
         The run's id in its study.
+    keep : bool
+        Whether its row carries the full trajectory (``trajectory``).
     """
 
     scenario: str
     values: tuple = ()
     seed: int = 0
     run_id: int = 0
+    keep: bool = False
 
 
 def run_specs(study: Study) -> list[RunSpec]:
@@ -62,8 +66,25 @@ def run_specs(study: Study) -> list[RunSpec]:
     -------
     list of RunSpec
     """
-    return [RunSpec(study.scenario, tuple(study.values(i).items()), run_seed(study.seed, i), i)
-            for i in range(study.n_runs)]
+    return [run_spec(study, i) for i in range(study.n_runs)]
+
+
+def run_spec(study: Study, run_id: int) -> RunSpec:
+    """Run ``run_id`` of a study.
+
+    Parameters
+    ----------
+    study : Study
+        A parsed study.
+    run_id : int
+        In [0, ``study.n_runs``).
+
+    Returns
+    -------
+    RunSpec
+    """
+    return RunSpec(study.scenario, tuple(study.values(run_id).items()),
+                   run_seed(study.seed, run_id), run_id, study.kept(run_id))
 
 
 @functools.lru_cache(maxsize=16)
@@ -71,11 +92,11 @@ def _scenario(name: str) -> Scenario:
     return load_scenario(name)  # read once per process, never changed
 
 
-def _fly(spec: RunSpec) -> dict:
-    """The run's metrics; raises on bad input, as run_scenario does."""
-    sc = _scenario(spec.scenario)
+def _fly(spec: RunSpec) -> SimResult:
+    """The run's result; raises on bad input, as run_scenario does."""
     values = dict(spec.values)
-    plant, believed, initial, gains = {}, {}, {}, {}
+    sc = _scenario(values.get("scenario", spec.scenario))
+    plant, believed, initial, gains, env = {}, {}, {}, {}, sc.environment_spec
     kind = values.get("controller.kind", sc.controller)
     shaper = values.get("shaper.kind")
     for name, v in values.items():
@@ -87,6 +108,8 @@ def _fly(spec: RunSpec) -> dict:
             initial[name[len("initial."):]] = v
         elif name.startswith("gains."):
             gains[name[len("gains."):]] = v
+        elif name.startswith(("environment.", "disturbance.")):
+            env = with_environment(env, name, v)
     p = sc.params.replace(**plant)
     pc = sc.controller_params.replace(**believed)
     if gains:
@@ -109,9 +132,11 @@ def _fly(spec: RunSpec) -> dict:
                                   damping=damping, g=pc.g)
     if initial:
         sc = dataclasses.replace(sc, initial={**sc.initial, **initial})
-    res = run_scenario(sc, controller=kind, shaper=shaper, params=p, controller_params=pc,
-                       gains=gains_arg)
-    return res.metrics()
+    disturbances = None
+    if env is not sc.environment_spec:
+        disturbances = build_disturbances(env, src=f"{sc.source} (run {spec.run_id})")
+    return run_scenario(sc, controller=kind, shaper=shaper, params=p, controller_params=pc,
+                        gains=gains_arg, disturbances=disturbances)
 
 
 def run_one(spec: RunSpec) -> dict:
@@ -125,23 +150,43 @@ def run_one(spec: RunSpec) -> dict:
     Returns
     -------
     dict
-        ``run_id``, ``seed``, each factor's value under its name, each metric (None for a
-        run that raised), ``event`` (the event's name, None if it completed) and ``error``
-        (the message of what it raised, None if nothing).
+        ``run_id``, ``seed``, each factor's value under its name, each metric of
+        :data:`~slungload.results.METRIC_KINDS` but ``event`` (None for a run that raised),
+        ``event`` (the event's name, None if the run completed), ``event_time_s`` (s),
+        ``error`` (the message of what it raised, None if nothing); and, if ``spec.keep``
+        and the run flew, ``trajectory``: ``{"columns": names, "table": array}`` as
+        :meth:`~slungload.SimResult.table` gives them.
     """
     row: dict = {"run_id": spec.run_id, "seed": spec.seed, **dict(spec.values)}
     try:
-        metrics = _fly(spec)
+        res = _fly(spec)
+        metrics = res.metrics()
     except Exception as exc:  # a failed run is a row; the study goes on
-        row.update(event=None, error=f"{type(exc).__name__}: {exc}")
+        row.update({k: None for k in METRIC_KINDS if k != "event"})
+        row.update(event=None, event_time_s=None, error=f"{type(exc).__name__}: {exc}")
         return row
     event = metrics.pop("event", None)
     row.update(metrics)
-    row.update(event=None if event is None else str(event), error=None)
+    row.update(event=None if event is None else event["name"],
+               event_time_s=None if event is None else event["time_s"], error=None)
+    if spec.keep:
+        row["trajectory"] = {"columns": csv_columns(res.layout), "table": res.table()}
     return row
 
 
-def _chunk(specs: Sequence[RunSpec]) -> list[dict]:
+def run_chunk(specs: Sequence[RunSpec]) -> list[dict]:
+    """Fly a chunk of runs one after the other (what a worker is sent).
+
+    Parameters
+    ----------
+    specs : sequence of RunSpec
+        The runs.
+
+    Returns
+    -------
+    list of dict
+        Their rows (:func:`run_one`), in order.
+    """
     return [run_one(s) for s in specs]
 
 
@@ -170,6 +215,6 @@ def run_many(specs: Iterable[RunSpec], executor: Executor | None = None,
     if not all(isinstance(s, RunSpec) for s in specs):
         raise ValueError("specs: expected RunSpec objects (slungload.sweep.RunSpec)")
     if executor is None:
-        return _chunk(specs)
+        return run_chunk(specs)
     chunks = [specs[i:i + chunk_size] for i in range(0, len(specs), chunk_size)]
-    return [row for rows in executor.map(_chunk, chunks) for row in rows]
+    return [row for rows in executor.map(run_chunk, chunks) for row in rows]

@@ -31,17 +31,33 @@ The factors a run can set, by name (:data:`FACTORS`):
   per-axis gain);
 - ``shaper.kind``: the shaper by name (``"none"`` for none), designed for the controller's
   model of the cable unless ``shaper.design_cable_length`` (m) says otherwise;
-- ``initial.alpha``, ``initial.beta`` (rad), ``initial.yaw`` (rad): the start.
+- ``initial.alpha``, ``initial.beta`` (rad), ``initial.yaw`` (rad): the start;
+- ``scenario``: the scenario itself, by built-in name or file (each checked as the base
+  ``scenario`` is; the environment factors must fit every one);
+- ``environment.seed``: the seed of every Dryden turbulence of the scenario (an integer
+  >= 0: one seed, one realisation);
+- ``environment.wind.N.FIELD`` and ``disturbance.N.FIELD``: a number of the scenario's
+  ``N``-th wind (``[[environment.wind]]``, counted from 0) or ``N``-th impact
+  (``[[disturbance]]``), in that table's unit; ``FIELD.K`` for component ``K`` (0, 1, 2) of
+  a vector (``environment.wind.0.velocity.0``). The field must be in the scenario's table.
+
+``[sweep] keep`` keeps the full trajectories of some runs: ``"every 100"`` (runs 0, 100,
+...) or a list of run ids; default none, only the metrics. A relative ``scenario`` path is
+read from the spec file's folder. :func:`load_study` also takes a built-in study's name
+(:func:`builtin_studies`).
 
 Everything in a spec is data: nothing is evaluated.
 """
 
 from __future__ import annotations
 
+import copy
 import json
 import math
+import re
 import tomllib
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, field, fields
+from importlib import resources
 from pathlib import Path
 from typing import Any
 
@@ -49,27 +65,37 @@ import numpy as np
 
 from slungload import validation as check
 from slungload.control import registry as controllers
-from slungload.params import Params
-from slungload.scenario import ScenarioError, load_scenario
+from slungload.params import UNITS, Params
+from slungload.scenario import Scenario, ScenarioError, load_scenario
 
-__all__ = ["SweepError", "Factor", "Study", "FACTORS", "GRID_KINDS", "DISTRIBUTION_KINDS",
-           "load_study", "run_seed"]
+__all__ = ["SweepError", "StudyStopped", "Factor", "Study", "FACTORS", "GRID_KINDS",
+           "DISTRIBUTION_KINDS", "load_study", "run_seed", "builtin_studies",
+           "with_environment"]
 
 #: Factor kinds crossed as a grid, and kinds drawn per run.
 GRID_KINDS = ("values", "linspace")
 DISTRIBUTION_KINDS = ("uniform", "normal", "lognormal", "choice")
 _PARAM_FIELDS = tuple(f.name for f in fields(Params) if f.name != "inertia")
 #: The factor names a run can set (``NAME`` a :class:`Params` field, a gain's name).
-FACTORS = ("params.NAME", "controller.model.NAME", "controller.kind", "gains.NAME",
+FACTORS = ("scenario", "params.NAME", "controller.model.NAME", "controller.kind", "gains.NAME",
            "shaper.kind", "shaper.design_cable_length", "initial.alpha", "initial.beta",
-           "initial.yaw")
-_TEXT_FACTORS = ("controller.kind", "shaper.kind")
-_WHOLE_NAMES = tuple(f for f in FACTORS if not f.endswith(".NAME"))
+           "initial.yaw", "environment.seed", "environment.wind.N.FIELD",
+           "disturbance.N.FIELD")
+_TEXT_FACTORS = ("scenario", "controller.kind", "shaper.kind")
+_INTEGER_FACTORS = ("environment.seed",)
+_WHOLE_NAMES = tuple(f for f in FACTORS if not f.endswith((".NAME", ".FIELD")))
+#: environment.wind.N.FIELD[.K] and disturbance.N.FIELD[.K]
+_ENV_NAME = re.compile(r"(environment\.wind|disturbance)\.(\d+)\.([A-Za-z_]\w*)(?:\.(\d))?")
 MAX_RUNS = 10_000_000
 
 
 class SweepError(ValueError):
     """A study's spec is wrong; the message is one line naming the factor or the key."""
+
+
+class StudyStopped(RuntimeError):
+    """A study stopped before its end (a worker died, an interrupt); the message says how
+    many runs are kept and how to finish it."""
 
 
 @dataclass(frozen=True)
@@ -89,6 +115,27 @@ class Factor:
     name: str
     kind: str
     args: tuple
+
+    @property
+    def value_type(self) -> str:
+        """What its values are: ``"str"`` (a name), ``"int"`` or ``"float"``."""
+        return ("str" if self.name in _TEXT_FACTORS else
+                "int" if self.name in _INTEGER_FACTORS else "float")
+
+    @property
+    def unit(self) -> str:
+        """The unit of its values (``""`` for names, counts and gains)."""
+        head, _, fld = self.name.rpartition(".")
+        if head in ("params", "controller.model"):
+            return UNITS.get(fld, "")
+        if head == "initial":
+            return "rad"
+        return "m" if self.name == "shaper.design_cable_length" else ""
+
+    @property
+    def label(self) -> str:
+        """Its name with its unit, for an axis: ``"params.m_load (kg)"``."""
+        return f"{self.name} ({self.unit})" if self.unit else self.name
 
     @property
     def is_grid(self) -> bool:
@@ -144,12 +191,36 @@ class Study:
         Samples per grid cell.
     seed : int
         The study's seed.
+    keep : tuple
+        ``()`` (keep no trajectory), ``("every", n)`` or ``("ids", frozenset)``.
+    spec : dict
+        The spec as given (what a results folder records).
     """
 
     scenario: str
     factors: tuple
     runs: int
     seed: int
+    keep: tuple = ()
+    spec: dict = field(default_factory=dict, compare=False, repr=False)
+
+    def kept(self, run_id: int) -> bool:
+        """Whether run ``run_id`` keeps its full trajectory (``[sweep] keep``).
+
+        Parameters
+        ----------
+        run_id : int
+            The run's id.
+
+        Returns
+        -------
+        bool
+        """
+        if not self.keep:
+            return False
+        if self.keep[0] == "every":
+            return run_id % self.keep[1] == 0
+        return run_id in self.keep[1]
 
     @property
     def n_runs(self) -> int:
@@ -223,6 +294,8 @@ def _check_name(name: str) -> None:
         return
     if head == "gains" and field:
         return
+    if _ENV_NAME.fullmatch(name):
+        return  # checked against the scenario's tables in load_study
     raise _err(name, "unknown factor; allowed are " + ", ".join(FACTORS)
                + " (NAME a Params field or a gain)")
 
@@ -252,6 +325,13 @@ def _factor(name: Any, table: Any) -> Factor:
     if not isinstance(arg, list) or not arg:
         raise _err(name, f"{kind} = {check.show(arg, 40)}: must be a non-empty array")
     text = name in _TEXT_FACTORS
+    if name in _INTEGER_FACTORS:
+        if kind not in ("values", "choice"):
+            raise _err(name, f"{kind}: an integer factor takes values or choice")
+        bad = [v for v in arg if not _is_int(v) or v < 0]
+        if bad:
+            raise _err(name, f"{kind}: {check.show(bad[0], 40)} must be an integer >= 0")
+        return Factor(name, kind, tuple(int(v) for v in arg))
     if kind in ("values", "choice"):
         if text:
             bad = [v for v in arg if not isinstance(v, str)]
@@ -278,13 +358,131 @@ def _factor(name: Any, table: Any) -> Factor:
     return Factor(name, kind, a)
 
 
+def builtin_studies() -> list[str]:
+    """Names of the built-in studies.
+
+    Returns
+    -------
+    list of str
+        Sorted names of the specs shipped in ``slungload/sweep/studies`` (no suffix), each
+        accepted by :func:`load_study`.
+    """
+    files = resources.files("slungload.sweep.studies")
+    return sorted(p.name[:-5] for p in files.iterdir() if p.name.endswith(".toml"))
+
+
+def _env_tables(env: dict, head: str) -> list:
+    """The wind tables or the impact tables of an ``environment_spec``, as a list."""
+    if head == "disturbance":
+        return list(env.get("disturbance", []))
+    winds = env.get("environment", {}).get("wind")
+    return [] if winds is None else winds if isinstance(winds, list) else [winds]
+
+
+def _env_target(sc: Scenario, name: str) -> str | None:
+    """What is wrong with an environment factor's name for this scenario (None if fine)."""
+    if name == "environment.seed":
+        if not any(t.get("kind") == "dryden" for t in _env_tables(sc.environment_spec,
+                                                                  "environment.wind")):
+            return "the scenario has no Dryden turbulence to seed"
+        return None
+    head, n, fld, k = _ENV_NAME.fullmatch(name).groups()
+    tables = _env_tables(sc.environment_spec, head)
+    what = "[[environment.wind]]" if head == "environment.wind" else "[[disturbance]]"
+    if int(n) >= len(tables):
+        return f"the scenario has {len(tables)} {what} table(s), counted from 0"
+    table = tables[int(n)]
+    if fld not in table or fld == "kind":
+        nums = [key for key, v in table.items() if key != "kind"]
+        return f"{what} number {n} has no field {fld!r}; its fields are " + ", ".join(nums)
+    v = table[fld]
+    if isinstance(v, list) != (k is not None):
+        return (f"{fld} is a vector: name a component, {name}.0 to .{len(v) - 1}"
+                if k is None else f"{fld} is not a vector")
+    if k is not None and int(k) >= len(v):
+        return f"{fld} has {len(v)} components, counted from 0"
+    if not check.is_number(v[int(k)] if k is not None else v):
+        return f"{fld} is not a number"
+    return None
+
+
+def with_environment(env: dict, name: str, value: Any) -> dict:
+    """An ``environment_spec`` with one environment factor set (the input unchanged).
+
+    Parameters
+    ----------
+    env : dict
+        A scenario's :attr:`~slungload.scenario.Scenario.environment_spec`.
+    name : str
+        ``environment.seed``, ``environment.wind.N.FIELD[.K]`` or
+        ``disturbance.N.FIELD[.K]`` (see the module).
+    value : int or float
+        The value, in the field's unit.
+
+    Returns
+    -------
+    dict
+        A changed deep copy.
+    """
+    out = copy.deepcopy(env)
+    if name == "environment.seed":
+        for t in _env_tables(out, "environment.wind"):
+            if t.get("kind") == "dryden":
+                t["seed"] = int(value)
+        return out
+    head, n, fld, k = _ENV_NAME.fullmatch(name).groups()
+    table = _env_tables(out, head)[int(n)]  # the same dicts as in out
+    if k is None:
+        table[fld] = value
+    else:
+        table[fld][int(k)] = value
+    return out
+
+
+def _keep(src: str, keep: Any) -> tuple:
+    if keep is None:
+        return ()
+    if isinstance(keep, str):
+        m = re.fullmatch(r"every\s+(\d+)", keep.strip())
+        if m and int(m.group(1)) >= 1:
+            return ("every", int(m.group(1)))
+    elif isinstance(keep, list) and all(_is_int(v) and v >= 0 for v in keep):
+        return ("ids", frozenset(int(v) for v in keep))
+    raise SweepError(f"{src}: [sweep] keep = {check.show(keep, 40)}: must be \"every N\" "
+                     "(N >= 1) or a list of run ids")
+
+
+def _read_spec(spec: str | Path | dict) -> tuple[dict, str, Path | None]:
+    """The spec's tables, what to call it in messages, and the folder it was read from."""
+    if isinstance(spec, dict):
+        return spec, "spec", None
+    builtin = {check.name_key(n): n for n in builtin_studies()}
+    if isinstance(spec, str) and check.name_key(spec) in builtin:
+        name = builtin[check.name_key(spec)]
+        text = resources.files("slungload.sweep.studies").joinpath(f"{name}.toml").read_text(
+            encoding="utf-8")
+        return tomllib.loads(text), name, None
+    path = Path(spec)
+    if not path.is_file() and path.suffix != ".toml":
+        raise SweepError(f"study {check.show(str(spec), 240)}: unknown; built-in studies are "
+                         + ", ".join(builtin_studies()) + ", or give the path of a .toml file")
+    try:
+        data = tomllib.loads(path.read_text(encoding="utf-8"))
+    except OSError as exc:
+        raise SweepError(f"{check.show(str(path), 240)}: cannot read it ({exc.strerror})") from None
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
+        raise SweepError(f"{check.show(str(path), 240)}: malformed TOML: {exc}") from None
+    return data, path.name, path.parent
+
+
 def load_study(spec: str | Path | dict) -> Study:
     """Read and check a study's spec.
 
     Parameters
     ----------
     spec : str, Path or dict
-        A TOML file's path, or the spec as a dict (as :func:`tomllib.load` gives it).
+        A built-in study's name (:func:`builtin_studies`), a TOML file's path, or the spec
+        as a dict (as :func:`tomllib.load` gives it).
 
     Returns
     -------
@@ -295,17 +493,7 @@ def load_study(spec: str | Path | dict) -> Study:
     SweepError
         One line naming the key or the factor, and what is allowed.
     """
-    if isinstance(spec, dict):
-        data, src = spec, "spec"
-    else:
-        path = Path(spec)
-        try:
-            data = tomllib.loads(path.read_text(encoding="utf-8"))
-        except OSError as exc:
-            raise SweepError(f"{path}: cannot read it ({exc.strerror})") from None
-        except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
-            raise SweepError(f"{path}: malformed TOML: {exc}") from None
-        src = path.name
+    data, src, folder = _read_spec(spec)
     extra = set(data) - {"sweep", "factors"}
     if extra:
         raise SweepError(f"{src}: unknown section [{sorted(extra)[0]}]; allowed are [sweep], "
@@ -313,14 +501,16 @@ def load_study(spec: str | Path | dict) -> Study:
     head = data.get("sweep")
     if not isinstance(head, dict) or "scenario" not in head:
         raise SweepError(f"{src}: [sweep] scenario is required (a built-in name or a file)")
-    unknown = set(head) - {"scenario", "runs", "seed"}
+    unknown = set(head) - {"scenario", "runs", "seed", "keep"}
     if unknown:
         raise SweepError(f"{src}: [sweep] unknown key {sorted(unknown)[0]!r}; allowed are "
-                         "scenario, runs, seed")
+                         "scenario, runs, seed, keep")
     scenario = head["scenario"]
     if not isinstance(scenario, str):
         raise SweepError(f"{src}: [sweep] scenario = {check.show(scenario, 40)}: must be a "
                          "name or a path")
+    if folder is not None and (folder / scenario).is_file():
+        scenario = str(folder / scenario)  # a relative path is the spec file's neighbour
     try:
         base = load_scenario(scenario)
     except ScenarioError as exc:
@@ -329,6 +519,23 @@ def load_study(spec: str | Path | dict) -> Study:
     if not isinstance(table, dict):
         raise SweepError(f"{src}: [factors] must be a table of factors")
     factors = tuple(_factor(k, v) for k, v in table.items())
+    scenarios = [base]
+    for i, f in enumerate(factors):
+        if f.name == "scenario":
+            names = [str(folder / v) if folder is not None and (folder / v).is_file() else v
+                     for v in f.args]
+            factors = factors[:i] + (Factor(f.name, f.kind, tuple(names)),) + factors[i + 1:]
+            for v in names:
+                try:
+                    scenarios.append(load_scenario(v))
+                except ScenarioError as exc:
+                    raise _err(f.name, str(exc)) from None
+    for f in factors:
+        if f.name.startswith(("environment.", "disturbance.")):
+            for sc in scenarios:
+                wrong = _env_target(sc, f.name)
+                if wrong:
+                    raise _err(f.name, f"{sc.name}: {wrong}")
     drawn = any(not f.is_grid for f in factors)
     runs = head.get("runs", None)
     if runs is None:
@@ -343,10 +550,15 @@ def load_study(spec: str | Path | dict) -> Study:
     if not _is_int(seed) or seed < 0:
         raise SweepError(f"{src}: [sweep] seed = {check.show(seed, 40)}: must be an integer "
                          ">= 0")
-    study = Study(scenario=scenario, factors=factors, runs=int(runs), seed=int(seed))
+    study = Study(scenario=scenario, factors=factors, runs=int(runs), seed=int(seed),
+                  keep=_keep(src, head.get("keep")),
+                  spec={"sweep": {**head, "scenario": scenario}, "factors": table})
     if study.n_runs > MAX_RUNS:
         raise SweepError(f"{src}: the study makes {study.n_runs} runs, more than {MAX_RUNS}")
-    kinds = {base.controller}
+    if study.keep and study.keep[0] == "ids" and max(study.keep[1], default=0) >= study.n_runs:
+        raise SweepError(f"{src}: [sweep] keep: run id {max(study.keep[1])} is not in "
+                         f"[0, {study.n_runs})")
+    kinds = {sc.controller for sc in scenarios}
     for f in factors:
         if f.name == "controller.kind":
             for v in f.args:
