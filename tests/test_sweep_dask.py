@@ -37,7 +37,7 @@ def test_local_cluster_gives_the_same_table_and_listens_on_loopback_only() -> No
                      for c in p.net_connections(kind="inet") if c.status == psutil.CONN_LISTEN]
         assert listening, "no listening socket found: the check would be empty"
         assert all(ipaddress.ip_address(a.ip).is_loopback for a in listening), listening
-    pd.testing.assert_frame_equal(there, here)
+    pd.testing.assert_frame_equal(there, here, check_exact=True)
 
 
 def test_bad_dask_arguments() -> None:

@@ -85,8 +85,8 @@ def test_in_memory_folder_and_pool_tables_are_identical(short_hover: str,
         assert row["params.m_load"] == values["params.m_load"]
         assert row["seed"] == sl.sweep.run_seed(11, i)
     pooled = run(spec, out=tmp_path / "a", workers=2, chunk_size=3)
-    pd.testing.assert_frame_equal(pooled, here)  # bit for bit, types too
-    pd.testing.assert_frame_equal(load(tmp_path / "a"), here)
+    pd.testing.assert_frame_equal(pooled, here, check_exact=True)  # bit for bit, types too
+    pd.testing.assert_frame_equal(load(tmp_path / "a"), here, check_exact=True)
     parts = sorted((tmp_path / "a" / "runs.parquet").iterdir())
     assert [p.name for p in parts][0] == "part-000000000-000000002.parquet"
     assert all(not p.name.startswith(".") for p in parts)
@@ -194,7 +194,7 @@ def test_resume_after_kill_9_loses_no_run_and_repeats_none(tmp_path: Path) -> No
     table = load(out)
     assert list(table["run_id"]) == list(range(60))  # none lost, none repeated
     whole = run(str(spec_path), workers=1)
-    pd.testing.assert_frame_equal(table, whole)
+    pd.testing.assert_frame_equal(table, whole, check_exact=True)
     assert not [p for p in parts.iterdir() if p.name.startswith(".")]
     assert (out / "summary.md").is_file()
 
@@ -256,7 +256,7 @@ def test_a_dying_worker_stops_the_study_saying_how_to_finish(short_hover: str,
         run(spec, out=tmp_path / "d", executor=pool, workers=1, chunk_size=2)
     assert "of 8 runs are kept" in str(info.value)
     table = run(spec, out=tmp_path / "d", workers=1, resume=True)
-    pd.testing.assert_frame_equal(table, run(spec, workers=1))
+    pd.testing.assert_frame_equal(table, run(spec, workers=1), check_exact=True)
 
 
 def test_environment_and_scenario_factors() -> None:
@@ -301,3 +301,177 @@ def test_study_folder_never_writes_into_a_file(tmp_path: Path) -> None:
     spec.write_text('[sweep]\nscenario = "hover"\n', encoding="utf-8")
     assert main(["sweep", str(spec), "--out", str(target), "--quiet"]) == 2
     assert target.read_text() == "x"
+
+
+def test_memory_stays_flat_with_the_number_of_runs(tmp_path: Path) -> None:
+    """Rows go to the folder chunk by chunk: ten times the runs, not more memory."""
+    import tracemalloc
+
+    from slungload.sweep.execute import fly
+
+    scenario = tmp_path / "blip.toml"
+    scenario.write_text(HOVER_SHORT.replace("duration = 3.0", "duration = 0.005"),
+                        encoding="utf-8")
+    peaks = []
+    for n in (100, 1000):
+        study = load_study({"sweep": {"scenario": str(scenario), "runs": n},
+                            "factors": {"params.m_load": {"uniform": [0.25, 0.35]}}})
+        folder = StudyFolder(tmp_path / f"n{n}", study)
+        tracemalloc.start()
+        fly(study, folder.write, folder.done(), workers=1, chunk_size=10)
+        peaks.append(tracemalloc.get_traced_memory()[1])
+        tracemalloc.stop()
+        assert folder.done().all()
+    assert peaks[1] < 1.5 * peaks[0] + 200_000, peaks
+
+
+def test_metric_kinds_name_every_metric() -> None:
+    """The table's columns come from METRIC_KINDS: a metric missing there would vanish."""
+    from slungload.results import METRIC_KINDS
+
+    assert set(sl.run_scenario("hover", duration=0.1).metrics()) == set(METRIC_KINDS)
+
+
+def test_force_replaces_only_our_files_and_resume_cleans_temporaries(
+        short_hover: str, tmp_path: Path) -> None:
+    spec = {"sweep": {"scenario": short_hover},
+            "factors": {"params.m_load": {"values": [0.28, 0.3]}}}
+    out = tmp_path / "o"
+    first = run(spec, out=out, workers=1)
+    (out / "my-notes.png").write_bytes(b"mine")
+    (out / "scratch.tmp").write_text("mine")
+    left = out / "runs.parquet" / ".part-000000000-000000000.parquet.abc123.tmp"
+    left.write_bytes(b"half a part")
+    resumed = run(spec, out=out, workers=1, resume=True)  # nothing left to fly
+    assert not left.exists()
+    pd.testing.assert_frame_equal(resumed, first, check_exact=True)
+    run(spec, out=out, workers=1, force=True)
+    assert (out / "my-notes.png").read_bytes() == b"mine"
+    assert (out / "scratch.tmp").read_text() == "mine"
+
+
+def test_a_changed_scenario_file_is_not_resumed(tmp_path: Path) -> None:
+    scenario = tmp_path / "h.toml"
+    scenario.write_text(HOVER_SHORT, encoding="utf-8")
+    spec = {"sweep": {"scenario": str(scenario)},
+            "factors": {"params.m_load": {"values": [0.3]}}}
+    run(spec, out=tmp_path / "o", workers=1)
+    scenario.write_text(HOVER_SHORT.replace("duration = 3.0", "duration = 2.0"),
+                        encoding="utf-8")
+    with pytest.raises(SweepError, match="a scenario file has changed"):
+        run(spec, out=tmp_path / "o", workers=1, resume=True)
+
+
+def test_one_writer_at_a_time(short_hover: str, tmp_path: Path) -> None:
+    study = load_study({"sweep": {"scenario": short_hover}})
+    with StudyFolder(tmp_path / "o", study):
+        with pytest.raises(SweepError, match="another process is writing"):
+            StudyFolder(tmp_path / "o", study, resume=True)
+    with StudyFolder(tmp_path / "o", study, resume=True) as again:
+        assert not again.done().any()
+
+
+def test_relative_scenarios_are_recorded_absolute(tmp_path: Path,
+                                                 monkeypatch: pytest.MonkeyPatch) -> None:
+    (tmp_path / "specs").mkdir()
+    (tmp_path / "specs" / "short.toml").write_text(HOVER_SHORT, encoding="utf-8")
+    spec = tmp_path / "specs" / "s.toml"
+    spec.write_text('[sweep]\nscenario = "short.toml"\n\n[factors.scenario]\n'
+                    'values = ["short.toml", "hover"]\n', encoding="utf-8")
+    monkeypatch.chdir(tmp_path)
+    run(str(spec), out="o", workers=1)
+    from slungload.report.study_report import write_study_report
+    write_study_report("o")  # reads the study back from its record
+    record = json.loads((tmp_path / "o" / "study.json").read_text())
+    assert record["spec"]["sweep"]["scenario"] == str(tmp_path / "specs" / "short.toml")
+    assert record["spec"]["factors"]["scenario"]["values"][1] == "hover"
+    assert len(record["scenario_sha256"]) == 2
+    monkeypatch.chdir(tmp_path / "specs")
+    assert len(run(str(spec), out=tmp_path / "o", workers=1, resume=True)) == 2
+
+
+def test_numpy_values_in_a_dict_spec(short_hover: str, tmp_path: Path) -> None:
+    spec = {"sweep": {"scenario": short_hover, "runs": np.int64(2), "seed": np.int64(3)},
+            "factors": {"params.m_load": {"values": [np.float64(0.3)]}}}
+    df = run(spec, out=tmp_path / "o", workers=1)
+    assert len(df) == 2
+
+
+def test_design_length_leaves_the_unshaped_run_alone_and_figures_are_drawn(
+        tmp_path: Path) -> None:
+    """The unshaped reference of each cell flies; ZV designed for the true 1 m cable
+    leaves (nearly) no swing, designed for 1.5625 m the fraction |cos(pi r / 2)| at
+    r = sqrt(1.5625 / 1) = 1.25."""
+    spec = {"sweep": {"scenario": "line_curve_line"},
+            "factors": {"shaper.kind": {"values": ["none", "zv"]},
+                        "shaper.design_cable_length": {"values": [1.0, 1.5625]}}}
+    df = run(spec, out=tmp_path / "o", workers=1)
+    assert df["error"].isna().all()
+    res = df.set_index(["shaper.kind", "shaper.design_cable_length"])[
+        "residual_swing_settled_deg"]
+    assert res[("none", 1.0)] == res[("none", 1.5625)]  # the same unshaped flight
+    assert res[("zv", 1.5625)] / res[("none", 1.0)] == pytest.approx(
+        abs(math.cos(math.pi * 1.25 / 2)), abs=0.05)
+    from slungload.report.study_report import write_study_report
+    files = [p.name for p in write_study_report(tmp_path / "o")]
+    assert files == ["shaper-residual.png", "summary.md"]
+    _not_blank(tmp_path / "o" / "shaper-residual.png")
+    mc = run(_mc("hover", runs=3), out=tmp_path / "mc", workers=1)
+    assert len(mc) == 6
+    files = [p.name for p in write_study_report(tmp_path / "mc")]
+    assert files == ["monte-carlo.png", "summary.md"]
+    _not_blank(tmp_path / "mc" / "monte-carlo.png")
+    assert "![monte-carlo.png](monte-carlo.png)" in (tmp_path / "mc" / "summary.md").read_text()
+
+
+def _not_blank(path: Path) -> None:
+    import matplotlib.image
+
+    img = matplotlib.image.imread(path)
+    assert img.shape[0] > 300 and img.shape[1] > 500
+    assert (img[..., :3].std(axis=(0, 1)) > 0.05).all()  # drawn on, not a blank canvas
+
+
+def test_seed_turbulence_gives_each_run_its_realisation() -> None:
+    spec = {"sweep": {"scenario": "turbulence", "runs": 2, "seed": 9,
+                      "seed_turbulence": True}}
+    df = run(spec, workers=1)
+    assert df["rms_position_error_m"][0] != df["rms_position_error_m"][1]
+    by_hand = run({"sweep": {"scenario": "turbulence"},
+                   "factors": {"environment.seed": {"values": [int(df["seed"][1])]}}},
+                  workers=1)
+    assert by_hand["rms_position_error_m"][0] == df["rms_position_error_m"][1]
+    with pytest.raises(SweepError, match="no Dryden turbulence"):
+        load_study({"sweep": {"scenario": "hover", "seed_turbulence": True}})
+
+
+def test_to_xarray_keeps_samples_apart(short_hover: str) -> None:
+    ds = to_xarray(run(_mc(short_hover, runs=3), workers=1))
+    assert dict(ds.sizes) == {"controller.kind": 2, "sample": 3}
+    assert ds["run_id"].sel({"controller.kind": "pid", "sample": 2}).item() == 5
+
+
+def test_a_missing_extra_on_the_command_line_is_one_line(tmp_path: Path) -> None:
+    code = ("import sys; sys.modules['pyarrow'] = None; sys.modules['pyarrow.parquet'] = None\n"
+            "from slungload.cli import main\n"
+            f"sys.exit(main(['sweep', 'mass-robustness', '--out', {str(tmp_path / 'o')!r}]))")
+    res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         timeout=300)
+    assert res.returncode == 2
+    lines = res.stderr.strip().splitlines()
+    assert len(lines) == 1 and 'pip install "slungload[sweep]"' in lines[0]
+    assert not (tmp_path / "o").exists()
+
+
+def test_a_terminal_gets_a_tqdm_bar() -> None:
+    class Terminal(io.StringIO):
+        def isatty(self) -> bool:
+            return True
+
+    out = Terminal()
+    bar = Progress(10, stream=out)
+    bar.update([{"error": None, "event": "slack_cable"}] * 4)
+    bar.close()
+    text = out.getvalue()
+    assert "sweep" in text and "4/10" in text
+    assert "events=4" in text and "errors=0" in text

@@ -8,8 +8,10 @@ from pathlib import Path
 
 from slungload.cli.main import UsageError
 from slungload.report.study_report import write_study_report
-from slungload.sweep import StudyStopped, builtin_studies, load_study, run
+from slungload.sweep import StudyStopped, builtin_studies, load_study
 from slungload.sweep.cluster import dask_executor
+from slungload.sweep.execute import fly
+from slungload.sweep.store import RUNS, StudyFolder
 
 __all__ = ["register", "run_command"]
 
@@ -32,7 +34,8 @@ def register(sub: argparse._SubParsersAction) -> None:
             + ", ".join(builtin_studies()) + ". Runs fly on every local core unless told "
             "otherwise; each chunk of rows is committed as it comes, so a killed study "
             "finishes with --resume. Exit status: 0 done (runs that ended on an event or "
-            "raised are rows of the table), 1 the study stopped before its end, 2 bad input."
+            "raised are rows of the table), 1 the study stopped before its end (130 on "
+            "Ctrl-C), 2 bad input."
         ),
     )
     p.add_argument("spec", metavar="SPEC", help="built-in study name or path of a .toml spec")
@@ -83,20 +86,21 @@ def run_command(args: argparse.Namespace) -> int:
         raise UsageError("--resume and --force: give one (finish the study, or replace it)")
     study = load_study(args.spec)
     out = Path(args.out) if args.out is not None else Path(f"sweep-{_name(args.spec)}")
-    common = dict(out=out, chunk_size=args.chunk_size, resume=args.resume, force=args.force,
-                  progress=not args.quiet)
-    try:
-        if args.scheduler is not None or args.dask_local is not None:
-            with dask_executor(args.scheduler, args.dask_local) as (executor, n, _):
-                table = run(study, executor=executor, workers=n, **common)
-        else:
-            table = run(study, workers=args.workers, **common)
-    except StudyStopped as exc:
-        print(f"slungload: {exc}", file=sys.stderr)
-        return 130 if isinstance(exc.__cause__, KeyboardInterrupt) else 1
-    files = write_study_report(out)
-    events = int(table["event"].notna().sum())
-    errors = int(table["error"].notna().sum())
-    print(f"wrote {out}: {len(table)} runs ({events} ended on an event, {errors} raised); "
-          f"{out / 'runs.parquet'}, " + ", ".join(str(f) for f in files))
+    with StudyFolder(out, study, resume=args.resume, force=args.force) as folder:
+        common = dict(chunk_size=args.chunk_size, progress=not args.quiet, folder=folder)
+        try:
+            if args.scheduler is not None or args.dask_local is not None:
+                with dask_executor(args.scheduler, args.dask_local) as (executor, n, _):
+                    counts = fly(study, folder.write, folder.done(), executor=executor,
+                                 workers=n, **common)
+            else:
+                counts = fly(study, folder.write, folder.done(), workers=args.workers,
+                             **common)
+        except StudyStopped as exc:
+            print(f"slungload: {exc}", file=sys.stderr)
+            return 130 if isinstance(exc.__cause__, KeyboardInterrupt) else 1
+        files = write_study_report(out)
+    print(f"wrote {out}: {study.n_runs} runs ({counts.events} of those flown now ended on an "
+          f"event, {counts.errors} raised); {out / RUNS}, "
+          + ", ".join(str(f) for f in files))
     return 0

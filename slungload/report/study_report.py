@@ -20,7 +20,6 @@ The percentiles are numpy's default (linear interpolation between order statisti
 
 from __future__ import annotations
 
-import json
 import math
 import os
 from pathlib import Path
@@ -34,6 +33,7 @@ from slungload.scenario import load_scenario
 from slungload.shaping.base import sensitivity_curve
 from slungload.shaping.registry import design_from_spec
 from slungload.sweep import Study, load, load_study
+from slungload.sweep.store import REPORT_FILES, read_manifest
 
 __all__ = ["write_study_report", "summary_text", "KEY_METRICS"]
 
@@ -230,14 +230,14 @@ def write_study_report(folder: str | os.PathLike) -> list[Path]:
         The files written (each atomically), ``summary.md`` last.
     """
     folder = Path(folder)
-    df = load(folder)
-    spec = json.loads((folder / "study.json").read_text(encoding="utf-8"))["spec"]
-    study = load_study(spec)
+    study = load_study(read_manifest(folder)["spec"])
+    df = load(folder, columns=[f.name for f in study.factors] + list(KEY_METRICS)
+              + ["event", "error"])  # what it shows: a large study's table stays small
     written = []
-    for name, draw in (("shaper-residual.png", _shaper_figure),
-                       ("monte-carlo.png", _monte_carlo_figure)):
+    summary_name, shaper_name, mc_name = REPORT_FILES
+    for name, draw in ((shaper_name, _shaper_figure), (mc_name, _monte_carlo_figure)):
         if draw(df, study, folder / name):
             written.append(folder / name)
-    summary = folder / "summary.md"
+    summary = folder / summary_name
     write_atomic(summary, summary_text(df, study, [p.name for p in written]))
     return [*written, summary]

@@ -5,7 +5,7 @@
 :func:`load_study` reads a spec (:mod:`slungload.sweep.spec`), :func:`run_specs` gives its
 runs, :func:`run_one` flies one and :func:`run_many` many, here or through any executor
 (:mod:`slungload.sweep.runs`); :mod:`~slungload.sweep.store` keeps the rows on disk,
-:mod:`~slungload.sweep.execute` sends the runs out, :mod:`~slungload.sweep.dask` brings a
+:mod:`~slungload.sweep.execute` sends the runs out, :mod:`~slungload.sweep.cluster` brings a
 Dask cluster.
 """
 

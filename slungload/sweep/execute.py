@@ -4,8 +4,10 @@
 pool on every local core; any :class:`concurrent.futures.Executor`, Dask's
 ``client.get_executor()`` among them, plugs in the same way), and gives the table. With
 ``out`` each chunk's rows are committed to the folder as soon as they come back
-(:class:`~slungload.sweep.store.StudyFolder`), so memory stays flat with the number of
-runs and a killed study resumes (``resume=True``) with no run lost and none repeated.
+(:class:`~slungload.sweep.store.StudyFolder`), so the flight's memory stays flat with the
+number of runs and a killed study resumes (``resume=True``) with no run lost and none
+repeated; the table :func:`run` then returns is read back from the folder. :func:`fly`
+is the same without the table (what ``slungload sweep`` uses).
 
 At most :data:`IN_FLIGHT` chunks per worker are out at a time: enough to keep every
 worker busy, few enough that a study of millions of runs never holds its runs in memory.
@@ -16,7 +18,7 @@ from __future__ import annotations
 import math
 import multiprocessing
 import os
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from concurrent.futures import FIRST_COMPLETED, Executor, Future, ProcessPoolExecutor, wait
 from typing import Any, TextIO
 
@@ -28,12 +30,17 @@ from slungload.sweep.runs import run_chunk, run_spec
 from slungload.sweep.spec import Study, StudyStopped, SweepError, load_study
 from slungload.sweep.store import StudyFolder, frame, load
 
-__all__ = ["run", "local_pool", "default_chunk_size", "IN_FLIGHT", "MAX_CHUNK"]
+__all__ = ["run", "fly", "local_pool", "default_chunk_size", "IN_FLIGHT", "MAX_CHUNK"]
 
 #: Chunks out per worker at a time.
 IN_FLIGHT = 4
 #: The largest chunk a default chunk size makes (runs).
 MAX_CHUNK = 32
+
+
+def _workers(workers: int | None) -> int:
+    """Worker processes: as given (>= 1), or every core."""
+    return (os.cpu_count() or 1) if workers is None else check.integer("workers", workers, 1)
 
 
 def local_pool(workers: int | None = None) -> ProcessPoolExecutor:
@@ -51,7 +58,7 @@ def local_pool(workers: int | None = None) -> ProcessPoolExecutor:
     -------
     concurrent.futures.ProcessPoolExecutor
     """
-    n = (os.cpu_count() or 1) if workers is None else check.integer("workers", workers, 1)
+    n = _workers(workers)
     method = "fork" if "fork" in multiprocessing.get_all_start_methods() else "spawn"
     return ProcessPoolExecutor(max_workers=n, mp_context=multiprocessing.get_context(method))
 
@@ -129,15 +136,58 @@ def run(spec: Any, out: str | os.PathLike | None = None, *, executor: Executor |
     study = spec if isinstance(spec, Study) else load_study(spec)
     if (resume or force) and out is None:
         raise SweepError("resume and force need an output folder (out)")
-    n_workers = ((os.cpu_count() or 1) if workers is None
-                 else check.integer("workers", workers, 1))
-    folder = StudyFolder(out, study, resume=resume, force=force) if out is not None else None
-    done = folder.done() if folder is not None else np.zeros(study.n_runs, dtype=bool)
+    if out is not None:
+        with StudyFolder(out, study, resume=resume, force=force) as folder:
+            fly(study, folder.write, folder.done(), executor=executor, workers=workers,
+                chunk_size=chunk_size, progress=progress, stream=stream, folder=folder)
+        return load(folder.path)
+    rows: list[dict] = []
+    fly(study, rows.extend, executor=executor, workers=workers, chunk_size=chunk_size,
+        progress=progress, stream=stream)
+    kept = {r["run_id"]: r.pop("trajectory") for r in rows if "trajectory" in r}
+    table = frame(rows, study)
+    if kept:
+        table.attrs["trajectories"] = kept
+    return table
+
+
+def fly(study: Study, keep: Callable[[list[dict]], object], done: np.ndarray | None = None,
+        *, executor: Executor | None = None, workers: int | None = None,
+        chunk_size: int | None = None, progress: bool = False, stream: TextIO | None = None,
+        folder: StudyFolder | None = None) -> Progress:
+    """Fly the runs of a study not yet done, handing each chunk's rows to ``keep``.
+
+    What :func:`run` does below the table; memory stays flat with the number of runs when
+    ``keep`` stores the rows away (:meth:`StudyFolder.write`).
+
+    Parameters
+    ----------
+    study : Study
+        The study.
+    keep : callable
+        Takes each chunk's rows as they come back (in any order of chunks).
+    done : ndarray of bool, shape (n_runs,), optional
+        Runs to leave out (default none).
+    executor, workers, chunk_size, progress, stream
+        As for :func:`run`.
+    folder : StudyFolder, optional
+        Where ``keep`` commits the rows, for the message of :class:`StudyStopped`.
+
+    Returns
+    -------
+    Progress
+        The counts: ``done``, ``errors``, ``events``.
+
+    Raises
+    ------
+    StudyStopped
+        With ``folder``, if the study stopped before its end.
+    """
+    n_workers = _workers(workers)
+    done = np.zeros(study.n_runs, dtype=bool) if done is None else done
     pending = np.flatnonzero(~done)
     size = (default_chunk_size(pending.size, n_workers) if chunk_size is None
             else check.integer("chunk_size", chunk_size, 1))
-    rows: list[dict] = []
-    keep = folder.write if folder is not None else rows.extend
     bar = Progress(study.n_runs, int(done.sum()), stream=stream, enabled=progress)
     own = None
     if executor is None and n_workers > 1 and pending.size > 1:
@@ -165,13 +215,7 @@ def run(spec: Any, out: str | os.PathLike | None = None, *, executor: Executor |
         bar.close()
         if own is not None:
             own.shutdown()
-    if folder is not None:
-        return load(folder.path)
-    kept = {r["run_id"]: r.pop("trajectory") for r in rows if "trajectory" in r}
-    table = frame(rows, study)
-    if kept:
-        table.attrs["trajectories"] = kept
-    return table
+    return bar
 
 
 def _send(executor: Executor, chunks: Iterator[list], window: int, keep: Any,

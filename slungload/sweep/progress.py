@@ -13,6 +13,8 @@ import sys
 import time
 from typing import Any, TextIO
 
+from slungload import validation as check
+
 __all__ = ["Progress", "INTERVAL"]
 
 #: Seconds between plain progress lines.
@@ -33,7 +35,7 @@ class Progress:
     enabled : bool
         Show nothing if False (the counts are still kept).
     interval : float
-        Seconds between plain lines (s, > 0).
+        Seconds between plain lines (s, >= 0; 0 writes one per chunk).
     """
 
     def __init__(self, total: int, done: int = 0, stream: TextIO | None = None,
@@ -43,7 +45,7 @@ class Progress:
         self._start_done = done
         self._stream = sys.stderr if stream is None else stream
         self._enabled = enabled
-        self._interval = interval
+        self._interval = check.nonnegative("interval", interval, "s")
         self._t0 = self._last = time.monotonic()
         self._bar: Any = None
         if enabled and getattr(self._stream, "isatty", lambda: False)():

@@ -45,6 +45,8 @@ class RunSpec:
         The run's id in its study.
     keep : bool
         Whether its row carries the full trajectory (``trajectory``).
+    seed_turbulence : bool
+        Whether the scenario's Dryden turbulence is seeded by ``seed``.
     """
 
     scenario: str
@@ -52,6 +54,7 @@ class RunSpec:
     seed: int = 0
     run_id: int = 0
     keep: bool = False
+    seed_turbulence: bool = False
 
 
 def run_specs(study: Study) -> list[RunSpec]:
@@ -84,7 +87,8 @@ def run_spec(study: Study, run_id: int) -> RunSpec:
     RunSpec
     """
     return RunSpec(study.scenario, tuple(study.values(run_id).items()),
-                   run_seed(study.seed, run_id), run_id, study.kept(run_id))
+                   run_seed(study.seed, run_id), run_id, study.kept(run_id),
+                   study.seed_turbulence)
 
 
 @functools.lru_cache(maxsize=16)
@@ -123,10 +127,12 @@ def _fly(spec: RunSpec) -> SimResult:
         gains_arg: Any = table
     else:
         gains_arg = None
-    if "shaper.design_cable_length" in values:
-        spec_kind = shaper if shaper is not None else (sc.shaper or {}).get("kind")
-        if spec_kind is None or spec_kind == "none":
-            raise ValueError("shaper.design_cable_length: the run has no shaper to design")
+    if spec.seed_turbulence:
+        env = with_environment(env, "environment.seed", spec.seed)
+    spec_kind = shaper if shaper is not None else (sc.shaper or {}).get("kind")
+    if ("shaper.design_cable_length" in values and spec_kind is not None
+            and check.name_key(spec_kind) != "none"):
+        # (a run with no shaper has nothing to design: the unshaped reference of the cell)
         damping = (sc.shaper or {}).get("damping", 0.0)
         shaper = design_from_spec(spec_kind, cable_length=values["shaper.design_cable_length"],
                                   damping=damping, g=pc.g)

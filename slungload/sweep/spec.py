@@ -42,8 +42,12 @@ The factors a run can set, by name (:data:`FACTORS`):
   a vector (``environment.wind.0.velocity.0``). The field must be in the scenario's table.
 
 ``[sweep] keep`` keeps the full trajectories of some runs: ``"every 100"`` (runs 0, 100,
-...) or a list of run ids; default none, only the metrics. A relative ``scenario`` path is
-read from the spec file's folder. :func:`load_study` also takes a built-in study's name
+...) or a list of run ids; default none, only the metrics. ``[sweep] seed_turbulence =
+true`` seeds every Dryden turbulence of each run with the run's ``seed`` (a Monte Carlo
+over realisations); by default each run keeps the scenario's seeds (the same gusts for
+every run, so that only the varied factors differ). A relative ``scenario`` path is read
+from the spec file's folder (else from the working folder), and recorded as an absolute
+one. :func:`load_study` also takes a built-in study's name
 (:func:`builtin_studies`).
 
 Everything in a spec is data: nothing is evaluated.
@@ -66,7 +70,7 @@ import numpy as np
 from slungload import validation as check
 from slungload.control import registry as controllers
 from slungload.params import UNITS, Params
-from slungload.scenario import Scenario, ScenarioError, load_scenario
+from slungload.scenario import Scenario, ScenarioError, builtin_scenarios, load_scenario
 
 __all__ = ["SweepError", "StudyStopped", "Factor", "Study", "FACTORS", "GRID_KINDS",
            "DISTRIBUTION_KINDS", "load_study", "run_seed", "builtin_studies",
@@ -194,7 +198,10 @@ class Study:
     keep : tuple
         ``()`` (keep no trajectory), ``("every", n)`` or ``("ids", frozenset)``.
     spec : dict
-        The spec as given (what a results folder records).
+        The spec as given, with scenario files as absolute paths (what a results folder
+        records).
+    seed_turbulence : bool
+        Whether each run's Dryden turbulence is seeded by the run's seed.
     """
 
     scenario: str
@@ -203,6 +210,7 @@ class Study:
     seed: int
     keep: tuple = ()
     spec: dict = field(default_factory=dict, compare=False, repr=False)
+    seed_turbulence: bool = False
 
     def kept(self, run_id: int) -> bool:
         """Whether run ``run_id`` keeps its full trajectory (``[sweep] keep``).
@@ -439,6 +447,27 @@ def with_environment(env: dict, name: str, value: Any) -> dict:
     return out
 
 
+def _resolve(name: str, folder: Path | None) -> str:
+    """A scenario as a study records it: a built-in name, or a file's absolute path (a
+    relative one read from the spec file's folder if it is there, else the working one)."""
+    if check.name_key(name) in builtin_scenarios():
+        return name
+    if folder is not None and (folder / name).is_file():
+        return str((folder / name).resolve())
+    return str(Path(name).resolve()) if Path(name).is_file() else name
+
+
+def _plain(value: Any) -> Any:
+    """A spec's value as JSON can hold it (numpy scalars become Python numbers)."""
+    if isinstance(value, dict):
+        return {str(k): _plain(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_plain(v) for v in value]
+    if isinstance(value, np.generic):
+        return value.item()
+    return value
+
+
 def _keep(src: str, keep: Any) -> tuple:
     if keep is None:
         return ()
@@ -501,16 +530,19 @@ def load_study(spec: str | Path | dict) -> Study:
     head = data.get("sweep")
     if not isinstance(head, dict) or "scenario" not in head:
         raise SweepError(f"{src}: [sweep] scenario is required (a built-in name or a file)")
-    unknown = set(head) - {"scenario", "runs", "seed", "keep"}
+    unknown = set(head) - {"scenario", "runs", "seed", "keep", "seed_turbulence"}
     if unknown:
         raise SweepError(f"{src}: [sweep] unknown key {sorted(unknown)[0]!r}; allowed are "
-                         "scenario, runs, seed, keep")
+                         "scenario, runs, seed, keep, seed_turbulence")
     scenario = head["scenario"]
     if not isinstance(scenario, str):
         raise SweepError(f"{src}: [sweep] scenario = {check.show(scenario, 40)}: must be a "
                          "name or a path")
-    if folder is not None and (folder / scenario).is_file():
-        scenario = str(folder / scenario)  # a relative path is the spec file's neighbour
+    scenario = _resolve(scenario, folder)
+    seed_turbulence = head.get("seed_turbulence", False)
+    if not isinstance(seed_turbulence, bool):
+        raise SweepError(f"{src}: [sweep] seed_turbulence = {check.show(seed_turbulence, 40)}"
+                         ": must be true or false")
     try:
         base = load_scenario(scenario)
     except ScenarioError as exc:
@@ -522,8 +554,7 @@ def load_study(spec: str | Path | dict) -> Study:
     scenarios = [base]
     for i, f in enumerate(factors):
         if f.name == "scenario":
-            names = [str(folder / v) if folder is not None and (folder / v).is_file() else v
-                     for v in f.args]
+            names = [_resolve(v, folder) for v in f.args]
             factors = factors[:i] + (Factor(f.name, f.kind, tuple(names)),) + factors[i + 1:]
             for v in names:
                 try:
@@ -536,6 +567,14 @@ def load_study(spec: str | Path | dict) -> Study:
                 wrong = _env_target(sc, f.name)
                 if wrong:
                     raise _err(f.name, f"{sc.name}: {wrong}")
+    if seed_turbulence:
+        if any(f.name == "environment.seed" for f in factors):
+            raise SweepError(f"{src}: [sweep] seed_turbulence and the factor environment.seed"
+                             ": give one (the run's seed, or the factor's)")
+        for sc in scenarios:
+            if _env_target(sc, "environment.seed"):
+                raise SweepError(f"{src}: [sweep] seed_turbulence: {sc.name}: the scenario "
+                                 "has no Dryden turbulence to seed")
     drawn = any(not f.is_grid for f in factors)
     runs = head.get("runs", None)
     if runs is None:
@@ -551,8 +590,11 @@ def load_study(spec: str | Path | dict) -> Study:
         raise SweepError(f"{src}: [sweep] seed = {check.show(seed, 40)}: must be an integer "
                          ">= 0")
     study = Study(scenario=scenario, factors=factors, runs=int(runs), seed=int(seed),
-                  keep=_keep(src, head.get("keep")),
-                  spec={"sweep": {**head, "scenario": scenario}, "factors": table})
+                  keep=_keep(src, head.get("keep")), seed_turbulence=seed_turbulence,
+                  spec=_plain({"sweep": {**head, "scenario": scenario},
+                               "factors": {**table, **{f.name: {f.kind: list(f.args)}
+                                                       for f in factors
+                                                       if f.name == "scenario"}}}))
     if study.n_runs > MAX_RUNS:
         raise SweepError(f"{src}: the study makes {study.n_runs} runs, more than {MAX_RUNS}")
     if study.keep and study.keep[0] == "ids" and max(study.keep[1], default=0) >= study.n_runs:

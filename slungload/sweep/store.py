@@ -10,10 +10,14 @@
 Every file is written under a hidden temporary name in its folder and renamed into place
 when complete, so each part is committed atomically: a study killed at any instant leaves
 whole parts and, at worst, a hidden temporary file (ignored by Parquet readers and
-removed on resume). The runs done are the ids in the parts, so ``--resume`` flies exactly
-the others; each row depends on its run alone (its seed comes from the study's seed and its
-id), so the table of a resumed study equals an uninterrupted one's, row for row, once
-sorted by ``run_id`` (:func:`load` sorts).
+removed when the folder is opened again). The runs done are the ids in the parts, so
+``--resume`` flies exactly the others; each row depends on its run alone (its seed comes
+from the study's seed and its id), so the table of a resumed study equals an
+uninterrupted one's, row for row, once sorted by ``run_id`` (:func:`load` sorts and
+refuses a table with a run twice). ``study.json`` records the SHA-256 of every scenario
+file the study flies: a resume with a changed file is refused. A writer holds an
+exclusive lock on ``DIR/.lock`` (``fcntl.flock``), so two processes never write one study.
+``force`` removes only the files this package writes there, never others.
 
 The table's columns have fixed types, whatever the rows of a part: ``run_id``, ``seed``
 (int64), each factor's (float64, int64 for ``environment.seed``, string for a name), each
@@ -40,17 +44,21 @@ from slungload.results import METRIC_KINDS, check_folder, replace_atomically, wr
 from slungload.scenario import scenario_text
 from slungload.sweep.spec import Study, SweepError, load_study
 
-__all__ = ["StudyFolder", "columns", "schema", "frame", "load", "to_xarray", "FORMAT"]
+__all__ = ["StudyFolder", "columns", "schema", "frame", "load", "to_xarray", "read_manifest",
+           "FORMAT", "MANIFEST", "RUNS", "REPORT_FILES"]
 
 #: The folder's layout version (in study.json).
 FORMAT = 1
 MANIFEST = "study.json"
 RUNS = "runs.parquet"
 TRAJECTORIES = "trajectories"
+LOCK = ".lock"
+#: What the report layer writes beside the table (replaced with it by ``force``).
+REPORT_FILES = ("summary.md", "shaper-residual.png", "monte-carlo.png")
 _PART = re.compile(r"part-(\d{9})-(\d{9})\.parquet")
 _KEPT = re.compile(r"run-\d{9}\.npz")
-#: What the report layer writes beside the table (removed with the table by ``force``).
-REPORT_FILES = re.compile(r"summary\.md|[\w-]+\.png")
+#: The hidden temporary file of a name written through replace_atomically.
+_TEMP = re.compile(r"\.(.+)\.[^.]+\.tmp")
 
 
 def _pa() -> Any:
@@ -94,15 +102,72 @@ def schema(study: Study) -> Any:
     return pa.schema([(name, types[kind]) for name, kind in columns(study)])
 
 
-def _digest(scenario: str) -> str:
-    return sha256(scenario_text(scenario).encode("utf-8")).hexdigest()
+def _digests(study: Study) -> dict:
+    """SHA-256 of the TOML text of every scenario the study can fly."""
+    names = [study.scenario] + [v for f in study.factors if f.name == "scenario"
+                                for v in f.args]
+    return {n: sha256(scenario_text(n).encode("utf-8")).hexdigest()
+            for n in dict.fromkeys(names)}
 
 
 def _manifest(study: Study, digest: bool = True) -> dict:
     return {"format": FORMAT, "spec": study.spec,
-            "scenario_sha256": _digest(study.scenario) if digest else None,
+            "scenario_sha256": _digests(study) if digest else None,
             "n_runs": study.n_runs, "runs_per_cell": study.runs,
             "grid": [f.name for f in study.factors if f.is_grid]}
+
+
+def read_manifest(folder: str | os.PathLike) -> dict:
+    """The ``study.json`` of a study's folder.
+
+    Parameters
+    ----------
+    folder : str or os.PathLike
+        The study's folder.
+
+    Returns
+    -------
+    dict
+        ``format``, ``spec``, ``scenario_sha256``, ``n_runs``, ``runs_per_cell``, ``grid``.
+
+    Raises
+    ------
+    SweepError
+        If there is none, or it is not a study's (one line naming the file).
+    """
+    path = Path(folder) / MANIFEST
+    shown = check.show(str(path), 240)
+    if not path.is_file():
+        raise SweepError(f"{check.show(str(folder), 240)}: not a study's folder (no "
+                         f"{MANIFEST})")
+    try:
+        info = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+        raise SweepError(f"{shown}: cannot be read as a study's record ({exc})") from None
+    keys = ("format", "spec", "n_runs", "runs_per_cell", "grid")
+    if not isinstance(info, dict) or any(k not in info for k in keys):
+        raise SweepError(f"{shown}: not a study's record (it needs " + ", ".join(keys) + ")")
+    if info["format"] != FORMAT:
+        raise SweepError(f"{shown}: format {check.show(info['format'])}; this version reads "
+                         f"format {FORMAT}")
+    return info
+
+
+def _parts(folder: Path) -> list[Path]:
+    runs = folder / RUNS
+    return sorted(p for p in runs.iterdir() if _PART.fullmatch(p.name)) if runs.is_dir() \
+        else []
+
+
+def _ours(folder: Path, p: Path) -> bool:
+    """Whether ``p`` in a study's folder is a file this package writes there."""
+    if p.parent == folder / RUNS:
+        return bool(_PART.fullmatch(p.name) or _TEMP.fullmatch(p.name))
+    if p.parent == folder / TRAJECTORIES:
+        return bool(_KEPT.fullmatch(p.name) or _TEMP.fullmatch(p.name))
+    m = _TEMP.fullmatch(p.name)
+    return p.name in (*REPORT_FILES, MANIFEST, LOCK) or bool(
+        m and m.group(1) in (*REPORT_FILES, MANIFEST))
 
 
 def _same_json(a: Any, b: Any) -> bool:
@@ -112,6 +177,10 @@ def _same_json(a: Any, b: Any) -> bool:
 class StudyFolder:
     """The results folder of one study, opened to write (or to add to, on resume).
 
+    While it is open it holds an exclusive lock on ``DIR/.lock``: a second writer is
+    refused, so no run is flown twice. Close it (or use it as a context manager) to
+    release the lock; the process's end releases it too.
+
     Parameters
     ----------
     path : str or os.PathLike
@@ -119,58 +188,119 @@ class StudyFolder:
     study : Study
         The study it holds.
     resume : bool
-        Add to the runs a killed study left there (the same study: same spec, same
-        scenario file).
+        Add to the runs a killed study left there (the same study: the same spec, the
+        same scenario files).
     force : bool
-        Replace the table, the kept trajectories and the summary of a study there.
+        Replace the table, the kept trajectories and the summary of a study there (only
+        the files this package writes).
 
     Raises
     ------
     SweepError
         One line: the folder holds another study, or one already (say ``resume`` or
-        ``force``), or it holds files that are not a study's (never deleted).
+        ``force``), holds files that are not a study's (never deleted), or another
+        process is writing it.
     """
 
     def __init__(self, path: str | os.PathLike, study: Study, *, resume: bool = False,
                  force: bool = False) -> None:
         self.path = check_folder(path, (MANIFEST,))
+        if (self.path / RUNS).exists() and not (self.path / RUNS).is_dir():
+            raise SweepError(f"output folder {check.show(str(self.path), 240)}: {RUNS} there "
+                             "is a file, not a study's table")
         self.study = study
         self._schema = schema(study)
+        self._lock: Any = None
         shown = check.show(str(self.path), 240)
-        manifest = self.path / MANIFEST
-        want = _manifest(study)
-        if manifest.is_file():
-            have = json.loads(manifest.read_text(encoding="utf-8"))
-            if force:
-                self._clear()
-            elif not resume:
-                raise SweepError(f"output folder {shown}: holds a study already "
-                                 f"({self.done().sum()} of {have.get('n_runs')} runs done); "
-                                 "resume it (--resume) or start again (--force)")
-            elif not _same_json(have, want):
-                what = ("its scenario file has changed" if _same_json(
-                    have.get("spec"), want["spec"]) else "its spec differs")
-                raise SweepError(f"output folder {shown}: holds another study ({what}); "
-                                 "give another folder, or --force to start again")
-        else:
+        want = json.dumps(_manifest(study), indent=2) + "\n"  # before anything is made
+        have = read_manifest(self.path) if (self.path / MANIFEST).is_file() else None
+        if have is None:
             if resume:
                 raise SweepError(f"output folder {shown}: no study to resume (no {MANIFEST})")
-            if self.path.is_dir() and any(self.path.iterdir()):
+            if self.path.is_dir() and not self._only_ours():
                 raise SweepError(f"output folder {shown}: not empty and holds no study (no "
                                  f"{MANIFEST}); give a new or empty folder")
-        (self.path / RUNS).mkdir(parents=True, exist_ok=True)
-        for p in (self.path / RUNS).iterdir():  # what a killed writer left
-            if p.name.startswith(".") and p.name.endswith(".tmp"):
-                p.unlink()
-        write_atomic(manifest, json.dumps(want, indent=2) + "\n")
-
-    def _clear(self) -> None:
-        runs, kept = self.path / RUNS, self.path / TRAJECTORIES
-        for folder, names in ((runs, _PART), (kept, _KEPT), (self.path, REPORT_FILES)):
-            if folder.is_dir():
-                for p in folder.iterdir():
-                    if names.fullmatch(p.name) or p.name.endswith(".tmp"):
+        elif not force:
+            if not resume:
+                raise SweepError(f"output folder {shown}: holds a study already "
+                                 f"({self.done().sum()} of {have['n_runs']} runs done); "
+                                 "resume it (--resume) or start again (--force)")
+            if not _same_json(have, json.loads(want)):
+                what = ("a scenario file has changed since" if _same_json(
+                    have["spec"], study.spec) else "its spec differs")
+                raise SweepError(f"output folder {shown}: holds another study ({what}); "
+                                 "give another folder, or --force to start again")
+        created = not self.path.exists()
+        try:
+            self.path.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            raise SweepError(f"output folder {shown}: cannot create it ({exc.strerror})") \
+                from None
+        try:
+            self._take_lock()
+            if have is not None and force:
+                self._clear(keep_temp=False)
+            self._clear(keep_temp=True)  # what a killed writer left: temporary files
+            write_atomic(self.path / MANIFEST, want)
+            (self.path / RUNS).mkdir(exist_ok=True)
+        except BaseException:
+            self.close()
+            if created:  # leave no trace of a folder this call made
+                for p in self.path.iterdir():
+                    if _ours(self.path, p) and p.is_file():
                         p.unlink()
+                for p in (self.path / RUNS, self.path):
+                    try:
+                        p.rmdir()
+                    except OSError:
+                        pass
+            raise
+
+    def _only_ours(self) -> bool:
+        """Whether the folder holds nothing but an opened study's leftovers (a lock, an
+        empty table folder): a study killed before its record was written."""
+        for p in self.path.iterdir():
+            if p.name == LOCK:
+                continue
+            if p.name == RUNS and p.is_dir() and not any(p.iterdir()):
+                continue
+            return False
+        return True
+
+    def _take_lock(self) -> None:
+        import fcntl
+
+        self._lock = open(self.path / LOCK, "a")  # noqa: SIM115 - held while open
+        try:
+            fcntl.flock(self._lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            self._lock.close()
+            self._lock = None
+            raise SweepError(f"output folder {check.show(str(self.path), 240)}: another "
+                             "process is writing this study") from None
+
+    def close(self) -> None:
+        """Release the folder's lock."""
+        if self._lock is not None:
+            self._lock.close()
+            self._lock = None
+
+    def __enter__(self) -> StudyFolder:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    def _clear(self, keep_temp: bool) -> None:
+        """Remove the temporary files (``keep_temp``) or every file of ours but the lock."""
+        for folder in (self.path / RUNS, self.path / TRAJECTORIES, self.path):
+            if not folder.is_dir():
+                continue
+            for p in folder.iterdir():
+                if not p.is_file() or not _ours(self.path, p) or p.name == LOCK:
+                    continue
+                if _TEMP.fullmatch(p.name) or not keep_temp:
+                    p.unlink()
 
     def parts(self) -> list[Path]:
         """The committed parts, sorted by name.
@@ -179,9 +309,7 @@ class StudyFolder:
         -------
         list of Path
         """
-        runs = self.path / RUNS
-        return sorted(p for p in runs.iterdir() if _PART.fullmatch(p.name)) \
-            if runs.is_dir() else []
+        return _parts(self.path)
 
     def done(self) -> np.ndarray:
         """Which runs are in the table.
@@ -204,9 +332,18 @@ class StudyFolder:
         ----------
         rows : list of dict
             Rows of :func:`~slungload.sweep.runs.run_one`, each run not yet in the table.
+
+        Raises
+        ------
+        SweepError
+            If the folder is not open for writing (closed), or a part of these runs
+            exists already.
         """
         if not rows:
             return
+        if self._lock is None:
+            raise SweepError(f"output folder {check.show(str(self.path), 240)}: closed; "
+                             "open it again to write")
         pq = check.require("pyarrow.parquet", "sweep", "a study's results table")
         pa = _pa()
         for row in rows:
@@ -216,7 +353,7 @@ class StudyFolder:
         ids = [r["run_id"] for r in rows]
         table = pa.Table.from_pylist(rows, schema=self._schema)
         path = self.path / RUNS / f"part-{min(ids):09d}-{max(ids):09d}.parquet"
-        if path.exists():
+        if path.exists():  # the lock makes this the only writer
             raise SweepError(f"{path.name}: exists already; runs would be repeated")
         replace_atomically(path, lambda tmp: pq.write_table(table, tmp))
 
@@ -258,7 +395,8 @@ def frame(rows: list[dict], study: Study) -> Any:
     return _frame(table, _manifest(study, digest=False))
 
 
-def load(path: str | os.PathLike, partial: bool = False) -> Any:
+def load(path: str | os.PathLike, partial: bool = False,
+         columns: list[str] | None = None) -> Any:
     """The results table of a study's folder.
 
     Parameters
@@ -268,6 +406,8 @@ def load(path: str | os.PathLike, partial: bool = False) -> Any:
     partial : bool
         Give the rows of an unfinished study too (default: refuse it, saying how to
         finish it).
+    columns : list of str, optional
+        Read only these columns (``run_id`` always), to keep a large study's table small.
 
     Returns
     -------
@@ -284,19 +424,25 @@ def load(path: str | os.PathLike, partial: bool = False) -> Any:
     pq = check.require("pyarrow.parquet", "sweep", "a study's results table")
     folder = Path(path)
     shown = check.show(str(folder), 240)
-    manifest = folder / MANIFEST
-    if not manifest.is_file():
-        raise SweepError(f"{shown}: not a study's folder (no {MANIFEST})")
-    info = json.loads(manifest.read_text(encoding="utf-8"))
-    runs = folder / RUNS
-    parts = sorted(p for p in runs.iterdir() if _PART.fullmatch(p.name)) if runs.is_dir() \
-        else []
+    info = read_manifest(folder)
+    parts = _parts(folder)
+    wanted = None if columns is None else ["run_id", *[c for c in columns if c != "run_id"]]
     if parts:
-        table = pq.ParquetDataset(parts).read()
+        table = pq.ParquetDataset(parts).read(columns=wanted)
     else:
         table = schema(load_study(info["spec"])).empty_table()
-    if table.num_rows < info["n_runs"] and not partial:
-        raise SweepError(f"{shown}: the study is unfinished ({table.num_rows} of "
+        table = table if wanted is None else table.select(wanted)
+    ids = table.column("run_id").to_numpy()
+    unique = np.unique(ids)
+    if unique.size != ids.size:
+        raise SweepError(f"{shown}: run {int(ids[np.argmax(np.bincount(ids))])} is in the "
+                         "table more than once; the folder was written by two processes at "
+                         "once: fly the study again (--force)")
+    if unique.size and (unique[0] < 0 or unique[-1] >= info["n_runs"]):
+        raise SweepError(f"{shown}: run ids beyond [0, {info['n_runs']}): not this study's "
+                         "table")
+    if ids.size < info["n_runs"] and not partial:
+        raise SweepError(f"{shown}: the study is unfinished ({ids.size} of "
                          f"{info['n_runs']} runs); finish it with: slungload sweep SPEC --out "
                          f"{shown} --resume")
     return _frame(table, info)
@@ -315,6 +461,13 @@ def to_xarray(results: Any) -> Any:
     xarray.Dataset
         Dimensions: the grid factors (coordinates: their levels) and, with more than one
         run per cell, ``sample`` (0 to runs - 1); every other column a variable.
+
+    Raises
+    ------
+    SweepError
+        For a folder that holds no finished study (:func:`load`).
+    MissingExtra
+        Without xarray installed.
     """
     xr = check.require("xarray", "sweep", "to_xarray")
     del xr  # pandas' to_xarray imports it; required here for the message
