@@ -149,10 +149,14 @@ def test_run_scenario_takes_a_plain_function(params):
 
 
 def test_run_scenario_names_what_a_controller_may_be():
-    with pytest.raises(ScenarioError, match=r"controller = 5: allowed are a name \(mba, pid\), "
+    from slungload.control.registry import CONTROLLERS
+
+    names = ", ".join(CONTROLLERS)  # every registered one, in order
+    assert names.startswith("mba, pid")
+    with pytest.raises(ScenarioError, match=rf"controller = 5: allowed are a name \({names}\), "
                                             "a Controller, a function"):
         run_scenario("hover", controller=5)
-    with pytest.raises(ScenarioError, match=r"^controller = 'lqr2': allowed are mba, pid"):
+    with pytest.raises(ScenarioError, match=rf"^controller = 'lqr2': allowed are {names}"):
         run_scenario("hover", controller="lqr2")
 
 

@@ -49,6 +49,8 @@ _I_BETA = (BETA, BETA_DOT)  # the swing in the x-z plane
 PLANES = {"x-z": ("beta", _I_BETA), "y-z": ("alpha", _I_ALPHA)}
 
 _FIXED_POINT_TOL = 1e-9  # largest |x_{k+1} - x_k| accepted at the equilibrium
+#: Least share of a swing mode's squared eigenvector on the cable angles and rates.
+SWING_SHARE = 0.2
 _MARGINAL_TOL = 1e-9  # | |z| - 1 | below this: marginal (round-off of the Jacobian)
 _DEGENERATE_TOL = 1e-6  # |z_i - z_j| below this: one repeated eigenvalue
 
@@ -315,7 +317,9 @@ class ClosedLoopModes:
         The swing in a plane is the oscillatory mode (Im z > 0: one of its conjugate pair)
         with the largest share of its squared eigenvector on that plane's cable angle and
         rate (alpha for the y-z plane, beta for the x-z plane), provided the cable angles
-        of both planes hold most of it (share > 1/2). At hover the two planes are
+        of both planes hold a fifth of it at least (:data:`SWING_SHARE`; a controller that
+        damps the swing moves the quadrotor with the load, and the quadrotor's velocity
+        and attitude then hold much of the mode). At hover the two planes are
         symmetric, so the two swings share one repeated eigenvalue;
         :func:`closed_loop_modes` has already chosen its eigenvectors one per plane.
 
@@ -328,7 +332,8 @@ class ClosedLoopModes:
         V = self.eigenvectors
         cable = self.share(list(_I_ALPHA) + list(_I_BETA))
         cand = [k for k in range(V.shape[1])
-                if self.z[k].imag > 0.0 and np.isfinite(self.s[k]) and cable[k] > 0.5]
+                if self.z[k].imag > 0.0 and np.isfinite(self.s[k])
+                and cable[k] > SWING_SHARE]
         out: dict[str, SwingMode] = {}
         for plane, (angle, idx) in PLANES.items():
             other = _I_ALPHA if plane == "x-z" else _I_BETA

@@ -71,7 +71,8 @@ G_MAX_TILT, G_FZ_MIN, G_U1_MAX, G_RATE_LIMIT, G_ACCEL_LIMIT = 12, 13, 14, 15, 16
 # Layout of the memory cstate.
 C_PHI_D, C_THETA_D, C_PRIMED, C_PHI_D_RATE, C_THETA_D_RATE, C_RATES_PRIMED = range(6)
 
-__all__ = ["ModelBasedController", "MBAGains", "mba_update", "attitude_setpoint", "wrap_angle"]
+__all__ = ["ModelBasedController", "MBAGains", "mba_update", "mba_command", "position_accel",
+           "cable_motion", "attitude_setpoint", "wrap_angle"]
 
 
 @njit(cache=True, error_model="numpy")
@@ -133,6 +134,58 @@ def attitude_setpoint(Fx: float, Fy: float, Fz: float, psi_d: float,
 
 
 @njit(cache=True, error_model="numpy", inline="always")
+def position_accel(y: np.ndarray, ref: np.ndarray, gains: np.ndarray) -> tuple:
+    """The position loop (eq. 26): the commanded acceleration of the quadrotor.
+
+    Parameters
+    ----------
+    y : ndarray, shape (16,)
+        Measured state.
+    ref : ndarray, shape (12,)
+        Packed reference sample.
+    gains : ndarray
+        Layout of :meth:`MBAGains.to_array` (indices ``G_*``).
+
+    Returns
+    -------
+    tuple of 3 floats
+        ``a_c = p_ddot_d + Kp e + Kd e_dot`` (m/s^2), world frame.
+    """
+    acx = (ref[R_ACC] + gains[G_KP_POS] * (ref[R_POS] - y[X])
+           + gains[G_KD_POS] * (ref[R_VEL] - y[VX]))
+    acy = (ref[R_ACC + 1] + gains[G_KP_POS + 1] * (ref[R_POS + 1] - y[Y])
+           + gains[G_KD_POS + 1] * (ref[R_VEL + 1] - y[VY]))
+    acz = (ref[R_ACC + 2] + gains[G_KP_POS + 2] * (ref[R_POS + 2] - y[Z])
+           + gains[G_KD_POS + 2] * (ref[R_VEL + 2] - y[VZ]))
+    return acx, acy, acz
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def cable_motion(y: np.ndarray) -> tuple:
+    """The measured cable direction n (from the load up to the quadrotor) and its rate.
+
+    Parameters
+    ----------
+    y : ndarray, shape (16,)
+        Measured state.
+
+    Returns
+    -------
+    tuple of 6 floats
+        ``(n_x, n_y, n_z, dn_x/dt, dn_y/dt, dn_z/dt)`` (unitless, 1/s).
+    """
+    ca, sa = math.cos(y[ALPHA]), math.sin(y[ALPHA])
+    cb, sb = math.cos(y[BETA]), math.sin(y[BETA])
+    nx, ny, nz = cable_direction_sc(ca, sa, cb, sb)
+    Jn = cable_jacobian_sc(ca, sa, cb, sb)
+    alphad, betad = y[ALPHA_DOT], y[BETA_DOT]
+    ndx = Jn[0] * alphad + Jn[3] * betad
+    ndy = Jn[1] * alphad + Jn[4] * betad
+    ndz = Jn[2] * alphad + Jn[5] * betad
+    return nx, ny, nz, ndx, ndy, ndz
+
+
+@njit(cache=True, error_model="numpy", inline="always")
 def mba_update(t: float, y: np.ndarray, ref: np.ndarray, gains: np.ndarray,
                cstate: np.ndarray, pm: np.ndarray, dt: float, U: np.ndarray) -> None:
     """One step of the model-based controller (compiled).
@@ -156,28 +209,48 @@ def mba_update(t: float, y: np.ndarray, ref: np.ndarray, gains: np.ndarray,
     U : ndarray, shape (4,)
         Output command: thrust (N) and body torques (N m).
     """
+    acx, acy, acz = position_accel(y, ref, gains)
+    nx, ny, nz, ndx, ndy, ndz = cable_motion(y)
+    mba_command(y, ref, gains, cstate, pm, dt, acx, acy, acz, nx, ny, nz, ndx, ndy, ndz, U)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def mba_command(y: np.ndarray, ref: np.ndarray, gains: np.ndarray, cstate: np.ndarray,
+                pm: np.ndarray, dt: float, acx: float, acy: float, acz: float, nx: float,
+                ny: float, nz: float, ndx: float, ndy: float, ndz: float,
+                U: np.ndarray) -> None:
+    """The MBA's command for a commanded acceleration: the translational model with the
+    cable's pull (eq. 27), the attitude set-points and the computed-torque attitude loop
+    (eq. 28).
+
+    Parameters
+    ----------
+    y : ndarray, shape (16,)
+        Measured state.
+    ref : ndarray, shape (12,)
+        Packed reference sample.
+    gains : ndarray
+        Layout of :meth:`MBAGains.to_array` (indices ``G_*``).
+    cstate : ndarray
+        Memory (:func:`mba_update`); its first 6 entries are used.
+    pm : ndarray
+        The controller's model parameters (``Params.to_array()``).
+    dt : float
+        Control period (s).
+    acx, acy, acz : float
+        Commanded acceleration of the quadrotor (m/s^2).
+    nx, ny, nz, ndx, ndy, ndz : float
+        Cable direction and its rate (:func:`cable_motion`).
+    U : ndarray, shape (4,)
+        Output command: thrust (N) and body torques (N m).
+    """
     m, mL, r, g = pm[I_M], pm[I_ML], pm[I_R], pm[I_G]
     kl, kr = pm[I_KL], pm[I_KR]
     Jx, Jy, Jz = pm[I_JX], pm[I_JY], pm[I_JZ]
-    phi, theta, alpha, beta = y[PHI], y[THETA], y[ALPHA], y[BETA]
+    phi, theta = y[PHI], y[THETA]
     phid, thetad, psid = y[PHI_DOT], y[THETA_DOT], y[PSI_DOT]
-    alphad, betad = y[ALPHA_DOT], y[BETA_DOT]
-
-    # ---- position loop: commanded acceleration of the quadrotor
-    acx = (ref[R_ACC] + gains[G_KP_POS] * (ref[R_POS] - y[X])
-           + gains[G_KD_POS] * (ref[R_VEL] - y[VX]))
-    acy = (ref[R_ACC + 1] + gains[G_KP_POS + 1] * (ref[R_POS + 1] - y[Y])
-           + gains[G_KD_POS + 1] * (ref[R_VEL + 1] - y[VY]))
-    acz = (ref[R_ACC + 2] + gains[G_KP_POS + 2] * (ref[R_POS + 2] - y[Z])
-           + gains[G_KD_POS + 2] * (ref[R_VEL + 2] - y[VZ]))
 
     # ---- translational model: the force that gives a_c, the cable's pull included
-    ca, sa, cb, sb = math.cos(alpha), math.sin(alpha), math.cos(beta), math.sin(beta)
-    nx, ny, nz = cable_direction_sc(ca, sa, cb, sb)
-    Jn = cable_jacobian_sc(ca, sa, cb, sb)
-    ndx = Jn[0] * alphad + Jn[3] * betad
-    ndy = Jn[1] * alphad + Jn[4] * betad
-    ndz = Jn[2] * alphad + Jn[5] * betad
     Tc = mL * (nx * acx + ny * acy + nz * (acz + g) + r * (ndx * ndx + ndy * ndy + ndz * ndz))
     if Tc < 0.0:
         Tc = 0.0  # a cable only pulls

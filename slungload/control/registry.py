@@ -34,6 +34,7 @@ __all__ = ["CONTROLLERS", "COMPILED", "controller_class", "make_controller", "ma
 CONTROLLERS: dict[str, type[CompiledLoopController]] = load_classes({
     "mba": "slungload.control.model_based:ModelBasedController",
     "pid": "slungload.control.pid:PIDController",
+    "swing_damping": "slungload.control.swing_damping:SwingDampingController",
 })
 
 #: Every compiled kind, in code order (code = position).

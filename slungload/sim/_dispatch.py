@@ -12,6 +12,7 @@ from numba import njit
 from slungload.control.model_based import mba_update as _controller_1
 from slungload.control.open_loop import schedule_update as _controller_0
 from slungload.control.pid import pid_update as _controller_2
+from slungload.control.swing_damping import swing_damping_update as _controller_3
 from slungload.models.lagrange import lagrange_derivative as _model_1
 from slungload.models.newton_euler import ne_derivative as _model_0
 from slungload.models.winch import lagrange_winch_derivative as _model_3
@@ -22,7 +23,7 @@ __all__ = ["MODEL_NAMES", "CONTROLLER_NAMES", "model_derivative", "controller_up
 #: Model names by code.
 MODEL_NAMES = ('newton_euler', 'lagrange', 'newton_euler_winch', 'lagrange_winch')
 #: Compiled controller names by code.
-CONTROLLER_NAMES = ('open_loop', 'mba', 'pid')
+CONTROLLER_NAMES = ('open_loop', 'mba', 'pid', 'swing_damping')
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -50,6 +51,8 @@ def controller_update(kind: int, t: float, y: np.ndarray, ref: np.ndarray, gains
         _controller_1(t, y, ref, gains, cstate, pm, dt, U)
     elif kind == 2:  # pid
         _controller_2(t, y, ref, gains, cstate, pm, dt, U)
+    elif kind == 3:  # swing_damping
+        _controller_3(t, y, ref, gains, cstate, pm, dt, U)
     else:
         for i in range(4):
             U[i] = math.nan

@@ -1,0 +1,104 @@
+"""The swing-damping MBA (slungload.control.swing_damping).
+
+Physics checks: the linearised closed loop's modes (every one decaying, the swing damped
+to at least 0.3 where the paper's MBA leaves it undamped), a load released at 20 deg
+swinging below 2 deg within three pendulum periods, and, with its swing gains at zero,
+the paper's MBA float for float (the two share one code path).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import slungload as sl
+from slungload.analysis import closed_loop_modes, swing_gains
+from slungload.control.registry import CONTROLLERS
+from slungload.control.swing_damping import SwingDampingController, SwingDampingGains
+
+P = sl.Params.sadr2014()
+PERIOD = 2 * math.pi * math.sqrt(P.cable_length / P.g)  # 2.006 s
+
+
+def test_registered_and_the_tuned_gains_are_the_placed_ones() -> None:
+    assert CONTROLLERS["swing_damping"] is SwingDampingController
+    c, k = swing_gains()
+    tuned = SwingDampingGains()
+    assert (tuned.swing_rate_gain, tuned.swing_angle_gain) == (round(c, 2), round(k, 2))
+    # the placed polynomial's roots: the swing pair at sqrt(g / r) with zeta = 0.5
+    w2 = P.g / P.cable_length
+    roots = np.roots([1.0, 4.0 + c, w2 + 4.0 + k, 4.0 * w2, 4.0 * w2])
+    swing = roots[np.argmin(np.abs(np.abs(roots) - math.sqrt(w2)))]
+    assert abs(swing) == pytest.approx(math.sqrt(w2), rel=1e-9)
+    assert -swing.real / abs(swing) == pytest.approx(0.5, rel=1e-9)
+    with pytest.raises(ValueError, match="would not be damped"):
+        swing_gains(kd=0.5, zeta=0.9)
+
+
+def test_every_mode_decays_and_the_swing_is_damped() -> None:
+    cm = closed_loop_modes(P, "swing_damping")
+    assert cm.is_asymptotically_stable and cm.max_real_s < 0.0
+    swings = cm.swing_modes()
+    assert set(swings) == {"x-z", "y-z"}
+    assert all(m.damping >= 0.3 for m in swings.values())
+    # the paper's MBA: the same frequency region, no damping at all
+    mba = closed_loop_modes(P, "mba").swing_modes()
+    assert all(abs(m.damping) < 1e-3 for m in mba.values())
+
+
+def _released(controller: str, swing_deg: float = 20.0) -> sl.SimResult:
+    sc = sl.load_scenario("hover")
+    sc = dataclasses.replace(sc, initial={**sc.initial, "alpha": math.radians(swing_deg)})
+    return sl.run_scenario(sc, controller=controller, duration=8.0)
+
+
+def test_a_load_released_at_20_deg_is_calmed_within_three_periods() -> None:
+    assert 3 * PERIOD == pytest.approx(6.02, abs=0.01)
+    damped = _released("swing_damping")
+    late = damped.t >= 6.0
+    assert damped.completed and damped.swing_deg[late].max() < 2.0
+    mba = _released("mba")
+    # undamped in the linearisation; at 20 deg it keeps over 90 % of its swing (18.95 deg)
+    assert mba.swing_deg[late].max() > 18.0
+
+
+def test_with_zero_swing_gains_it_is_the_mba_float_for_float() -> None:
+    g = SwingDampingGains(swing_rate_gain=0.0, swing_angle_gain=0.0)
+    here = sl.run_scenario("line_curve_line", controller=SwingDampingController(P, g))
+    mba = sl.run_scenario("line_curve_line", controller="mba")
+    assert np.array_equal(here.state, mba.state) and np.array_equal(here.U, mba.U)
+
+
+def test_the_circle_is_tracked_as_closely_as_the_readme_says() -> None:
+    res = sl.run_scenario("circle", controller="swing_damping")
+    mba = sl.run_scenario("circle", controller="mba")
+    assert res.completed and res.rms_error_over(20.0) < 0.002
+    assert res.rms_error_over(20.0) < mba.rms_error_over(20.0) + 1e-3
+
+
+def test_gains_from_toml_and_bad_gains_are_one_line(tmp_path: Path) -> None:
+    text = sl.scenario.scenario_text("hover").replace(
+        'kind = "mba"', 'kind = "swing_damping"') + "\n"
+    assert 'kind = "swing_damping"' in text
+    good = tmp_path / "good.toml"
+    good.write_text(text.replace('gains = "tuned"', 'gains = { swing_rate_gain = 1.5 }'),
+                    encoding="utf-8")
+    res = sl.run_scenario(str(good), duration=0.5)
+    assert res.info["gains"]["swing_rate_gain"] == 1.5 and res.controller == "swing_damping"
+    for bad, needle in [("gains = { swing_rate_gain = -1.0 }", "swing_rate_gain = -1.0"),
+                        ('gains = "paper"', "paper"),
+                        ("gains = { swing_rate_gain = nan }", "swing_rate_gain")]:
+        path = tmp_path / "bad.toml"
+        path.write_text(text.replace('gains = "tuned"', bad), encoding="utf-8")
+        out = subprocess.run([sys.executable, "-m", "slungload", "run", str(path), "--out",
+                              str(tmp_path / "o")], capture_output=True, text=True,
+                             timeout=300)
+        assert out.returncode == 2 and needle in out.stderr, out.stderr
+        assert len(out.stderr.strip().splitlines()) == 1
+        assert not (tmp_path / "o").exists()
