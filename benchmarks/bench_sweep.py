@@ -4,14 +4,16 @@
 For each N (default 10, 100, 1000; ``--runs`` to choose, e.g. ``--runs 10000``) and each
 way of flying (one process; the local pool of every core; a Dask ``LocalCluster`` of as
 many worker processes, if Dask is installed), the wall time of the whole study with rows
-kept in memory, its median over ``--repeats`` repeats (the pool and the cluster are
-started before the clock, as a user's would be for many studies; each is warmed by one
-small study first). Reports flights per second, simulated seconds per wall second, the
+kept in memory, its median over ``--repeats`` repeats, the ways taking turns within each
+repeat so that a drift of the machine's speed hits them alike (the pool and the cluster
+are started before the clock, as a user's would be for many studies; each is warmed by
+one small study first). Reports flights per second, simulated seconds per wall second, the
 cost per run against N, the pool's speed-up over one process, Dask's time against the
 pool's, and the ratio to the target of 6,500 simulated seconds per wall second (10,000
 squares in 60 s). Checks that every way gives the same table.
 
-Run: ``python benchmarks/bench_sweep.py`` (about 3 minutes on 2 cores).
+Run: ``python benchmarks/bench_sweep.py`` (about 15 minutes on 2 cores; the tables are
+flown once more first, to check them).
 """
 
 from __future__ import annotations
@@ -20,11 +22,10 @@ import argparse
 import os
 import statistics
 import sys
-import time
 
 sys.path.insert(0, os.path.dirname(__file__))
 
-from _common import machine  # noqa: E402
+from _common import alternated_times, machine  # noqa: E402
 
 import slungload as sl  # noqa: E402
 from slungload.sweep.execute import local_pool  # noqa: E402
@@ -36,15 +37,6 @@ TARGET = 6500.0  # simulated s per wall s
 def spec(n: int) -> dict:
     return {"sweep": {"scenario": "square", "runs": n, "seed": 1},
             "factors": {"params.m_load": {"uniform": [0.21, 0.39]}}}
-
-
-def _time(fn, repeats: int) -> tuple[float, object]:
-    times, out = [], None
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        out = fn()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times), out
 
 
 def main() -> None:
@@ -74,19 +66,21 @@ def main() -> None:
     results: dict = {}
     try:
         for n in args.runs:
-            tables = {}
-            for name, fly in ways.items():
-                if name == "one process" and n > 1000:
-                    continue  # an hour of one core proves nothing the smaller N do not
-                t, tables[name] = _time(lambda fly=fly, n=n: fly(n), args.repeats)
+            fns = {name: (lambda fly=fly, n=n: fly(n)) for name, fly in ways.items()
+                   if not (name == "one process" and n > 1000)}  # an hour of one core
+            tables = {name: fn() for name, fn in fns.items()}  # also checks the tables
+            first = next(iter(tables.values()))
+            for name, table in tables.items():
+                assert table.equals(first), f"{name} gave another table"
+            times = alternated_times(fns, args.repeats)
+            for name, ts in times.items():
+                t = statistics.median(ts)
                 results[(n, name)] = t
                 rate = n * SIM_SECONDS / t
                 print(f"N = {n:6d}  {name:28s} {t:8.2f} s  {n / t:7.1f} flights/s  "
                       f"{rate:7.0f} sim s/s  {1e3 * t / n:6.1f} ms/run  "
-                      f"{rate / TARGET:5.2f} of the target", flush=True)
-            first = next(iter(tables.values()))
-            for name, table in tables.items():
-                assert table.equals(first), f"{name} gave another table"
+                      f"{rate / TARGET:5.2f} of the target  (runs: "
+                      + ", ".join(f"{x:.2f}" for x in ts) + ")", flush=True)
             one, pooled = results.get((n, "one process")), results[(n, f"pool of {workers}")]
             if one:
                 print(f"           pool speed-up over one process: {one / pooled:.2f}")

@@ -39,7 +39,7 @@ from slungload.trajectories.base import R_POS, R_YAW
 __all__ = ["SimResult", "Event", "event_from_code", "write_atomic", "write_files", "check_folder",
            "replace_atomically",
            "EVENT_NONE",
-           "CSV_COLUMNS", "csv_columns", "METRIC_KINDS"]
+           "CSV_COLUMNS", "csv_columns", "METRIC_KINDS", "SETTLED_SWING_DEG"]
 
 #: Rows of trajectory.csv formatted at a time (bounds the memory a long run's file needs).
 _CSV_CHUNK = 100_000
@@ -79,7 +79,11 @@ METRIC_KINDS = {
     "max_tilt_deg": "float", "min_tension_N": "float", "slack_time_s": "float",
     "slack_phases": "int", "cable": "str", "duration_s": "float", "rest_time_s": "float",
     "completed": "bool", "event": "event", "model": "str", "controller": "str",
+    "rms_load_position_error_m": "float", "swing_settle_time_s": "float",
 }
+
+#: The swing (deg) below which the load counts as settled (``swing_settle_time_s``).
+SETTLED_SWING_DEG = 1.0
 
 
 def write_atomic(path: str | os.PathLike, text: str) -> None:
@@ -290,6 +294,9 @@ class SimResult:
         Number of times the cable went slack.
     switches : int
         Number of mode switches (all of them, logged or not).
+    disturbed_until : float
+        Until when (s) a transient disturbance acted (a gust, a force, an impulse); 0 if
+        none did (:attr:`slungload.environment.Disturbance.transient_until`).
     """
 
     t: np.ndarray
@@ -314,6 +321,7 @@ class SimResult:
     slack_time: float = 0.0
     slack_phases: int = 0
     switches: int = 0
+    disturbed_until: float = 0.0
 
     # ------------------------------------------------------------------ views
     @property
@@ -426,7 +434,13 @@ class SimResult:
             if it never does), ``max_tilt_deg``, ``min_tension_N``, ``slack_time_s``
             (total time the cable was slack, s), ``slack_phases`` (how many times it went
             slack), ``cable`` (the cable model), ``duration_s``, ``completed`` and
-            ``event``.
+            ``event``; ``rms_load_position_error_m`` (RMS distance of the load from the
+            point one nominal cable length below the reference, where it hangs when the
+            quadrotor holds the reference, m), ``swing_settle_time_s`` (from the later of
+            the reference's rest and the end of the last transient disturbance, the time
+            after which the swing stays below :data:`SETTLED_SWING_DEG`, s; 0 if it
+            already is; None if it is still above at the end, or the reference never
+            rests).
         """
         reach_tolerance = check.positive("reach_tolerance", reach_tolerance, "m")
         settle_time = check.nonnegative("settle_time", settle_time, "s")
@@ -468,7 +482,26 @@ class SimResult:
             "event": None if self.event is None else self.event.to_dict(),
             "model": self.model,
             "controller": self.controller,
+            "rms_load_position_error_m": self._rms_load_error() if n else None,
+            "swing_settle_time_s": self._settle_time(sw) if n else None,
         }
+
+    def _rms_load_error(self) -> float | None:
+        below = self.ref_pos.copy()
+        below[:, 2] -= self.params.cable_length
+        return _f(np.sqrt(np.mean(np.sum((self.load_position - below) ** 2, axis=1))))
+
+    def _settle_time(self, swing_deg: np.ndarray) -> float | None:
+        start = max(self.rest_time, self.disturbed_until)
+        if not math.isfinite(start) or self.t[-1] < start - 1e-12:
+            return None
+        after = self.t >= start - 1e-12
+        above = np.nonzero(after & (swing_deg >= SETTLED_SWING_DEG))[0]
+        if above.size == 0:
+            return 0.0
+        if above[-1] + 1 >= self.t.size:
+            return None  # still swinging at the end
+        return _f(max(0.0, self.t[above[-1] + 1] - start))
 
     # ------------------------------------------------------------------ files
     def table(self, rows: np.ndarray | slice | None = None) -> np.ndarray:

@@ -32,7 +32,11 @@ environment element (a disturbance) must do:
 3. Hold each row over one control period, as the command is held: the simulator
    samples at ``t_k = k dt`` and integrates over ``[t_k, t_k + dt)`` with ``d_k``
    (:func:`row_at`; an array of one row is held over the whole run).
-4. Register in :mod:`slungload.environment.registry` (one line: name -> ``"module:Class"``); copy
+4. Say until when it acts as a transient, :attr:`Disturbance.transient_until` (s): the
+   end of a gust or a force, the instant of an impulse; 0 for a steady element (a constant
+   wind, stationary turbulence), the default. The swing's settle time is counted from the
+   later of that and the reference's rest (:meth:`slungload.SimResult.metrics`).
+5. Register in :mod:`slungload.environment.registry` (one line: name -> ``"module:Class"``); copy
    :mod:`slungload.environment.template` to start.
 
 Wired: :func:`slungload.simulate` takes ``disturbances`` and sums their rows; the
@@ -68,6 +72,11 @@ class Disturbance:
 
     #: Short name, as a scenario file gives it.
     name: str = "disturbance"
+
+    @property
+    def transient_until(self) -> float:
+        """Until when it acts as a transient (s): 0 for a steady element (the default)."""
+        return 0.0
 
     def sample(self, t: np.ndarray) -> np.ndarray:
         """This element's contribution to the external-input rows.

@@ -40,6 +40,11 @@ class Impulse(Disturbance):
 
     name = "impulse"
 
+    @property
+    def transient_until(self) -> float:
+        """The impulse's instant, ``at`` (s)."""
+        return self.at
+
     def __init__(self, impulse: object, at: float = 0.0, target: str = "load") -> None:
         self.impulse = check.as_vector("impulse", impulse, 3)
         self.at = check.nonnegative("at", at, "s")
@@ -85,6 +90,11 @@ class ForcePulse(Disturbance):
     """
 
     name = "force"
+
+    @property
+    def transient_until(self) -> float:
+        """The force's end, ``at + duration`` (s)."""
+        return self.at + self.duration
 
     def __init__(self, force: object, at: float = 0.0, duration: float = 0.1,
                  target: str = "load") -> None:

@@ -67,6 +67,11 @@ class Gust(Disturbance):
 
     name = "gust"
 
+    @property
+    def transient_until(self) -> float:
+        """The gust's end, ``start + length`` (s)."""
+        return self.start + self.length
+
     def __init__(self, amplitude: object, start: float = 0.0, length: float = 1.0) -> None:
         self.amplitude = check.as_vector("amplitude", amplitude, 3)
         self.start = check.nonnegative("start", start, "s")

@@ -88,15 +88,23 @@ def initial_state(params: Params, position: np.ndarray, yaw: float = 0.0) -> np.
     return y
 
 
-def _rows(disturbances: object, t: np.ndarray) -> np.ndarray:
-    """The external-input rows of the run: the disturbances' sum, or one zero row held."""
+def _items(disturbances: object) -> list[Disturbance]:
+    """The disturbances as a list (empty for None), checked."""
     if disturbances is None:
-        return zero_rows(1)  # a calm run: one row of zeros, held (slungload.environment)
+        return []
     items = [disturbances] if isinstance(disturbances, Disturbance) else disturbances
     if not isinstance(items, list | tuple) or not all(
             isinstance(x, Disturbance) for x in items):
         raise ValueError(f"disturbances = {check.show(disturbances)}: expected a Disturbance "
                          "or a list of them (slungload.environment)")
+    return list(items)
+
+
+def _rows(disturbances: object, t: np.ndarray) -> np.ndarray:
+    """The external-input rows of the run: the disturbances' sum, or one zero row held."""
+    if disturbances is None:
+        return zero_rows(1)  # a calm run: one row of zeros, held (slungload.environment)
+    items = _items(disturbances)
     rows = zero_rows(t.size) if items else zero_rows(1)
     for x in items:
         add = np.asarray(x.sample(t), dtype=float)
@@ -339,6 +347,8 @@ def simulate(
         controller=ctrl.name,
         dt=dt,
         rest_time=float(reference.rest_time),
+        disturbed_until=max((float(x.transient_until) for x in _items(disturbances)),
+                            default=0.0),
         event=event,
         layout=mdl.layout,
         load=out_L[:n_rec],

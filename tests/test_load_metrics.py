@@ -1,0 +1,76 @@
+"""The load-tracking and swing-recovery metrics: ``rms_load_position_error_m`` and
+``swing_settle_time_s`` (slungload.results), and when a disturbance ends.
+
+Expected values: the hover offset of a controller with a wrong load model (the closed form
+of tests/test_plant_and_belief.py), and the crossing time of an exponentially decaying
+swing, ln(A / 1 deg) / lambda.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+import slungload as sl
+from slungload.models.state import ALPHA
+from slungload.results import SETTLED_SWING_DEG, SimResult
+
+G = 9.80665
+P = sl.Params.sadr2014()
+
+
+def test_the_load_hangs_below_the_reference_and_follows_the_hover_offset() -> None:
+    exact = sl.run_scenario("hover", duration=5.0).metrics()
+    assert exact["rms_load_position_error_m"] < 1e-9  # it hangs one cable length below
+    light = P.replace(m_load=0.24)
+    res = sl.run_scenario("hover", params=light, duration=30.0)
+    kp = res.info["gains"]["kp_pos"][2]
+    offset = G * (P.m_load - light.m_load) / (kp * (P.m + P.m_load))
+    below = res.ref_pos[-1] - [0.0, 0.0, P.cable_length]
+    assert np.linalg.norm(res.load_position[-1] - below) == pytest.approx(offset, rel=1e-6)
+    assert 0.0 < res.metrics()["rms_load_position_error_m"] <= offset * (1 + 1e-9)
+
+
+def _decaying(amplitude_deg: float, rate: float, rest: float, until: float,
+              end: float = 10.0) -> SimResult:
+    t = np.arange(0.0, end + 1e-9, 1e-3)
+    state = np.zeros((t.size, 16))
+    state[:, 2] = 2.0
+    state[:, ALPHA] = math.radians(amplitude_deg) * np.exp(-rate * t)
+    ref = np.zeros((t.size, 12))
+    ref[:, 2] = 2.0
+    return SimResult(t=t, state=state, U_cmd=np.zeros((t.size, 4)), U=np.zeros((t.size, 4)),
+                     tension=np.full(t.size, 3.0), reference=ref, params=P, model="m",
+                     controller="c", dt=1e-3, rest_time=rest, disturbed_until=until)
+
+
+def test_settle_time_of_an_exponentially_decaying_swing() -> None:
+    cross = math.log(20.0 / SETTLED_SWING_DEG) / 1.5  # 1.997 s
+    for rest, until in ((0.0, 0.0), (0.5, 1.2), (1.2, 0.5)):
+        got = _decaying(20.0, 1.5, rest, until).metrics()["swing_settle_time_s"]
+        start = max(rest, until)
+        assert cross - start <= got <= cross - start + 1e-3 + 1e-12
+    assert _decaying(20.0, 1.5, 3.0, 0.0).metrics()["swing_settle_time_s"] == 0.0
+    assert _decaying(20.0, 0.1, 0.0, 0.0).metrics()["swing_settle_time_s"] is None
+    assert _decaying(20.0, 1.5, math.inf, 0.0).metrics()["swing_settle_time_s"] is None
+    assert _decaying(20.0, 1.5, 0.0, 12.0).metrics()["swing_settle_time_s"] is None
+
+
+def test_when_disturbances_end() -> None:
+    env = sl.environment
+    assert sl.run_scenario("kick", duration=2.0).disturbed_until == 1.0
+    gust = sl.load_scenario("gust").environment_spec["environment"]["wind"]
+    assert sl.run_scenario("gust", duration=1.0).disturbed_until == gust["start"] + gust["length"]
+    assert env.ForcePulse([1.0, 0, 0], at=2.0, duration=0.5).transient_until == 2.5
+    assert env.ConstantWind([3.0, 0, 0]).transient_until == 0.0
+    assert env.Dryden("light", altitude=10.0).transient_until == 0.0  # stationary
+    assert sl.run_scenario("hover", duration=1.0).disturbed_until == 0.0
+
+
+def test_the_swing_damping_mba_settles_after_a_kick_and_the_mba_does_not() -> None:
+    damped = sl.run_scenario("kick", controller="swing_damping").metrics()
+    mba = sl.run_scenario("kick", controller="mba").metrics()
+    assert damped["swing_settle_time_s"] is not None and damped["swing_settle_time_s"] < 3.0
+    assert mba["swing_settle_time_s"] is None  # undamped: still above 1 deg at 15 s
