@@ -436,11 +436,13 @@ class SimResult:
             slack), ``cable`` (the cable model), ``duration_s``, ``completed`` and
             ``event``; ``rms_load_position_error_m`` (RMS distance of the load from the
             point one nominal cable length below the reference, where it hangs when the
-            quadrotor holds the reference, m), ``swing_settle_time_s`` (from the later of
+            quadrotor hovers there; while the reference accelerates the load trails that
+            point by design, and that counts too, m), ``swing_settle_time_s`` (from the later of
             the reference's rest and the end of the last transient disturbance, the time
-            after which the swing stays below :data:`SETTLED_SWING_DEG`, s; 0 if it
-            already is; None if it is still above at the end, or the reference never
-            rests).
+            after which the swing stays below :data:`SETTLED_SWING_DEG`, s, seen on the
+            recorded samples; 0 if it already is; None unless the run completed and
+            stayed below for at least one pendulum period 2 pi sqrt(r / g) before its
+            end, or if the reference never rests).
         """
         reach_tolerance = check.positive("reach_tolerance", reach_tolerance, "m")
         settle_time = check.nonnegative("settle_time", settle_time, "s")
@@ -495,13 +497,15 @@ class SimResult:
         start = max(self.rest_time, self.disturbed_until)
         if not math.isfinite(start) or self.t[-1] < start - 1e-12:
             return None
+        if not self.completed:
+            return None  # stopped by an event: what came after is unknown
         after = self.t >= start - 1e-12
         above = np.nonzero(after & (swing_deg >= SETTLED_SWING_DEG))[0]
-        if above.size == 0:
-            return 0.0
-        if above[-1] + 1 >= self.t.size:
-            return None  # still swinging at the end
-        return _f(max(0.0, self.t[above[-1] + 1] - start))
+        settled = start if above.size == 0 else (
+            self.t[above[-1] + 1] if above[-1] + 1 < self.t.size else math.inf)
+        if self.t[-1] - settled < self.swing_period - 1e-12:
+            return None  # not seen calm for a whole pendulum period (a swing passes 0 too)
+        return _f(max(0.0, settled - start))
 
     # ------------------------------------------------------------------ files
     def table(self, rows: np.ndarray | slice | None = None) -> np.ndarray:

@@ -126,7 +126,7 @@ class Scenario:
     trajectory_spec : dict
         The ``[trajectory]`` table.
     controller : str
-        ``"mba"`` or ``"pid"``.
+        A registered controller's name (``"mba"``, ``"pid"``, ``"swing_damping"``, ...).
     gains : str or dict
         Preset name or gain table.
     shaper : dict or None

@@ -56,6 +56,24 @@ def test_settle_time_of_an_exponentially_decaying_swing() -> None:
     assert _decaying(20.0, 0.1, 0.0, 0.0).metrics()["swing_settle_time_s"] is None
     assert _decaying(20.0, 1.5, math.inf, 0.0).metrics()["swing_settle_time_s"] is None
     assert _decaying(20.0, 1.5, 0.0, 12.0).metrics()["swing_settle_time_s"] is None
+    # calm for less than a pendulum period before the end: not known to have settled
+    assert _decaying(20.0, 1.5, 0.0, 0.0, end=cross + 1.0).metrics()[
+        "swing_settle_time_s"] is None
+
+
+def test_an_undamped_swing_passing_zero_at_the_end_has_not_settled() -> None:
+    """|alpha| = A |cos(w t)| is below 1 deg near every zero: ending there is no settling."""
+    res = _decaying(10.0, 0.0, 0.0, 0.0, end=10.0)
+    w = math.sqrt(P.g / P.cable_length)
+    end = (2 * 9 + 1) * math.pi / (2 * w)  # a zero of the cosine, 9.53 s
+    t = np.arange(0.0, end + 1e-12, 1e-3)
+    state = res.state[:t.size].copy()
+    state[:, ALPHA] = math.radians(10.0) * np.cos(w * t)
+    res = SimResult(t=t, state=state, U_cmd=res.U_cmd[:t.size], U=res.U[:t.size],
+                    tension=res.tension[:t.size], reference=res.reference[:t.size], params=P,
+                    model="m", controller="c", dt=1e-3, rest_time=0.0)
+    assert res.swing_deg[-1] < SETTLED_SWING_DEG  # it does end below 1 deg
+    assert res.metrics()["swing_settle_time_s"] is None
 
 
 def test_when_disturbances_end() -> None:

@@ -18,27 +18,45 @@ import numpy as np
 import pytest
 
 import slungload as sl
-from slungload.analysis import closed_loop_modes, swing_gains
+from slungload.analysis import closed_loop_modes
 from slungload.control.registry import CONTROLLERS
-from slungload.control.swing_damping import SwingDampingController, SwingDampingGains
+from slungload.control.swing_damping import (
+    SwingDampingController,
+    SwingDampingGains,
+    swing_gains,
+)
 
 P = sl.Params.sadr2014()
 PERIOD = 2 * math.pi * math.sqrt(P.cable_length / P.g)  # 2.006 s
 
 
-def test_registered_and_the_tuned_gains_are_the_placed_ones() -> None:
+def test_registered_and_the_gains_place_the_swing_pair() -> None:
     assert CONTROLLERS["swing_damping"] is SwingDampingController
     c, k = swing_gains()
-    tuned = SwingDampingGains()
-    assert (tuned.swing_rate_gain, tuned.swing_angle_gain) == (round(c, 2), round(k, 2))
-    # the placed polynomial's roots: the swing pair at sqrt(g / r) with zeta = 0.5
-    w2 = P.g / P.cable_length
-    roots = np.roots([1.0, 4.0 + c, w2 + 4.0 + k, 4.0 * w2, 4.0 * w2])
+    assert tuple(SwingDampingGains().to_array(P)[17:19]) == (c, k)
+    # the eigenvalues of the linear model x'' = a, d'' = -w^2 d - a,
+    # a = -Kp x - Kd x' + c d' + k d (state x, x', d, d'), not the polynomial
+    w2, kp, kd = P.g / P.cable_length, 4.0, 4.0
+    A = np.array([[0, 1, 0, 0], [-kp, -kd, k, c], [0, 0, 0, 1], [kp, kd, -w2 - k, -c]])
+    roots = np.linalg.eigvals(A)
     swing = roots[np.argmin(np.abs(np.abs(roots) - math.sqrt(w2)))]
     assert abs(swing) == pytest.approx(math.sqrt(w2), rel=1e-9)
     assert -swing.real / abs(swing) == pytest.approx(0.5, rel=1e-9)
+    assert np.all(roots.real < 0)
     with pytest.raises(ValueError, match="would not be damped"):
         swing_gains(kd=0.5, zeta=0.9)
+
+
+def test_the_gains_are_placed_for_the_controllers_own_cable() -> None:
+    short = P.replace(cable_length=0.5)
+    c, k = swing_gains(short)
+    assert tuple(SwingDampingGains().to_array(short)[17:19]) == (c, k) != swing_gains(P)
+    cm = closed_loop_modes(short, "swing_damping")
+    swing = cm.swing_modes()["x-z"]
+    assert swing.frequency == pytest.approx(math.sqrt(short.g / 0.5), rel=0.02)
+    assert swing.damping == pytest.approx(0.5, abs=0.05)
+    given = SwingDampingGains(swing_rate_gain=1.0, swing_angle_gain=2.0)
+    assert tuple(given.to_array(short)[17:19]) == (1.0, 2.0)
 
 
 def test_every_mode_decays_and_the_swing_is_damped() -> None:
@@ -46,7 +64,9 @@ def test_every_mode_decays_and_the_swing_is_damped() -> None:
     assert cm.is_asymptotically_stable and cm.max_real_s < 0.0
     swings = cm.swing_modes()
     assert set(swings) == {"x-z", "y-z"}
-    assert all(m.damping >= 0.3 for m in swings.values())
+    for m in swings.values():  # the placed pair, on the full sampled loop
+        assert m.frequency == pytest.approx(math.sqrt(P.g / P.cable_length), rel=0.02)
+        assert m.damping == pytest.approx(0.5, abs=0.05) and m.damping >= 0.3
     # the paper's MBA: the same frequency region, no damping at all
     mba = closed_loop_modes(P, "mba").swing_modes()
     assert all(abs(m.damping) < 1e-3 for m in mba.values())
@@ -93,7 +113,10 @@ def test_gains_from_toml_and_bad_gains_are_one_line(tmp_path: Path) -> None:
     assert res.info["gains"]["swing_rate_gain"] == 1.5 and res.controller == "swing_damping"
     for bad, needle in [("gains = { swing_rate_gain = -1.0 }", "swing_rate_gain = -1.0"),
                         ('gains = "paper"', "paper"),
-                        ("gains = { swing_rate_gain = nan }", "swing_rate_gain")]:
+                        ("gains = { swing_rate_gain = nan }", "swing_rate_gain"),
+                        ("gains = { swing_damping_ratio = 1.5 }", "swing_damping_ratio"),
+                        ("gains = { swing_damping_ratio = 0.95, kd_pos = 0.5 }",
+                         "cannot be placed")]:
         path = tmp_path / "bad.toml"
         path.write_text(text.replace('gains = "tuned"', bad), encoding="utf-8")
         out = subprocess.run([sys.executable, "-m", "slungload", "run", str(path), "--out",

@@ -3,9 +3,7 @@
 - :mod:`slungload.analysis.closed_loop`: the sampled closed loop as a one-period map;
 - :mod:`slungload.analysis.modes`: its modes at a hover and the load's swing mode;
 - :mod:`slungload.analysis.poles`: the loops' designed poles in closed form;
-- :mod:`slungload.analysis.modes_report`: the Markdown report of ``slungload modes``;
-- :mod:`slungload.analysis.swing_design`: the swing-damping MBA's gains, placed on the
-  pendulum and the position loop, checked on the linearised closed loop.
+- :mod:`slungload.analysis.modes_report`: the Markdown report of ``slungload modes``.
 """
 
 from slungload.analysis.closed_loop import STATE_NAMES, closed_loop_step
@@ -19,8 +17,6 @@ from slungload.analysis.modes import (
 )
 from slungload.analysis.modes_report import report
 from slungload.analysis.poles import loop_poles
-from slungload.analysis.swing_design import swing_gains
 
 __all__ = ["PLANES", "STATE_NAMES", "ClosedLoopModes", "Mode", "SwingMode",
-           "closed_loop_modes", "closed_loop_step", "loop_poles", "report", "swing_mode",
-           "swing_gains"]
+           "closed_loop_modes", "closed_loop_step", "loop_poles", "report", "swing_mode"]

@@ -20,10 +20,13 @@ small angles, ``d_ddot = -(g / r) d - a``; with ``a = c d_dot + k d`` it becomes
 ``c / (2 sqrt(g / r + k))``. The position loop pulls the other way, so the gains are
 placed on the pendulum coupled to the position loop (both gains are needed: the rate
 alone barely damps it, as the position loop pulls the quadrotor back), and checked on the
-full linearised closed loop (:mod:`slungload.analysis.modes`):
-:func:`slungload.analysis.swing_design.swing_gains` gives the tuned preset's gains. On
-a steady manoeuvre the load hangs at ``n_eq`` and the feedback vanishes, so tracking is
-the MBA's.
+full linearised closed loop (:mod:`slungload.analysis.modes`). By default the gains are
+placed for the controller's own model and position gains (:func:`swing_gains`), so a
+different cable or position loop keeps the swing's damping. On a steady manoeuvre the
+load hangs at ``n_eq`` and the feedback vanishes, so tracking is the MBA's; but a steady
+force the controller does not know (a steady wind on the load's drag) holds the load off
+``n_eq``, and the angle term then holds the quadrotor off its reference, by about
+``k d / Kp`` (a load pushed 0.18 m downwind by a 7.7 m/s wind gives about 0.4 m).
 
 Everything else (the cable-force model, the attitude loop, the limits) is the MBA's
 (:mod:`slungload.control.model_based`, :func:`~slungload.control.model_based.mba_command`).
@@ -37,6 +40,8 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
+from slungload import validation as check
+from slungload.control.gains import GainError
 from slungload.control.model_based import (
     MBAGains,
     ModelBasedController,
@@ -47,7 +52,11 @@ from slungload.control.model_based import (
 from slungload.params import I_G, I_R, Params
 from slungload.trajectories.base import R_ACC
 
-__all__ = ["SwingDampingGains", "SwingDampingController", "swing_damping_update"]
+__all__ = ["SwingDampingGains", "SwingDampingController", "swing_damping_update",
+           "swing_gains", "TARGET_DAMPING"]
+
+#: The swing mode's damping ratio the gains are placed at by default.
+TARGET_DAMPING = 0.5
 
 # Layout of SwingDampingGains.to_array: the MBA's 17 entries, then these.
 G_SWING_RATE, G_SWING_ANGLE, G_SWING_REF_RATE = 17, 18, 19
@@ -103,6 +112,76 @@ def swing_damping_update(t: float, y: np.ndarray, ref: np.ndarray, gains: np.nda
     mba_command(y, ref, gains, cstate, pm, dt, acx, acy, acz, nx, ny, nz, ndx, ndy, ndz, U)
 
 
+def swing_gains(params: Params | None = None, kp: float = 4.0, kd: float = 4.0,
+                zeta: float = TARGET_DAMPING) -> tuple[float, float]:
+    """The swing feedback gains that place the swing mode: pole placement at a hover.
+
+    At a hover the MBA makes the quadrotor's acceleration what it commands (its model
+    compensates the cable's pull), so along one horizontal axis, for small swings, with x
+    the quadrotor's position error and d the load's displacement from below it,
+
+        x_ddot = a,    d_ddot = -w^2 d - a,    a = -Kp x - Kd x_dot + c d_dot + k d,
+
+    with ``w^2 = g / r``. Its characteristic polynomial is
+
+        s^4 + (Kd + c) s^3 + (w^2 + Kp + k) s^2 + Kd w^2 s + Kp w^2.
+
+    With ``c = k = 0`` it is ``(s^2 + Kd s + Kp)(s^2 + w^2)``: the paper's MBA, whose swing
+    is undamped. The feedback moves only the s^3 and s^2 coefficients, so two roots' places
+    can be chosen: put the swing pair at the pendulum's frequency ``w`` with the damping
+    ratio ``zeta`` asked; the last two coefficients then fix the other pair,
+    ``w2^2 = Kp`` and ``zeta2 = (Kd w^2 - 2 zeta w Kp) / (2 w2 w^2)``, and
+
+        c = 2 zeta w + 2 zeta2 w2 - Kd,    k = 4 zeta zeta2 w w2.
+
+    :class:`SwingDampingGains` places them so by default, for the controller's own model
+    and its x position gains (for the paper's system and Kp = Kd = 4: c = 1.854 1/s,
+    k = 8.526 1/s^2). The full sampled closed loop
+    (:func:`slungload.analysis.modes.closed_loop_modes`: rotor and attitude dynamics, the
+    sampling, the cable's nonlinear geometry) is the check: a test asks that every mode
+    decays and that the swing sits near sqrt(g / r) with a damping ratio near ``zeta``.
+
+    Parameters
+    ----------
+    params : Params, optional
+        The controller's model (its cable length, m, and g, m/s^2); default
+        :meth:`Params.sadr2014`.
+    kp : float
+        The position loop's proportional gain (1/s^2), > 0.
+    kd : float
+        The position loop's derivative gain (1/s), > 0.
+    zeta : float
+        The swing mode's damping ratio (unitless), in (0, 1).
+
+    Returns
+    -------
+    swing_rate_gain : float
+        ``c`` (1/s).
+    swing_angle_gain : float
+        ``k`` (1/s^2).
+
+    Raises
+    ------
+    ValueError
+        If the position loop cannot give that damping with non-negative gains (the
+        other pair would not be damped).
+    """
+    p = Params.sadr2014() if params is None else params
+    kp = check.positive("kp", kp, "1/s^2")
+    kd = check.positive("kd", kd, "1/s")
+    zeta = check.in_range("zeta", zeta, 0.0, 1.0, low_open=True, high_open=True)
+    w = math.sqrt(p.g / p.cable_length)
+    w2 = math.sqrt(kp)
+    zeta2 = (kd * w * w - 2.0 * zeta * w * kp) / (2.0 * w2 * w * w)
+    c = 2.0 * zeta * w + 2.0 * zeta2 * w2 - kd
+    k = 4.0 * zeta * zeta2 * w * w2
+    if zeta2 <= 0.0 or c < 0.0:
+        raise ValueError(f"zeta = {zeta:g}: with Kp = {kp:g} 1/s^2 and Kd = {kd:g} 1/s the "
+                         "other pair would not be damped (or c < 0); ask for less damping "
+                         "or raise Kd")
+    return c, k
+
+
 @dataclass
 class SwingDampingGains(MBAGains):
     """Gains of the swing-damping MBA: the MBA's, and the swing feedback's.
@@ -111,23 +190,61 @@ class SwingDampingGains(MBAGains):
     ----------
     kp_pos, kd_pos, kp_att, kd_att, max_tilt_deg, setpoint_rate_limit, setpoint_accel_limit
         As :class:`~slungload.control.model_based.MBAGains` (its tuned values).
-    swing_rate_gain : float
+    swing_rate_gain : float or None
         ``c`` (1/s): acceleration commanded per m/s of the load's velocity relative to
-        the quadrotor, beyond the equilibrium's; >= 0.
-    swing_angle_gain : float
+        the quadrotor, beyond the equilibrium's; >= 0. None (default): placed by
+        :func:`swing_gains` for the controller's model and the x position gains.
+    swing_angle_gain : float or None
         ``k`` (1/s^2): acceleration commanded per m of the load's displacement from its
-        equilibrium under the quadrotor; >= 0.
+        equilibrium under the quadrotor; >= 0. None (default): placed, as ``c``.
     swing_ref_rate_limit : float
         Bound (1/s) on the rate of the equilibrium cable direction, differenced over the
         control period; >= 0 (0 leaves the equilibrium's rate out).
+    swing_damping_ratio : float
+        The damping ratio (unitless, in (0, 1)) the placed gains give the swing.
     """
 
-    # placed by slungload.analysis.swing_design.swing_gains (zeta = 0.5), 2 decimals
-    swing_rate_gain: float = 1.85
-    swing_angle_gain: float = 8.53
+    swing_rate_gain: float | None = None
+    swing_angle_gain: float | None = None
     swing_ref_rate_limit: float = 2.0
+    swing_damping_ratio: float = TARGET_DAMPING
 
     PRESETS = {"tuned": {}}
+    _PLACED = ("swing_rate_gain", "swing_angle_gain")
+
+    def __post_init__(self) -> None:
+        placed = [f for f in self._PLACED if getattr(self, f) is None]
+        for f in placed:  # checked as numbers by the base class; None stays None
+            setattr(self, f, 0.0)
+        super().__post_init__()
+        for f in placed:
+            setattr(self, f, None)
+        check.in_range("swing_damping_ratio", self.swing_damping_ratio, 0.0, 1.0,
+                       low_open=True, high_open=True, error=GainError)
+
+    def placed(self, params: Params) -> tuple[float, float]:
+        """The swing gains flown: as given, or placed (:func:`swing_gains`).
+
+        Parameters
+        ----------
+        params : Params
+            The controller's model of the plant.
+
+        Returns
+        -------
+        tuple of 2 floats
+            ``c`` (1/s) and ``k`` (1/s^2).
+        """
+        if self.swing_rate_gain is not None and self.swing_angle_gain is not None:
+            return self.swing_rate_gain, self.swing_angle_gain
+        try:
+            c, k = swing_gains(params, self.kp_pos[0], self.kd_pos[0],
+                               self.swing_damping_ratio)
+        except ValueError as exc:
+            raise GainError(f"swing gains: cannot be placed ({exc}); give swing_rate_gain "
+                            "and swing_angle_gain") from None
+        return (c if self.swing_rate_gain is None else self.swing_rate_gain,
+                k if self.swing_angle_gain is None else self.swing_angle_gain)
 
     def to_array(self, params: Params) -> np.ndarray:
         """The array :func:`swing_damping_update` reads.
@@ -140,11 +257,11 @@ class SwingDampingGains(MBAGains):
         Returns
         -------
         ndarray, shape (20,)
-            :meth:`MBAGains.to_array`, then ``swing_rate_gain`` (1/s),
-            ``swing_angle_gain`` (1/s^2) and ``swing_ref_rate_limit`` (1/s).
+            :meth:`MBAGains.to_array`, then the swing gains :meth:`placed` gives (1/s,
+            1/s^2) and ``swing_ref_rate_limit`` (1/s).
         """
         return np.concatenate([super().to_array(params), [
-            self.swing_rate_gain, self.swing_angle_gain, self.swing_ref_rate_limit]])
+            *self.placed(params), self.swing_ref_rate_limit]])
 
 
 class SwingDampingController(ModelBasedController):

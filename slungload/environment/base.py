@@ -32,10 +32,11 @@ environment element (a disturbance) must do:
 3. Hold each row over one control period, as the command is held: the simulator
    samples at ``t_k = k dt`` and integrates over ``[t_k, t_k + dt)`` with ``d_k``
    (:func:`row_at`; an array of one row is held over the whole run).
-4. Say until when it acts as a transient, :attr:`Disturbance.transient_until` (s): the
-   end of a gust or a force, the instant of an impulse; 0 for a steady element (a constant
-   wind, stationary turbulence), the default. The swing's settle time is counted from the
-   later of that and the reference's rest (:meth:`slungload.SimResult.metrics`).
+4. Say until when it acts as a transient, :attr:`Disturbance.transient_until` (s, a
+   property to override): the end of a gust or a force, the instant of an impulse; 0 for
+   a steady element (a constant wind, stationary turbulence), the default. One that ends
+   after the run (or starts after it) leaves the swing's settle time unknown; that time is
+   counted from the later of it and the reference's rest (:meth:`slungload.SimResult.metrics`).
 5. Register in :mod:`slungload.environment.registry` (one line: name -> ``"module:Class"``); copy
    :mod:`slungload.environment.template` to start.
 

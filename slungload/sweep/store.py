@@ -47,8 +47,10 @@ from slungload.sweep.spec import Study, SweepError, load_study
 __all__ = ["StudyFolder", "columns", "schema", "frame", "load", "to_xarray", "read_manifest",
            "FORMAT", "MANIFEST", "RUNS", "REPORT_FILES"]
 
-#: The folder's layout version (in study.json).
-FORMAT = 1
+#: The folder's layout version (in study.json): 2 since the load-tracking metrics' columns.
+FORMAT = 2
+#: The versions :func:`load` reads.
+READABLE = (1, 2)
 MANIFEST = "study.json"
 RUNS = "runs.parquet"
 TRAJECTORIES = "trajectories"
@@ -147,9 +149,9 @@ def read_manifest(folder: str | os.PathLike) -> dict:
     keys = ("format", "spec", "n_runs", "runs_per_cell", "grid")
     if not isinstance(info, dict) or any(k not in info for k in keys):
         raise SweepError(f"{shown}: not a study's record (it needs " + ", ".join(keys) + ")")
-    if info["format"] != FORMAT:
+    if info["format"] not in READABLE:
         raise SweepError(f"{shown}: format {check.show(info['format'])}; this version reads "
-                         f"format {FORMAT}")
+                         "formats " + ", ".join(map(str, READABLE)))
     return info
 
 
@@ -221,6 +223,10 @@ class StudyFolder:
                 raise SweepError(f"output folder {shown}: not empty and holds no study (no "
                                  f"{MANIFEST}); give a new or empty folder")
         elif not force:
+            if have["format"] != FORMAT:
+                raise SweepError(f"output folder {shown}: written by another version of "
+                                 f"slungload (format {have['format']}, this one writes "
+                                 f"{FORMAT}); finish it with that version, or --force")
             if not resume:
                 raise SweepError(f"output folder {shown}: holds a study already "
                                  f"({self.done().sum()} of {have['n_runs']} runs done); "
