@@ -10,11 +10,9 @@ import json
 import math
 import os
 import tempfile
-from collections.abc import Callable, Iterable, Iterator
-from contextlib import contextmanager
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TextIO
 
 import numpy as np
 
@@ -96,27 +94,7 @@ def write_atomic(path: str | os.PathLike, text: str) -> None:
     text : str
         The contents, written as UTF-8 with ``\\n`` line endings.
     """
-    with _replacing(Path(path)) as fh:
-        fh.write(text)
-
-
-@contextmanager
-def _replacing(path: Path) -> Iterator[TextIO]:
-    """A text file to write that replaces ``path`` only once it is complete.
-
-    The file is a temporary one in the same folder, moved into place with ``os.replace``
-    when the block ends; if the block raises, it is removed and ``path`` is untouched.
-    """
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as fh:
-            yield fh
-        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes 0600; give the usual mode
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
+    replace_atomically(path, lambda tmp: tmp.write_text(text, encoding="utf-8", newline="\n"))
 
 
 def replace_atomically(path: str | os.PathLike, write: Callable[[Path], object]) -> None:
@@ -551,12 +529,14 @@ class SimResult:
         path = Path(path)
         if not path.parent.is_dir():
             raise ValueError(f"path {check.show(str(path), 240)}: its folder does not exist")
-        with _replacing(path) as fh:
-            fh.write(",".join(csv_columns(self.layout)) + "\n")
-            rows = np.arange(0, self.t.size, every)
-            for start in range(0, rows.size, _CSV_CHUNK):  # memory stays flat
-                np.savetxt(fh, self.table(rows[start:start + _CSV_CHUNK]),
-                           delimiter=",", fmt="%.10g")
+        def write(tmp: Path) -> None:
+            with open(tmp, "w", encoding="utf-8", newline="\n") as fh:
+                fh.write(",".join(csv_columns(self.layout)) + "\n")
+                rows = np.arange(0, self.t.size, every)
+                for start in range(0, rows.size, _CSV_CHUNK):  # memory stays flat
+                    np.savetxt(fh, self.table(rows[start:start + _CSV_CHUNK]),
+                               delimiter=",", fmt="%.10g")
+        replace_atomically(path, write)
 
     def metrics_json(self, **kwargs: float) -> str:
         """metrics() as JSON text.

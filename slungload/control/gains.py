@@ -5,9 +5,9 @@ module, with
 
 - its fields (a gain given as one number applies to the three axes; ``TRIPLES`` names
   those fields; a field whose default is a boolean is a switch and takes only a
-  boolean), all numbers checked to be finite and >= 0 (a field that may be negative needs
-  its own ``__post_init__`` check instead), and ``max_tilt_deg``, if it has one, in
-  (0, 90);
+  boolean; a field whose default is None may stay None, a value the controller derives),
+  all numbers checked to be finite and >= 0 (a field that may be negative needs its own
+  ``__post_init__`` check instead), and ``max_tilt_deg``, if it has one, in (0, 90);
 - ``PRESETS``: preset name -> field values (``"tuned"``, the default, and ``"paper"``,
   Table 1 of the paper, for the paper's controllers);
 - ``to_array(params)``: the flat float64 array its compiled update reads, laid out by the
@@ -64,6 +64,8 @@ class Gains:
             if isinstance(f.default, bool):  # a switch: true or false, nothing else
                 if not isinstance(v, bool):
                     raise GainError(f"{f.name} = {check.show(v)}: must be true or false")
+                continue
+            if f.default is None and v is None:  # derived by the controller when unset
                 continue
             vals = v if isinstance(v, tuple) else (v,)
             for i, x in enumerate(vals):

@@ -210,15 +210,9 @@ class SwingDampingGains(MBAGains):
     swing_damping_ratio: float = TARGET_DAMPING
 
     PRESETS = {"tuned": {}}
-    _PLACED = ("swing_rate_gain", "swing_angle_gain")
 
     def __post_init__(self) -> None:
-        placed = [f for f in self._PLACED if getattr(self, f) is None]
-        for f in placed:  # checked as numbers by the base class; None stays None
-            setattr(self, f, 0.0)
-        super().__post_init__()
-        for f in placed:
-            setattr(self, f, None)
+        super().__post_init__()  # None, the default, stays None: placed in to_array
         check.in_range("swing_damping_ratio", self.swing_damping_ratio, 0.0, 1.0,
                        low_open=True, high_open=True, error=GainError)
 

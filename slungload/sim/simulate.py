@@ -100,11 +100,9 @@ def _items(disturbances: object) -> list[Disturbance]:
     return list(items)
 
 
-def _rows(disturbances: object, t: np.ndarray) -> np.ndarray:
-    """The external-input rows of the run: the disturbances' sum, or one zero row held."""
-    if disturbances is None:
-        return zero_rows(1)  # a calm run: one row of zeros, held (slungload.environment)
-    items = _items(disturbances)
+def _rows(items: list[Disturbance], t: np.ndarray) -> np.ndarray:
+    """The external-input rows of the run: the disturbances' sum, or, for a calm run, one
+    row of zeros held (slungload.environment)."""
     rows = zero_rows(t.size) if items else zero_rows(1)
     for x in items:
         add = np.asarray(x.sample(t), dtype=float)
@@ -291,7 +289,8 @@ def simulate(
     else:
         wref, wset = np.zeros((1, 3)), NO_WINCH.copy()
     mcode = model_code(mdl)
-    d = _rows(disturbances, t)
+    items = _items(disturbances)
+    d = _rows(items, t)
     out_k = np.empty(n_out, dtype=np.int64)
     out_y = np.empty((n_out, n_state))
     out_Uc = np.empty((n_out, 4))
@@ -347,8 +346,7 @@ def simulate(
         controller=ctrl.name,
         dt=dt,
         rest_time=float(reference.rest_time),
-        disturbed_until=max((float(x.transient_until) for x in _items(disturbances)),
-                            default=0.0),
+        disturbed_until=max((float(x.transient_until) for x in items), default=0.0),
         event=event,
         layout=mdl.layout,
         load=out_L[:n_rec],

@@ -116,17 +116,10 @@ def _fly(spec: RunSpec) -> SimResult:
             env = with_environment(env, name, v)
     p = sc.params.replace(**plant)
     pc = sc.controller_params.replace(**believed)
-    if gains:
+    gains_arg: Any = None
+    if gains:  # the preset's table with the factors' values (a number: all three axes)
         base = controllers.make_gains(kind, sc.gains if kind == sc.controller else "tuned")
-        table = base.as_dict()
-        for g, v in gains.items():
-            if g not in table:
-                raise ValueError(f"gains.{g}: not a gain of {kind}; its gains are "
-                                 + ", ".join(table))
-            table[g] = [v] * len(table[g]) if isinstance(table[g], list) else v
-        gains_arg: Any = table
-    else:
-        gains_arg = None
+        gains_arg = {**base.as_dict(), **gains}  # checked, names too, by the registry
     if spec.seed_turbulence:
         env = with_environment(env, "environment.seed", spec.seed)
     spec_kind = shaper if shaper is not None else (sc.shaper or {}).get("kind")
