@@ -78,6 +78,7 @@ METRIC_KINDS = {
     "slack_phases": "int", "cable": "str", "duration_s": "float", "rest_time_s": "float",
     "completed": "bool", "event": "event", "model": "str", "controller": "str",
     "rms_load_position_error_m": "float", "swing_settle_time_s": "float",
+    "rms_thrust_change_N": "float", "rms_torque_Nm": "float",
 }
 
 #: The swing (deg) below which the load counts as settled (``swing_settle_time_s``).
@@ -420,7 +421,10 @@ class SimResult:
             after which the swing stays below :data:`SETTLED_SWING_DEG`, s, seen on the
             recorded samples; 0 if it already is; None unless the run completed and
             stayed below for at least one pendulum period 2 pi sqrt(r / g) before its
-            end, or if the reference never rests).
+            end, or if the reference never rests); the control effort:
+            ``rms_thrust_change_N`` (RMS of the delivered thrust's departure from the
+            plant's hover thrust ``(m + m_L) g``, N) and ``rms_torque_Nm`` (RMS of the
+            delivered body torque's magnitude, N m).
         """
         reach_tolerance = check.positive("reach_tolerance", reach_tolerance, "m")
         settle_time = check.nonnegative("settle_time", settle_time, "s")
@@ -464,6 +468,10 @@ class SimResult:
             "controller": self.controller,
             "rms_load_position_error_m": self._rms_load_error() if n else None,
             "swing_settle_time_s": self._settle_time(sw) if n else None,
+            "rms_thrust_change_N": _f(np.sqrt(np.mean(
+                (self.U[:, 0] - self.params.hover_thrust) ** 2))) if n else None,
+            "rms_torque_Nm": _f(np.sqrt(np.mean(np.sum(self.U[:, 1:] ** 2, axis=1))))
+            if n else None,
         }
 
     def _rms_load_error(self) -> float | None:

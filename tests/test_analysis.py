@@ -264,7 +264,7 @@ def test_report_and_cli(params):
 
 def test_bad_arguments(params):
     with pytest.raises(ValueError, match="controller"):
-        an.closed_loop_modes(params, "lqr")
+        an.closed_loop_modes(params, "hal9000")
     with pytest.raises(ValueError, match="model"):
         an.closed_loop_modes(params, "mba", model="euler")
     with pytest.raises(ValueError, match="dt"):

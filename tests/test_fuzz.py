@@ -519,7 +519,7 @@ OUTS = [("o", A), ("o/sub/dir", A), ("adir", A), ("afile", R), ("afile/sub", R)]
 EXTRAS = [("--bogus", R), ("-x", R), ("--duration", R), ("--shaper=zv", A)]
 RUN_SPECS = [
     ("--duration", RUN_DURATION, 0),
-    ("--controller", [("mba", A), ("pid", A), ("MBA", A), ("Pid", A), ("lqr", R), ("", R)], 1),
+    ("--controller", [("mba", A), ("pid", A), ("MBA", A), ("Pid", A), ("hal9000", R), ("", R)], 1),
     ("--gains", [("tuned", A), ("paper", A), ("Tuned", A), ("bogus", R), ("", R)], 2),
     ("--shaper", SHAPERS, 3),
     ("--shaper-tuning", [("pendulum", A), ("closed-loop", A), ("closed_loop", A), ("", R)], 2),
@@ -629,7 +629,7 @@ def test_cli_shaper(sandbox_root, args):
 DT = [("0.001", A), ("0.002", A), ("0.0005", A), ("0.01", A), ("1e300", ANY), ("1e-300", ANY),
       ("1e9", ANY)] + NUM_BAD
 MODES_SPECS = [
-    ("--controller", [("mba", A), ("pid", A), ("lqr", R)], 1),
+    ("--controller", [("mba", A), ("pid", A), ("hal9000", R)], 1),
     ("--gains", [("tuned", A), ("paper", A), ("bogus", R)], 1),
     ("--model", [("newton_euler", A), ("lagrange", A), ("euler", R)], 1),
     ("--dt", DT, 2),

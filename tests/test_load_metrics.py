@@ -92,3 +92,19 @@ def test_the_swing_damping_mba_settles_after_a_kick_and_the_mba_does_not() -> No
     mba = sl.run_scenario("kick", controller="mba").metrics()
     assert damped["swing_settle_time_s"] is not None and damped["swing_settle_time_s"] < 3.0
     assert mba["swing_settle_time_s"] is None  # undamped: still above 1 deg at 15 s
+
+
+def test_the_control_effort_is_the_rms_departure_from_hover() -> None:
+    res = _decaying(5.0, 1.0, 0.0, 0.0)
+    t = res.t
+    res.U[:, 0] = P.hover_thrust + 0.3 * np.sin(2 * math.pi * t)  # ten whole periods
+    res.U[:, 1], res.U[:, 2] = 0.03, 0.04  # |tau| = 0.05 N m
+    m = res.metrics()
+    n = t.size  # the sine's RMS over whole periods is A / sqrt(2); the end sample adds 0
+    assert m["rms_thrust_change_N"] == pytest.approx(0.3 / math.sqrt(2) * math.sqrt(
+        (n - 1) / n), rel=1e-9)
+    assert m["rms_torque_Nm"] == pytest.approx(0.05, rel=1e-12)
+    # flown open loop at a constant command, the rotors deliver it as given
+    flown = sl.simulate(P, [P.hover_thrust + 0.2, 0.0, 0.0, 0.0], duration=1.0)
+    assert flown.metrics()["rms_thrust_change_N"] == pytest.approx(0.2, rel=1e-9)
+    assert flown.metrics()["rms_torque_Nm"] == pytest.approx(0.0, abs=1e-12)

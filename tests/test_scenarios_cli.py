@@ -264,7 +264,7 @@ def test_bad_toml_exit_2(case: str, tmp_path: Path, capsys: pytest.CaptureFixtur
 
 @pytest.mark.parametrize(("argv", "needles"), [
     (["run", "no_such_scenario"], ("no_such_scenario", "scenario")),
-    (["run", "circle", "--controller", "lqr"], ("--controller", "lqr")),
+    (["run", "circle", "--controller", "hal9000"], ("--controller", "hal9000")),
     (["run", "hover", "--cable-length", "0"],
      ("--cable-length = 0.0: must be in [0.0001, 10000] (m)",)),
     (["run", "hover", "--shaper", "foo"], ("shaper", "foo")),

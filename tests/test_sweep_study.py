@@ -475,3 +475,11 @@ def test_a_terminal_gets_a_tqdm_bar() -> None:
     text = out.getvalue()
     assert "sweep" in text and "4/10" in text
     assert "events=4" in text and "errors=0" in text
+
+
+def test_a_duration_factor_sets_how_long_each_run_flies() -> None:
+    study = load_study({"sweep": {"scenario": "hover"},
+                        "factors": {"duration": {"values": [0.5, 1.25]}}})
+    assert study.factors[0].label == "duration (s)"
+    df = sl.sweep.run(study)
+    assert list(df["duration_s"]) == [0.5, 1.25] and df["error"].isna().all()

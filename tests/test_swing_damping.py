@@ -89,7 +89,7 @@ def test_a_load_released_at_20_deg_is_calmed_within_three_periods() -> None:
 
 
 def test_with_zero_swing_gains_it_is_the_mba_float_for_float() -> None:
-    g = SwingDampingGains(swing_rate_gain=0.0, swing_angle_gain=0.0)
+    g = SwingDampingGains(swing_rate_gain=0.0, swing_angle_gain=0.0, ki_z=0.0)
     here = sl.run_scenario("line_curve_line", controller=SwingDampingController(P, g))
     mba = sl.run_scenario("line_curve_line", controller="mba")
     assert np.array_equal(here.state, mba.state) and np.array_equal(here.U, mba.U)
@@ -100,6 +100,26 @@ def test_the_circle_is_tracked_as_closely_as_the_readme_says() -> None:
     mba = sl.run_scenario("circle", controller="mba")
     assert res.completed and res.rms_error_over(20.0) < 0.002
     assert res.rms_error_over(20.0) < mba.rms_error_over(20.0) + 1e-3
+
+
+def test_the_height_integral_trims_a_load_lighter_than_believed() -> None:
+    light = P.replace(m_load=0.8 * P.m_load)
+    # trusting its model, the MBA's vertical loop settles above by g dm / ((m + m_L) Kp)
+    offset = P.g * (0.2 * P.m_load) / ((P.m + P.m_load) * 4.0)  # 0.155 m
+    off = sl.run_scenario("hover", controller=SwingDampingController(
+        P, SwingDampingGains(ki_z=0.0)), params=light, duration=20.0)
+    assert off.position_error[-1, 2] == pytest.approx(offset, rel=1e-3)
+    on = sl.run_scenario("hover", controller="swing_damping", params=light,
+                         controller_params=P, duration=20.0)
+    assert abs(on.position_error[-1, 2]) < 1e-3
+    cm = closed_loop_modes(P, "swing_damping")
+    assert "int_z" in cm.state_names and cm.is_asymptotically_stable
+    # on the circle: below the tuned PID's largest swing, on the reference once settled
+    circ = sl.run_scenario("circle", controller="swing_damping", params=light,
+                           controller_params=P)
+    pid = sl.run_scenario("circle", controller="pid", params=light, controller_params=P)
+    assert circ.metrics()["max_swing_deg"] < pid.metrics()["max_swing_deg"]
+    assert circ.rms_error_over(20.0) < 0.002 < pid.rms_error_over(20.0)
 
 
 def test_gains_from_toml_and_bad_gains_are_one_line(tmp_path: Path) -> None:

@@ -51,6 +51,8 @@ PLANES = {"x-z": ("beta", _I_BETA), "y-z": ("alpha", _I_ALPHA)}
 _FIXED_POINT_TOL = 1e-9  # largest |x_{k+1} - x_k| accepted at the equilibrium
 #: Least share of a swing mode's squared eigenvector on the cable angles and rates.
 SWING_SHARE = 0.2
+#: The least share accepted when no mode of a plane reaches :data:`SWING_SHARE`.
+SWING_SHARE_MIN = 0.05
 _MARGINAL_TOL = 1e-9  # | |z| - 1 | below this: marginal (round-off of the Jacobian)
 _DEGENERATE_TOL = 1e-6  # |z_i - z_j| below this: one repeated eigenvalue
 
@@ -319,7 +321,11 @@ class ClosedLoopModes:
         rate (alpha for the y-z plane, beta for the x-z plane), provided the cable angles
         of both planes hold a fifth of it at least (:data:`SWING_SHARE`; a controller that
         damps the swing moves the quadrotor with the load, and the quadrotor's velocity
-        and attitude then hold much of the mode). At hover the two planes are
+        and attitude then hold much of the mode). A controller that keeps the load under
+        the quadrotor (the LQR) may leave no mode with that much on the cable: the
+        swing is then the oscillatory mode with the most on the plane's cable, if the
+        cable angles hold at least a twentieth of it (:data:`SWING_SHARE_MIN`). At hover
+        the two planes are
         symmetric, so the two swings share one repeated eigenvalue;
         :func:`closed_loop_modes` has already chosen its eigenvectors one per plane.
 
@@ -331,15 +337,16 @@ class ClosedLoopModes:
         """
         V = self.eigenvectors
         cable = self.share(list(_I_ALPHA) + list(_I_BETA))
-        cand = [k for k in range(V.shape[1])
-                if self.z[k].imag > 0.0 and np.isfinite(self.s[k])
-                and cable[k] > SWING_SHARE]
+        osc = [k for k in range(V.shape[1])
+               if self.z[k].imag > 0.0 and np.isfinite(self.s[k])]
         out: dict[str, SwingMode] = {}
         for plane, (angle, idx) in PLANES.items():
             other = _I_ALPHA if plane == "x-z" else _I_BETA
             sh = self.share(list(idx))
             so = self.share(list(other))
-            best = [k for k in cand if sh[k] > so[k]]
+            best = [k for k in osc if cable[k] > SWING_SHARE and sh[k] > so[k]]
+            if not best:
+                best = [k for k in osc if cable[k] > SWING_SHARE_MIN and sh[k] > so[k]]
             if not best:
                 continue
             k = max(best, key=lambda j: sh[j])

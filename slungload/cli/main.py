@@ -28,6 +28,7 @@ COMMANDS = (
     "slungload.cli.shaper",
     "slungload.cli.modes",
     "slungload.cli.sweep",
+    "slungload.cli.compare",
 )
 
 EXIT_BAD_INPUT = 2

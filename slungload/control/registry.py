@@ -35,6 +35,7 @@ CONTROLLERS: dict[str, type[CompiledLoopController]] = load_classes({
     "mba": "slungload.control.model_based:ModelBasedController",
     "pid": "slungload.control.pid:PIDController",
     "swing_damping": "slungload.control.swing_damping:SwingDampingController",
+    "lqr": "slungload.control.lqr:LQRController",
 })
 
 #: Every compiled kind, in code order (code = position).

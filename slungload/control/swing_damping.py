@@ -28,6 +28,12 @@ force the controller does not know (a steady wind on the load's drag) holds the 
 ``n_eq``, and the angle term then holds the quadrotor off its reference, by about
 ``k d / Kp`` (a load pushed 0.18 m downwind by a 7.7 m/s wind gives about 0.4 m).
 
+The MBA trusts its model for the thrust: with a load lighter or heavier than it believes,
+it hovers off its height by the thrust error over ``(m + m_L) Kp`` (a load 20 % lighter
+than the paper's: about 0.16 m). An integral of the height error (``ki_z``, on by default)
+trims that away; the vertical loop does not enter the swing's placement, which is
+horizontal.
+
 Everything else (the cable-force model, the attitude loop, the limits) is the MBA's
 (:mod:`slungload.control.model_based`, :func:`~slungload.control.model_based.mba_command`).
 """
@@ -49,8 +55,9 @@ from slungload.control.model_based import (
     mba_command,
     position_accel,
 )
+from slungload.models.state import Z
 from slungload.params import I_G, I_R, Params
-from slungload.trajectories.base import R_ACC
+from slungload.trajectories.base import R_ACC, R_POS
 
 __all__ = ["SwingDampingGains", "SwingDampingController", "swing_damping_update",
            "swing_gains", "TARGET_DAMPING"]
@@ -59,9 +66,10 @@ __all__ = ["SwingDampingGains", "SwingDampingController", "swing_damping_update"
 TARGET_DAMPING = 0.5
 
 # Layout of SwingDampingGains.to_array: the MBA's 17 entries, then these.
-G_SWING_RATE, G_SWING_ANGLE, G_SWING_REF_RATE = 17, 18, 19
-# Memory after the MBA's 6 entries: the previous equilibrium direction, a flag.
-C_NEQ_X, C_NEQ_Y, C_NEQ_PRIMED = 6, 7, 8
+G_SWING_RATE, G_SWING_ANGLE, G_SWING_REF_RATE, G_KI_Z, G_I_LIMIT_Z = 17, 18, 19, 20, 21
+# Memory after the MBA's 6 entries: the previous equilibrium direction, a flag, the
+# height error's integral.
+C_NEQ_X, C_NEQ_Y, C_NEQ_PRIMED, C_INT_Z = 6, 7, 8, 9
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -80,8 +88,9 @@ def swing_damping_update(t: float, y: np.ndarray, ref: np.ndarray, gains: np.nda
         Packed reference sample.
     gains : ndarray
         Layout of :meth:`SwingDampingGains.to_array`.
-    cstate : ndarray, shape (9,)
-        The MBA's memory, then the previous equilibrium cable direction (x, y) and a flag.
+    cstate : ndarray, shape (10,)
+        The MBA's memory, then the previous equilibrium cable direction (x, y), a flag,
+        and the integral of the height error (m s).
     pm : ndarray
         The controller's model parameters (``Params.to_array()``).
     dt : float
@@ -109,6 +118,13 @@ def swing_damping_update(t: float, y: np.ndarray, ref: np.ndarray, gains: np.nda
     c, k = gains[G_SWING_RATE], gains[G_SWING_ANGLE]
     acx += -r * (c * (ndx - rate_x) + k * (nx - ex))
     acy += -r * (c * (ndy - rate_y) + k * (ny - ey))
+    # the height error's integral trims a thrust the model gets wrong (a load's mass)
+    ki = gains[G_KI_Z]
+    if ki > 0.0:
+        cand = cstate[C_INT_Z] + (ref[R_POS + 2] - y[Z]) * dt
+        bound = gains[G_I_LIMIT_Z] / ki
+        cstate[C_INT_Z] = min(max(cand, -bound), bound)
+        acz += ki * cstate[C_INT_Z]
     mba_command(y, ref, gains, cstate, pm, dt, acx, acy, acz, nx, ny, nz, ndx, ndy, ndz, U)
 
 
@@ -202,12 +218,20 @@ class SwingDampingGains(MBAGains):
         control period; >= 0 (0 leaves the equilibrium's rate out).
     swing_damping_ratio : float
         The damping ratio (unitless, in (0, 1)) the placed gains give the swing.
+    ki_z : float
+        Integral gain on the height error (1/s^3), >= 0; 0 switches it off. With the
+        MBA's vertical loop ``e_ddot + Kd e_dot + Kp e = 0`` it gives
+        ``s^3 + Kd s^2 + Kp s + ki_z``, stable for ``ki_z < Kp Kd``.
+    i_limit_z : float
+        Bound on the integral's contribution (m/s^2), anti-windup.
     """
 
     swing_rate_gain: float | None = None
     swing_angle_gain: float | None = None
     swing_ref_rate_limit: float = 2.0
     swing_damping_ratio: float = TARGET_DAMPING
+    ki_z: float = 4.0
+    i_limit_z: float = 3.0
 
     PRESETS = {"tuned": {}}
 
@@ -250,12 +274,13 @@ class SwingDampingGains(MBAGains):
 
         Returns
         -------
-        ndarray, shape (20,)
+        ndarray, shape (22,)
             :meth:`MBAGains.to_array`, then the swing gains :meth:`placed` gives (1/s,
-            1/s^2) and ``swing_ref_rate_limit`` (1/s).
+            1/s^2), ``swing_ref_rate_limit`` (1/s), ``ki_z`` (1/s^3) and ``i_limit_z``
+            (m/s^2).
         """
         return np.concatenate([super().to_array(params), [
-            *self.placed(params), self.swing_ref_rate_limit]])
+            *self.placed(params), self.swing_ref_rate_limit, self.ki_z, self.i_limit_z]])
 
 
 class SwingDampingController(ModelBasedController):
@@ -273,16 +298,17 @@ class SwingDampingController(ModelBasedController):
 
     name = "swing_damping"
     gains_class = SwingDampingGains
-    state_size = 9  # the MBA's 6, the previous equilibrium direction (x, y), a flag
+    state_size = 10  # the MBA's 6, the previous equilibrium direction (x, y), a flag, int z
     step = staticmethod(swing_damping_update)
 
     @classmethod
     def memory(cls, gains: np.ndarray) -> tuple[np.ndarray, np.ndarray, tuple[str, ...]]:
-        """The MBA's memory; the equilibrium direction's is fixed by the reference.
+        """The MBA's memory and the height integral; the equilibrium direction is held.
 
         At a hover the reference's acceleration is 0, so the previous equilibrium
         direction is (0, 0) whatever the state: it is held there (primed) and left out
-        of the linearisation.
+        of the linearisation. The height integral (fixed point 0) is carried when its
+        gain is not zero.
 
         Parameters
         ----------
@@ -291,7 +317,7 @@ class SwingDampingController(ModelBasedController):
 
         Returns
         -------
-        c0 : ndarray, shape (9,)
+        c0 : ndarray, shape (10,)
             The memory at hover.
         index : ndarray of int64
             The entries the linearisation carries.
@@ -300,4 +326,7 @@ class SwingDampingController(ModelBasedController):
         """
         c0, index, names = super().memory(gains)  # sized by state_size
         c0[C_NEQ_PRIMED] = 1.0
+        if gains[G_KI_Z] > 0.0:
+            index = np.append(index, C_INT_Z)
+            names = (*names, "int_z")
         return c0, index, names

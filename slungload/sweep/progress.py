@@ -36,11 +36,15 @@ class Progress:
         Show nothing if False (the counts are still kept).
     interval : float
         Seconds between plain lines (s, >= 0; 0 writes one per chunk).
+    label : str
+        What the lines and the bar are called.
     """
 
     def __init__(self, total: int, done: int = 0, stream: TextIO | None = None,
-                 enabled: bool = True, interval: float = INTERVAL) -> None:
+                 enabled: bool = True, interval: float = INTERVAL,
+                 label: str = "sweep") -> None:
         self.total, self.done = total, done
+        self.label = label
         self.errors = self.events = 0
         self._start_done = done
         self._stream = sys.stderr if stream is None else stream
@@ -55,7 +59,7 @@ class Progress:
                 tqdm = None
             if tqdm is not None:
                 self._bar = tqdm(total=total, initial=done, unit="run", file=self._stream,
-                                 desc="sweep", dynamic_ncols=True)
+                                 desc=label, dynamic_ncols=True)
 
     def update(self, rows: list[dict]) -> None:
         """Count a chunk of finished rows.
@@ -79,8 +83,9 @@ class Progress:
         rate = (self.done - self._start_done) / max(now - self._t0, 1e-9)
         left = f"{(self.total - self.done) / rate:.0f} s left" if rate > 0 else "- s left"
         pct = 100.0 * self.done / self.total if self.total else 100.0
-        print(f"sweep: {self.done}/{self.total} runs ({pct:.0f} %), {rate:.1f} runs/s, {left}; "
-              f"{self.errors} errors, {self.events} events", file=self._stream, flush=True)
+        print(f"{self.label}: {self.done}/{self.total} runs ({pct:.0f} %), {rate:.1f} runs/s, "
+              f"{left}; {self.errors} errors, {self.events} events", file=self._stream,
+              flush=True)
 
     def close(self) -> None:
         """End the bar, or write the last line."""

@@ -135,7 +135,8 @@ def _fly(spec: RunSpec) -> SimResult:
     if env is not sc.environment_spec:
         disturbances = build_disturbances(env, src=f"{sc.source} (run {spec.run_id})")
     return run_scenario(sc, controller=kind, shaper=shaper, params=p, controller_params=pc,
-                        gains=gains_arg, disturbances=disturbances)
+                        gains=gains_arg, disturbances=disturbances,
+                        duration=values.get("duration"))
 
 
 def run_one(spec: RunSpec) -> dict:

@@ -32,6 +32,7 @@ The factors a run can set, by name (:data:`FACTORS`):
 - ``shaper.kind``: the shaper by name (``"none"`` for none), designed for the controller's
   model of the cable unless ``shaper.design_cable_length`` (m) says otherwise;
 - ``initial.alpha``, ``initial.beta`` (rad), ``initial.yaw`` (rad): the start;
+- ``duration`` (s): how long the run flies, > 0 (default the scenario's);
 - ``scenario``: the scenario itself, by built-in name or file (each checked as the base
   ``scenario`` is; the environment factors must fit every one);
 - ``environment.seed``: the seed of every Dryden turbulence of the scenario (an integer
@@ -83,7 +84,7 @@ _PARAM_FIELDS = tuple(f.name for f in fields(Params) if f.name != "inertia")
 #: The factor names a run can set (``NAME`` a :class:`Params` field, a gain's name).
 FACTORS = ("scenario", "params.NAME", "controller.model.NAME", "controller.kind", "gains.NAME",
            "shaper.kind", "shaper.design_cable_length", "initial.alpha", "initial.beta",
-           "initial.yaw", "environment.seed", "environment.wind.N.FIELD",
+           "initial.yaw", "duration", "environment.seed", "environment.wind.N.FIELD",
            "disturbance.N.FIELD")
 _TEXT_FACTORS = ("scenario", "controller.kind", "shaper.kind")
 _INTEGER_FACTORS = ("environment.seed",)
@@ -134,7 +135,7 @@ class Factor:
             return UNITS.get(fld, "")
         if head == "initial":
             return "rad"
-        return "m" if self.name == "shaper.design_cable_length" else ""
+        return {"shaper.design_cable_length": "m", "duration": "s"}.get(self.name, "")
 
     @property
     def label(self) -> str:
