@@ -29,7 +29,7 @@ from slungload.sweep.compare import (  # noqa: E402
 
 P = sl.Params.sadr2014()
 PERIOD = 2 * math.pi * math.sqrt(P.cable_length / P.g)
-DAMPING = ("swing_damping", "lqr")
+DAMPING = ("swing_damping", "lqr", "geometric")
 
 
 def test_the_runs_of_the_comparison() -> None:
@@ -65,7 +65,8 @@ def _line(table: pd.DataFrame, case: str, ctrl: str, shaper: str = "none") -> pd
 
 def test_the_damping_controllers_settle_what_the_mba_leaves_swinging(runs) -> None:
     table = comparison_table(runs)
-    assert len(table) == 3 + 3 + 6 and (table["events"] == 0).all()
+    n = 1 + len(DAMPING)
+    assert len(table) == n + n + 2 * n and (table["events"] == 0).all()
     for case in ("kick", "gust"):
         mba = _line(table, case, "mba")
         assert mba["settled"] == 0  # undamped: still above 1 deg at the end

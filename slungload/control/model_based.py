@@ -71,8 +71,8 @@ G_MAX_TILT, G_FZ_MIN, G_U1_MAX, G_RATE_LIMIT, G_ACCEL_LIMIT = 12, 13, 14, 15, 16
 # Layout of the memory cstate.
 C_PHI_D, C_THETA_D, C_PRIMED, C_PHI_D_RATE, C_THETA_D_RATE, C_RATES_PRIMED = range(6)
 
-__all__ = ["ModelBasedController", "MBAGains", "mba_update", "mba_command", "position_accel",
-           "cable_motion", "attitude_setpoint", "wrap_angle"]
+__all__ = ["ModelBasedController", "MBAGains", "mba_update", "mba_command", "force_command",
+           "position_accel", "cable_motion", "attitude_setpoint", "wrap_angle"]
 
 
 @njit(cache=True, error_model="numpy")
@@ -245,11 +245,7 @@ def mba_command(y: np.ndarray, ref: np.ndarray, gains: np.ndarray, cstate: np.nd
         Output command: thrust (N) and body torques (N m).
     """
     m, mL, r, g = pm[I_M], pm[I_ML], pm[I_R], pm[I_G]
-    kl, kr = pm[I_KL], pm[I_KR]
-    Jx, Jy, Jz = pm[I_JX], pm[I_JY], pm[I_JZ]
-    phi, theta = y[PHI], y[THETA]
-    phid, thetad, psid = y[PHI_DOT], y[THETA_DOT], y[PSI_DOT]
-
+    kl = pm[I_KL]
     # ---- translational model: the force that gives a_c, the cable's pull included
     Tc = mL * (nx * acx + ny * acy + nz * (acz + g) + r * (ndx * ndx + ndy * ndy + ndz * ndz))
     if Tc < 0.0:
@@ -257,6 +253,40 @@ def mba_command(y: np.ndarray, ref: np.ndarray, gains: np.ndarray, cstate: np.nd
     Fx = m * acx + kl * y[VX] + Tc * nx
     Fy = m * acy + kl * y[VY] + Tc * ny
     Fz = m * (acz + g) + kl * y[VZ] + Tc * nz
+    force_command(y, ref, gains, cstate, pm, dt, Fx, Fy, Fz, U)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def force_command(y: np.ndarray, ref: np.ndarray, gains: np.ndarray, cstate: np.ndarray,
+                  pm: np.ndarray, dt: float, Fx: float, Fy: float, Fz: float,
+                  U: np.ndarray) -> None:
+    """The command that gives the quadrotor a desired rotor force: the attitude
+    set-points and thrust (eq. 27) and the computed-torque attitude loop (eq. 28).
+
+    Parameters
+    ----------
+    y : ndarray, shape (16,)
+        Measured state.
+    ref : ndarray, shape (12,)
+        Packed reference sample (its yaw and yaw rates).
+    gains : ndarray
+        Read at the MBA's indices ``G_MAX_TILT`` to ``G_ACCEL_LIMIT`` and ``G_KP_ATT``,
+        ``G_KD_ATT``.
+    cstate : ndarray
+        Memory: its first 6 entries (the previous set-points and their rates, flags).
+    pm : ndarray
+        The controller's model parameters (inertia and rotor friction).
+    dt : float
+        Control period (s).
+    Fx, Fy, Fz : float
+        The desired rotor force (N), world frame.
+    U : ndarray, shape (4,)
+        Output command: thrust (N) and body torques (N m).
+    """
+    kr = pm[I_KR]
+    Jx, Jy, Jz = pm[I_JX], pm[I_JY], pm[I_JZ]
+    phi, theta = y[PHI], y[THETA]
+    phid, thetad, psid = y[PHI_DOT], y[THETA_DOT], y[PSI_DOT]
 
     psi_d = ref[R_YAW]
     Fx, Fy, Fz, phi_d, theta_d = attitude_setpoint(Fx, Fy, Fz, psi_d, gains[G_MAX_TILT],

@@ -36,6 +36,7 @@ CONTROLLERS: dict[str, type[CompiledLoopController]] = load_classes({
     "pid": "slungload.control.pid:PIDController",
     "swing_damping": "slungload.control.swing_damping:SwingDampingController",
     "lqr": "slungload.control.lqr:LQRController",
+    "geometric": "slungload.control.geometric:GeometricController",
 })
 
 #: Every compiled kind, in code order (code = position).

@@ -9,6 +9,7 @@ import math
 import numpy as np
 from numba import njit
 
+from slungload.control.geometric import geometric_update as _controller_5
 from slungload.control.lqr import lqr_update as _controller_4
 from slungload.control.model_based import mba_update as _controller_1
 from slungload.control.open_loop import schedule_update as _controller_0
@@ -24,7 +25,7 @@ __all__ = ["MODEL_NAMES", "CONTROLLER_NAMES", "model_derivative", "controller_up
 #: Model names by code.
 MODEL_NAMES = ('newton_euler', 'lagrange', 'newton_euler_winch', 'lagrange_winch')
 #: Compiled controller names by code.
-CONTROLLER_NAMES = ('open_loop', 'mba', 'pid', 'swing_damping', 'lqr')
+CONTROLLER_NAMES = ('open_loop', 'mba', 'pid', 'swing_damping', 'lqr', 'geometric')
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -56,6 +57,8 @@ def controller_update(kind: int, t: float, y: np.ndarray, ref: np.ndarray, gains
         _controller_3(t, y, ref, gains, cstate, pm, dt, U)
     elif kind == 4:  # lqr
         _controller_4(t, y, ref, gains, cstate, pm, dt, U)
+    elif kind == 5:  # geometric
+        _controller_5(t, y, ref, gains, cstate, pm, dt, U)
     else:
         for i in range(4):
             U[i] = math.nan
