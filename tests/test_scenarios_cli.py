@@ -61,7 +61,7 @@ def read_csv(path: Path) -> tuple[list[str], np.ndarray]:
 def test_builtin_scenarios_listed() -> None:
     assert sorted(builtin_scenarios()) == sorted(
         ["hover", "takeoff", "linear", "circle", "line_curve_line", "square", "kick",
-         "gust", "turbulence"])
+         "gust", "turbulence", "smooth_square"])
 
 
 @pytest.mark.parametrize("name", ["hover", "takeoff", "linear", "circle", "line_curve_line",

@@ -362,7 +362,7 @@ def test_shifted_sum_is_a_valid_input_shaping_use() -> None:
 # ---------------------------------------------------------------------------- registry
 def test_registry_and_factory() -> None:
     assert set(TRAJECTORIES) == {"hover", "takeoff", "linear", "circle", "line_curve_line",
-                                 "square", "waypoints"}
+                                 "square", "waypoints", "minimum_snap"}
     c = make_trajectory("circle", radius=1.0, omega=0.5)
     assert isinstance(c, Circle) and c.radius == 1.0
     assert isinstance(make_trajectory("Line-Curve-Line"), LineCurveLine)

@@ -176,6 +176,10 @@ class GeometricGains(MBAGains):
     kp_pos, kd_pos : float or 3 floats
         The load's position gains (1/s^2, 1/s), x, y, z: the acceleration asked of it
         per m and per m/s of its error (default 4 and 3.6).
+    kp_att, kd_att, max_tilt_deg
+        The attitude loop's, as :class:`~slungload.control.model_based.MBAGains`.
+    setpoint_rate_limit, setpoint_accel_limit : float
+        As the MBA's, but 0 (off) by default: see the module.
     ki_pos : float or 3 floats
         Integral gains on the load's position error (1/s^3), >= 0; 0 switches one off.
         With the cable tracking its command, each axis is ``s^3 + kd s^2 + kp s + ki``,
@@ -190,10 +194,6 @@ class GeometricGains(MBAGains):
     cable_rate_limit : float
         Bound on the commanded direction's differenced rate (1/s); 0 leaves the
         feed-forward out.
-    kp_att, kd_att, max_tilt_deg
-        The attitude loop's, as :class:`~slungload.control.model_based.MBAGains`.
-    setpoint_rate_limit, setpoint_accel_limit : float
-        As the MBA's, but 0 (off) by default: see the module.
     """
 
     kd_pos: tuple[float, float, float] | float = 3.6

@@ -1,12 +1,13 @@
 """The controllers compared on the same disturbances, with and without input shaping.
 
 Every registered controller flies the same cases (:data:`CASES`): a hover with the load
-kicked, a hover through a gust, a hover with the load released 20 deg out (for 15 s), the paper's
-line-curve-line, square and circle, the circle with a load 20 % lighter than the
-controller believes (0.24 kg for 0.3 kg), and a hover in Dryden turbulence
-(:data:`SEEDS` seeds, the turbulence seeded by each). The moving cases are flown
-unshaped and with ZVD designed for the nominal cable; a hover's reference does not move,
-so shaping leaves it as it is and its cases are flown unshaped only. Every run is a
+kicked, a hover through a gust, a hover with the load released 20 deg out (for 15 s),
+the paper's line-curve-line, square and circle, the square's corners joined by a
+minimum-snap path, the circle with a load 20 % lighter than the controller believes
+(0.24 kg for 0.3 kg), and a hover in Dryden turbulence (:data:`SEEDS` seeds, the
+turbulence seeded by each). The moving cases are flown unshaped and with ZVD designed
+for the nominal cable; a hover's reference does not move, so shaping leaves it as it is
+and its cases are flown unshaped only. Every run is a
 :class:`~slungload.sweep.runs.RunSpec` flown by :func:`~slungload.sweep.runs.run_one`
 (the same path as a study's), so its row holds every metric; :func:`comparison_table`
 gives one line per case, controller and shaper (means over the turbulence seeds).
@@ -37,6 +38,7 @@ CASE_SPECS: dict[str, tuple[str, tuple]] = {
     "release": ("hover", (("initial.alpha", math.radians(20.0)), ("duration", 15.0))),
     "line_curve_line": ("line_curve_line", ()),
     "square": ("square", ()),
+    "smooth_square": ("smooth_square", ()),
     "circle": ("circle", ()),
     "circle_light_load": ("circle", (("params.m_load", 0.24),)),
     "turbulence": ("turbulence", ()),

@@ -16,10 +16,11 @@ The paper's manoeuvres:
 - :class:`LineCurveLine` -- line, quarter circle, line at constant speed (Figure 15).
 - :class:`Square` -- a closed polygon at constant speed (Figures 18 and 19).
 
-and :class:`Waypoints`, a smooth (C2) quintic spline through given points, at rest at both
-ends. :class:`PiecewisePath` is the shared engine of the constant-speed paths made of
-straight segments (:class:`LineSegment`) and horizontal circular arcs
-(:class:`ArcSegment`); :class:`LineCurveLine` and :class:`Square` only build its segments.
+and :class:`Waypoints`, a smooth (C4) quintic spline through given points, at rest at both
+ends (minimum jerk), and :class:`MinimumSnap`, the septic one (C6, minimum snap).
+:class:`PiecewisePath` is the shared engine of the constant-speed paths made of straight
+segments (:class:`LineSegment`) and horizontal circular arcs (:class:`ArcSegment`);
+:class:`LineCurveLine` and :class:`Square` only build its segments.
 
 :func:`make_trajectory` builds one by name from keyword arguments (as read from a scenario
 file); :data:`TRAJECTORIES` maps the names to the classes.
@@ -31,7 +32,7 @@ The modules:
 - :mod:`~slungload.trajectories.simple` -- hover, take-off, linear ramp, circle.
 - :mod:`~slungload.trajectories.paths` -- segments, the piecewise engine, line-curve-line,
   square.
-- :mod:`~slungload.trajectories.waypoints` -- the waypoint spline.
+- :mod:`~slungload.trajectories.waypoints` -- the waypoint splines.
 - :mod:`~slungload.trajectories.registry` -- the names scenario files use, and the factory.
 - :mod:`~slungload.trajectories.template` -- a working example to copy for a new one.
 """
@@ -57,7 +58,7 @@ from slungload.trajectories.simple import (
     Linear,
     TakeOff,
 )
-from slungload.trajectories.waypoints import Waypoints
+from slungload.trajectories.waypoints import MinimumSnap, Waypoints
 
 __all__ = [
     "TrajectoryError",
@@ -71,6 +72,7 @@ __all__ = [
     "LineCurveLine",
     "Square",
     "Waypoints",
+    "MinimumSnap",
     "TRAJECTORIES",
     "make_trajectory",
     "TAKEOFF_A3",

@@ -14,7 +14,7 @@ from slungload import validation as check
 from slungload.trajectories.base import Trajectory, TrajectoryError
 from slungload.trajectories.paths import LineCurveLine, Square
 from slungload.trajectories.simple import Circle, Hover, Linear, TakeOff
-from slungload.trajectories.waypoints import Waypoints
+from slungload.trajectories.waypoints import MinimumSnap, Waypoints
 
 __all__ = ["TRAJECTORIES", "make_trajectory"]
 
@@ -27,6 +27,7 @@ TRAJECTORIES: dict[str, type[Trajectory]] = {
     "line_curve_line": LineCurveLine,
     "square": Square,
     "waypoints": Waypoints,
+    "minimum_snap": MinimumSnap,
 }
 
 

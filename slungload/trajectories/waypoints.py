@@ -1,4 +1,14 @@
-"""A smooth path through given waypoints: a quintic spline, at rest at both ends.
+"""Smooth paths through given waypoints, at rest at both ends: the quintic spline
+(:class:`Waypoints`, minimum jerk) and the septic one (:class:`MinimumSnap`).
+
+Both are interpolating splines with knots at the waypoints' times and the first
+derivatives clamped to zero at both ends, built by scipy's ``make_interp_spline``. An
+interpolating spline of odd degree ``2m - 1`` so clamped is, of every curve with a
+square-integrable m-th derivative through the same points with the same end
+derivatives, the one that minimises the integral of its m-th derivative squared
+(Holladay's theorem, de Boor, *A Practical Guide to Splines*, ch. V): degree 5 minimises
+the jerk's, degree 7 the snap's. So the minimum-snap path of Mellinger and Kumar (ICRA
+2011), for given times, is the clamped septic spline, solved here with no optimiser.
 
 Units SI (m, s, rad), world frame, z up.
 """
@@ -13,11 +23,11 @@ import numpy as np
 from slungload import validation as check
 from slungload.trajectories.base import Reference, TrajectoryError, _Described, _moving, _reference
 
-__all__ = ["Waypoints"]
+__all__ = ["Waypoints", "MinimumSnap"]
 
 
 class Waypoints(_Described):
-    """Smooth path through waypoints: a quintic spline, at rest at both ends.
+    """Smooth path through waypoints: a quintic spline (minimum jerk), at rest at both ends.
 
     Passes through ``points[k]`` at ``times[k]`` with continuous position, velocity and
     acceleration (an interpolating quintic B-spline, scipy's ``make_interp_spline`` with
@@ -45,6 +55,10 @@ class Waypoints(_Described):
     A quintic spline can overshoot between widely spaced or unevenly timed waypoints;
     space the times in proportion to the distances.
     """
+
+    #: The spline's degree, and the derivatives clamped to zero at both ends.
+    DEGREE = 5
+    CLAMPED: tuple[int, ...] = (1, 2)
 
     def __init__(
         self,
@@ -91,13 +105,41 @@ class Waypoints(_Described):
         self._spline_pos = self._spline(tt, p, np.zeros(3))
         self._args = dict(points=p, times=tt, yaw=self.yaw, hold=self.hold)
 
-    @staticmethod
-    def _spline(t: np.ndarray, y: np.ndarray, zero: float | np.ndarray) -> Any:
-        """Interpolating quintic with zero first and second derivative at both ends."""
-        bc = [(1, zero), (2, zero)]
+    def _spline(self, t: np.ndarray, y: np.ndarray, zero: float | np.ndarray) -> Any:
+        """Interpolating spline of :attr:`DEGREE`, the :attr:`CLAMPED` derivatives zero
+        at both ends."""
+        bc = [(d, zero) for d in self.CLAMPED]
         from scipy.interpolate import make_interp_spline  # not at import: it costs 0.25 s
 
-        return make_interp_spline(t, y, k=5, bc_type=(bc, bc))
+        return make_interp_spline(t, y, k=self.DEGREE, bc_type=(bc, bc))
+
+    def derivative(self, t: Any, order: int) -> np.ndarray:
+        """The position's derivative of an order, at times t.
+
+        Parameters
+        ----------
+        t : array_like, shape (N,)
+            Times (s).
+        order : int
+            0 for the position (m), 1 velocity (m/s), 2 acceleration (m/s^2), 3 jerk
+            (m/s^3), 4 snap (m/s^4), ... up to the spline's degree.
+
+        Returns
+        -------
+        ndarray, shape (N, 3)
+            World frame; outside ``[times[0], times[-1]]`` the path is at rest, so every
+            derivative of order >= 1 is 0 there.
+        """
+        order = check.integer("order", order, 0, error=TrajectoryError)
+        if order > self.DEGREE:
+            raise TrajectoryError(f"order = {order}: the spline has degree {self.DEGREE}")
+        tt = np.atleast_1d(np.asarray(t, dtype=float))
+        t0, t1 = float(self.times[0]), self.rest_time
+        tc = np.clip(tt, t0, t1)
+        if order == 0:
+            return self._spline_pos(tc)
+        moving = _moving(tt, t0, t1)
+        return np.where(moving[:, None], self._spline_pos(tc, order), 0.0)
 
     def _evaluate(self, t: np.ndarray) -> Reference:
         t0, t1 = float(self.times[0]), self.rest_time
@@ -120,3 +162,39 @@ class Waypoints(_Described):
         )
 
 
+
+
+class MinimumSnap(Waypoints):
+    """Minimum-snap path through waypoints, at rest at both ends (a clamped septic spline).
+
+    Passes through ``points[k]`` at ``times[k]`` and, of every such path starting and
+    ending at rest with zero jerk, has the least integral of the snap squared
+    (Mellinger and Kumar 2011; see the module for why the clamped septic spline is it).
+    Position and its first six derivatives are continuous (the snap too, so a
+    controller that needs the reference's fourth derivative, the geometric load
+    controller's flatness, has it everywhere); velocity, acceleration and jerk are 0 at
+    the first and last waypoint.
+
+    Parameters
+    ----------
+    points : array_like, shape (K, 3)
+        Waypoints (m), K >= 2, finite.
+    times : array_like, shape (K,)
+        Times (s) at which they are reached: finite, ``times[0] >= 0``, strictly
+        increasing.
+    yaw : None, float or array_like, shape (K,)
+        Desired yaw (rad), as :class:`Waypoints` (a per-waypoint yaw is a minimum-snap
+        spline too).
+    hold : float
+        Time to hold the last waypoint (s), >= 0.
+
+    Notes
+    -----
+    The snap at the two ends is not zero: the path starts with a step of the snap
+    (of the fourth derivative), as every minimum-snap path at rest does. Like every
+    interpolating spline it can overshoot between widely spaced or unevenly timed
+    waypoints; space the times in proportion to the distances.
+    """
+
+    DEGREE = 7
+    CLAMPED = (1, 2, 3)
