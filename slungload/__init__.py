@@ -29,6 +29,17 @@ from slungload.scenario import load_scenario, run_scenario  # noqa: E402
 from slungload.sim import initial_state, simulate  # noqa: E402
 from slungload.trajectories.base import Reference, Trajectory  # noqa: E402
 
+
+def __getattr__(name: str) -> object:
+    """``sl.plots`` (:mod:`slungload.report.plots`), imported on first use: matplotlib is
+    not loaded by ``import slungload``."""
+    if name == "plots":
+        from slungload.report import plots
+
+        return plots
+    raise AttributeError(f"module 'slungload' has no attribute {name!r}")
+
+
 __all__ = [
     "ConstantCommand",
     "Controller",

@@ -6,6 +6,7 @@ says ``_deg``.
 
 from __future__ import annotations
 
+import importlib
 import json
 import math
 import os
@@ -13,6 +14,7 @@ import tempfile
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -83,6 +85,12 @@ METRIC_KINDS = {
 
 #: The swing (deg) below which the load counts as settled (``swing_settle_time_s``).
 SETTLED_SWING_DEG = 1.0
+
+#: The plotting function :meth:`SimResult.plot` calls: :func:`slungload.report.plots.plot`,
+#: which puts itself here when its module is imported (this layer sits below the report
+#: layer and does not import it; :meth:`SimResult.plot` loads it by name on first use).
+PLOTTERS: list[Callable[..., Any]] = []
+_PLOTS_MODULE = "slungload.report.plots"
 
 
 def write_atomic(path: str | os.PathLike, text: str) -> None:
@@ -516,6 +524,29 @@ class SimResult:
             np.degrees(_swing(st[:, ALPHA], st[:, BETA])), self.tension[k], self.U[k],
             self.load_position[k], taut,
         ])
+
+    def plot(self, kind: str = "path3d", path: str | os.PathLike | None = None,
+             **options: Any) -> Any:
+        """A view of this flight (:func:`slungload.report.plots.plot`), as a figure.
+
+        Parameters
+        ----------
+        kind : str
+            ``"path3d"``, ``"position"``, ``"error"``, ``"swing"``, ``"tension"`` or
+            ``"commands"`` (:data:`slungload.report.plots.KINDS`).
+        path : str or os.PathLike, optional
+            Also save it there (atomically; the format follows the extension).
+        **options
+            The view's keyword arguments (``title``, ...).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+            Not held by pyplot; a notebook shows it.
+        """
+        if not PLOTTERS:
+            importlib.import_module(_PLOTS_MODULE)  # it registers itself in PLOTTERS
+        return PLOTTERS[-1](self, kind, path, **options)
 
     def to_csv(self, path: str | os.PathLike, every: int = 1) -> None:
         """Write trajectory.csv: a header naming the columns, one row per sample.

@@ -23,7 +23,7 @@ from typing import Any
 import numpy as np
 from matplotlib.patches import Patch
 
-from slungload.report.figures import new_figure, save_figure, style_axes
+from slungload.report.style import new_figure, save_figure, style_axes
 from slungload.results import replace_atomically, write_atomic
 from slungload.sweep.compare import CASES, HOVER_CASES, comparison_table
 

@@ -27,7 +27,7 @@ from typing import Any
 
 import numpy as np
 
-from slungload.report.figures import new_figure, save_figure, style_axes
+from slungload.report.style import new_figure, save_figure, style_axes
 from slungload.results import write_atomic
 from slungload.scenario import load_scenario
 from slungload.shaping.base import sensitivity_curve
