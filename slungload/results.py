@@ -106,7 +106,8 @@ def write_atomic(path: str | os.PathLike, text: str) -> None:
     replace_atomically(path, lambda tmp: tmp.write_text(text, encoding="utf-8", newline="\n"))
 
 
-def replace_atomically(path: str | os.PathLike, write: Callable[[Path], object]) -> None:
+def replace_atomically(path: str | os.PathLike, write: Callable[[Path], object],
+                       suffix: str = ".tmp") -> None:
     """Write a file of any kind so that a failure, or a kill, leaves nothing half-written.
 
     ``write`` writes a hidden temporary file in the same folder, which is then given the
@@ -120,9 +121,12 @@ def replace_atomically(path: str | os.PathLike, write: Callable[[Path], object])
         The file; its folder must exist. Replaced if it exists.
     write : callable
         Writes the contents at the temporary path it is given.
+    suffix : str
+        The temporary file's suffix (``".tmp.gif"`` for a writer that takes the format
+        from the name).
     """
     path = Path(path)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=suffix)
     os.close(fd)
     try:
         write(Path(tmp))

@@ -29,6 +29,7 @@ COMMANDS = (
     "slungload.cli.modes",
     "slungload.cli.sweep",
     "slungload.cli.compare",
+    "slungload.cli.animate",
 )
 
 EXIT_BAD_INPUT = 2
