@@ -227,7 +227,7 @@ def reproduce(out_dir: str | Path, *, log: Callable[[str], None] = print) -> Pat
     out_dir : path
         Output folder (created).
     log : callable
-        Progress messages.
+        Progress messages: ``[i/n] section; elapsed, sections left``, and one per file.
 
     Returns
     -------
@@ -240,12 +240,13 @@ def reproduce(out_dir: str | Path, *, log: Callable[[str], None] = print) -> Pat
     out.mkdir(parents=True, exist_ok=True)
     rep = Report(out=out, log=log)
     t0 = time.perf_counter()
-    log("verification (figures 3, 4)")
-    section_verification(rep)
-    log("flight case studies (figures 7 to 12, S1)")
-    section_flight(rep)
-    log("anti-swing case studies (figures 13 to 20)")
-    section_antiswing(rep)
-    log("beyond the paper: gust and hoisting pendulum (figures S5, S6)")
-    section_beyond(rep)
+    sections = (("verification (figures 3, 4)", section_verification),
+                ("flight case studies (figures 7 to 12, S1, S4)", section_flight),
+                ("anti-swing case studies (figures 13 to 20)", section_antiswing),
+                ("beyond the paper: gust and hoisting pendulum (figures S5, S6)",
+                 section_beyond))
+    for i, (label, section) in enumerate(sections, 1):
+        log(f"[{i}/{len(sections)}] {label}; {time.perf_counter() - t0:.0f} s so far, "
+            f"{len(sections) - i} section{'s' if len(sections) - i != 1 else ''} after it")
+        section(rep)
     return write_summary(rep, time.perf_counter() - t0)

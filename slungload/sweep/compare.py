@@ -17,13 +17,13 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from concurrent.futures import Executor, as_completed
+from concurrent.futures import Executor
 from typing import Any
 
 from slungload import validation as check
 from slungload.control.registry import CONTROLLERS
 from slungload.scenario import load_scenario
-from slungload.sweep.execute import local_pool
+from slungload.sweep.execute import local_pool, send_chunks
 from slungload.sweep.progress import Progress
 from slungload.sweep.runs import RunSpec, run_chunk
 
@@ -126,30 +126,22 @@ def compare(specs: Sequence[RunSpec] | None = None, executor: Executor | None = 
     specs = comparison_specs() if specs is None else list(specs)
     bar = Progress(len(specs), enabled=progress, label="compare")
     rows: list[dict] = []
+    chunks = [specs[i:i + 2] for i in range(0, len(specs), 2)]  # a run is long: small chunks
     try:
         if executor is None and (workers is None or workers > 1):
             with local_pool(workers) as pool:
-                rows = _fly(pool, specs, bar)
+                send_chunks(pool, chunks, len(chunks), rows.extend, bar)
         elif executor is None:
-            for s in specs:
-                rows.extend(run_chunk([s]))
-                bar.update(rows[-1:])
+            for chunk in chunks:
+                got = run_chunk(chunk)
+                bar.update(got)
+                rows.extend(got)
         else:
-            rows = _fly(executor, specs, bar)
+            send_chunks(executor, chunks, len(chunks), rows.extend, bar)
     finally:
         bar.close()
     df = pd.DataFrame(sorted(rows, key=lambda r: r["run_id"]))
     return df.rename(columns={"controller.kind": "controller_kind", "shaper.kind": "shaper"})
-
-
-def _fly(executor: Executor, specs: list[RunSpec], bar: Progress) -> list[dict]:
-    futures = [executor.submit(run_chunk, specs[i:i + 2]) for i in range(0, len(specs), 2)]
-    rows: list[dict] = []
-    for f in as_completed(futures):
-        got = f.result()
-        rows.extend(got)
-        bar.update(got)
-    return rows
 
 
 def _seen_at_rest(case: str, g: Any) -> bool:

@@ -18,7 +18,7 @@ from __future__ import annotations
 import math
 import multiprocessing
 import os
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterable, Iterator
 from concurrent.futures import FIRST_COMPLETED, Executor, Future, ProcessPoolExecutor, wait
 from typing import Any, TextIO
 
@@ -30,7 +30,8 @@ from slungload.sweep.runs import run_chunk, run_spec
 from slungload.sweep.spec import Study, StudyStopped, SweepError, load_study
 from slungload.sweep.store import StudyFolder, frame, load
 
-__all__ = ["run", "fly", "local_pool", "default_chunk_size", "IN_FLIGHT", "MAX_CHUNK"]
+__all__ = ["run", "fly", "send_chunks", "local_pool", "default_chunk_size", "IN_FLIGHT",
+           "MAX_CHUNK"]
 
 #: Chunks out per worker at a time.
 IN_FLIGHT = 4
@@ -199,7 +200,8 @@ def fly(study: Study, keep: Callable[[list[dict]], object], done: np.ndarray | N
                 bar.update(got)
                 keep(got)
         else:
-            _send(executor, _chunks(study, pending, size), IN_FLIGHT * n_workers, keep, bar)
+            send_chunks(executor, _chunks(study, pending, size), IN_FLIGHT * n_workers, keep,
+                        bar)
     except BaseException as exc:
         if own is not None:
             own.shutdown(wait=False, cancel_futures=True)
@@ -218,9 +220,24 @@ def fly(study: Study, keep: Callable[[list[dict]], object], done: np.ndarray | N
     return bar
 
 
-def _send(executor: Executor, chunks: Iterator[list], window: int, keep: Any,
-          bar: Progress) -> None:
-    """Keep ``window`` chunks out; hand each one's rows to ``keep`` as it comes back."""
+def send_chunks(executor: Executor, chunks: Iterable[list], window: int, keep: Any,
+                bar: Progress) -> None:
+    """Fly chunks of runs through an executor, ``window`` of them out at a time.
+
+    Parameters
+    ----------
+    executor : concurrent.futures.Executor
+        Where (a process pool, Dask's executor).
+    chunks : iterable of list of RunSpec
+        The chunks, drawn as room frees up (so a large study's specs are never all made).
+    window : int
+        Chunks in flight at most (>= 1): memory stays flat, the workers stay busy.
+    keep : callable
+        Takes each chunk's rows (:func:`~slungload.sweep.runs.run_chunk`) as it comes
+        back, in any order of chunks.
+    bar : Progress
+        Counts the rows.
+    """
     out: set[Future] = set()
     for chunk in chunks:
         out.add(executor.submit(run_chunk, chunk))
