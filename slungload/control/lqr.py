@@ -46,7 +46,7 @@ from numba import njit
 from slungload import validation as check
 from slungload.control.base import CompiledLoopController
 from slungload.control.gains import GainError, Gains
-from slungload.control.model_based import wrap_angle
+from slungload.control.model_based import carried_direction, wrap_angle
 from slungload.environment.base import ZERO_ROW
 from slungload.frames import cable_direction_sc, cable_jacobian_sc
 from slungload.models.newton_euler import ne_derivative
@@ -71,7 +71,7 @@ from slungload.models.state import (
 )
 from slungload.params import I_G, I_M, I_ML, Params
 from slungload.rotors import max_thrust
-from slungload.trajectories.base import R_ACC, R_POS, R_VEL, R_YAW, R_YAW_RATE
+from slungload.trajectories.base import R_POS, R_VEL, R_YAW, R_YAW_RATE
 
 __all__ = ["LQRGains", "LQRController", "lqr_update", "hover_linearisation", "lqr_gain",
            "N_AUG"]
@@ -124,11 +124,10 @@ def lqr_update(t: float, y: np.ndarray, ref: np.ndarray, gains: np.ndarray,
     psi_d = ref[R_YAW]
     cp, sp = math.cos(psi_d), math.sin(psi_d)
     # the equilibrium of the reference: body z and cable along s = a_d + g e3
-    sx, sy = _heading(cp, sp, ref[R_ACC], ref[R_ACC + 1])
-    sz = ref[R_ACC + 2] + g
-    s = math.sqrt(sx * sx + sy * sy + sz * sz)
-    roll_eq = -math.asin(min(1.0, max(-1.0, sy / s)))
-    pitch_eq = math.atan2(sx, sz)
+    ux, uy, uz, s = carried_direction(ref, g)
+    ux, uy = _heading(cp, sp, ux, uy)
+    roll_eq = -math.asin(min(1.0, max(-1.0, uy)))
+    pitch_eq = math.atan2(ux, uz)
     roll_rate = 0.0
     pitch_rate = 0.0
     if cstate[C_PRIMED] > 0.5 and dt > 0.0:

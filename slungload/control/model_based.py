@@ -72,7 +72,8 @@ G_MAX_TILT, G_FZ_MIN, G_U1_MAX, G_RATE_LIMIT, G_ACCEL_LIMIT = 12, 13, 14, 15, 16
 C_PHI_D, C_THETA_D, C_PRIMED, C_PHI_D_RATE, C_THETA_D_RATE, C_RATES_PRIMED = range(6)
 
 __all__ = ["ModelBasedController", "MBAGains", "mba_update", "mba_command", "force_command",
-           "position_accel", "cable_motion", "attitude_setpoint", "wrap_angle"]
+           "position_accel", "cable_motion", "carried_direction", "attitude_setpoint",
+           "wrap_angle"]
 
 
 @njit(cache=True, error_model="numpy")
@@ -183,6 +184,30 @@ def cable_motion(y: np.ndarray) -> tuple:
     ndy = Jn[1] * alphad + Jn[4] * betad
     ndz = Jn[2] * alphad + Jn[5] * betad
     return nx, ny, nz, ndx, ndy, ndz
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def carried_direction(ref: np.ndarray, g: float) -> tuple:
+    """The direction and size of the specific force the reference asks for, ``a_d + g e3``.
+
+    A quadrotor and its load carried together at the reference's acceleration ``a_d``
+    (drag neglected) hang along it: the cable (from the load up) and the body z axis.
+
+    Parameters
+    ----------
+    ref : ndarray, shape (12,)
+        Packed reference sample.
+    g : float
+        Gravity (m/s^2).
+
+    Returns
+    -------
+    tuple of 4 floats
+        The unit vector's world components, then ``|a_d + g e3|`` (m/s^2).
+    """
+    sx, sy, sz = ref[R_ACC], ref[R_ACC + 1], ref[R_ACC + 2] + g
+    s = math.sqrt(sx * sx + sy * sy + sz * sz)
+    return sx / s, sy / s, sz / s, s
 
 
 @njit(cache=True, error_model="numpy", inline="always")

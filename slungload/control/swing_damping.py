@@ -52,12 +52,13 @@ from slungload.control.model_based import (
     MBAGains,
     ModelBasedController,
     cable_motion,
+    carried_direction,
     mba_command,
     position_accel,
 )
 from slungload.models.state import Z
 from slungload.params import I_G, I_R, Params
-from slungload.trajectories.base import R_ACC, R_POS
+from slungload.trajectories.base import R_POS
 
 __all__ = ["SwingDampingGains", "SwingDampingController", "swing_damping_update",
            "swing_gains", "TARGET_DAMPING"]
@@ -102,9 +103,7 @@ def swing_damping_update(t: float, y: np.ndarray, ref: np.ndarray, gains: np.nda
     acx, acy, acz = position_accel(y, ref, gains)
     nx, ny, nz, ndx, ndy, ndz = cable_motion(y)
     # the cable direction that carries the load at the reference's acceleration
-    sx, sy, sz = ref[R_ACC], ref[R_ACC + 1], ref[R_ACC + 2] + g
-    s = math.sqrt(sx * sx + sy * sy + sz * sz)
-    ex, ey = sx / s, sy / s
+    ex, ey, _, _ = carried_direction(ref, g)
     rate_x = 0.0
     rate_y = 0.0
     if cstate[C_NEQ_PRIMED] > 0.5 and dt > 0.0:
