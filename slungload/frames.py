@@ -38,6 +38,7 @@ __all__ = [
     "body_rate_matrix_dot_sc",
     "cable_direction_sc",
     "cable_jacobian_sc",
+    "cable_chart_rates",
     "cable_curvature_sc",
     "cable_direction",
     "cable_jacobian",
@@ -402,6 +403,35 @@ def cable_jacobian_sc(ca: float, sa: float, cb: float, sb: float) -> tuple:
         ``dn/dalpha`` then ``dn/dbeta`` (1/rad).
     """
     return (-sa * sb, -ca, -sa * cb, ca * cb, 0.0, -ca * sb)
+
+
+@njit(cache=True, error_model="numpy")
+def cable_chart_rates(alpha: float, beta: float, ndx: float, ndy: float,
+                      ndz: float) -> tuple:
+    """The cable angles' rates from the direction's rate: the inverse of the chart.
+
+    ``n_dot = (dn/dalpha) alpha_dot + (dn/dbeta) beta_dot``; the two tangent vectors are
+    orthogonal, with squared lengths 1 and ``cos(alpha)^2``, so each rate is ``n_dot``'s
+    part along its vector (exact for ``n_dot`` across ``n``, as a unit vector's rate is).
+
+    Parameters
+    ----------
+    alpha, beta : float
+        The cable angles (rad).
+    ndx, ndy, ndz : float
+        The rate of the cable direction n (1/s).
+
+    Returns
+    -------
+    tuple of 2 floats
+        ``(alpha_dot, beta_dot)`` (rad/s); beta_dot 0 at ``cos(alpha) = 0`` (the chart's
+        pole, where beta has no meaning).
+    """
+    ca, sa, cb, sb = math.cos(alpha), math.sin(alpha), math.cos(beta), math.sin(beta)
+    Jn = cable_jacobian_sc(ca, sa, cb, sb)
+    alpha_dot = Jn[0] * ndx + Jn[1] * ndy + Jn[2] * ndz
+    beta_dot = (Jn[3] * ndx + Jn[4] * ndy + Jn[5] * ndz) / (ca * ca) if ca > 0.0 else 0.0
+    return alpha_dot, beta_dot
 
 
 @njit(cache=True, error_model="numpy")

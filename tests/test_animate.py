@@ -46,6 +46,10 @@ def test_frame_times() -> None:
     assert len(times) == 41 and times[-1] == pytest.approx(2.0)
     with pytest.raises(ValueError, match="fps"):
         frame_times(0.0, 1.0, fps=0.0)
+    with pytest.raises(ValueError, match="fps"):
+        frame_times(0.0, 1.0, fps=1000.0)
+    with pytest.raises(ValueError, match="at most 20000; raise --speed"):
+        frame_times(0.0, 1000.0, fps=100.0, speed=1.0)
 
 
 def test_the_rotors_sit_at_the_arms_tips_turned_by_the_attitude() -> None:
@@ -109,4 +113,8 @@ def test_an_mp4_and_the_command(tmp_path: Path) -> None:
                               str(tmp_path / "nothing"), "--out", str(tmp_path / "b.gif")],
                              capture_output=True, text=True, timeout=300)
     assert missing.returncode == 2 and "no such folder" in missing.stderr
+    a_file = subprocess.run([sys.executable, "-m", "slungload", "animate",
+                             str(run / "trajectory.csv"), "--out", str(tmp_path / "b.gif")],
+                            capture_output=True, text=True, timeout=300)
+    assert a_file.returncode == 2 and "is a file; give the folder" in a_file.stderr
     assert sorted(p.name for p in tmp_path.iterdir()) == ["kick.mp4", "run"]

@@ -104,7 +104,7 @@ def test_the_command_writes_its_files_and_refuses_bad_input(tmp_path: Path) -> N
     blocker = tmp_path / "file"
     blocker.write_text("x", encoding="utf-8")
     for extra, needle in [(["--seeds", "0"], "--seeds"),
-                          (["--out", str(blocker / "sub")], "does not exist"),
+                          (["--out", str(blocker / "sub")], "is a file, not a folder"),
                           (["--out", str(blocker)], "is a file"),
                           (["--controller", "nope"], "nope")]:
         bad = subprocess.run([*cmd[:-2], *extra] if extra[0] == "--out" else [*cmd, *extra],

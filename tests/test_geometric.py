@@ -91,13 +91,27 @@ def test_a_load_lighter_than_believed_is_trimmed() -> None:
     assert mc["rms_load_position_error_m"] <= mp["rms_load_position_error_m"]
 
 
+def test_a_reference_far_away_asks_no_more_than_the_bound() -> None:
+    # the quadrotor starts 6 m from its hover point: the load's error fed to the law is
+    # bounded at 2 m, so the swing stays moderate and the cable taut
+    sc = sl.load_scenario("hover")
+    sc = dataclasses.replace(sc, initial={**sc.initial, "position": [6.0, 0.0, 2.0]})
+    res = sl.run_scenario(sc, controller="geometric", duration=15.0)
+    unbounded = sl.run_scenario(sc, controller=GeometricController(
+        P, GeometricGains(position_error_limit=100.0)), duration=15.0)
+    assert res.completed and res.metrics()["slack_time_s"] == 0.0
+    assert res.swing_deg.max() < 45.0 < unbounded.swing_deg.max()
+    assert _load_error(res, 12.0) < 0.01
+
+
 def test_bad_gains_are_one_line(tmp_path: Path) -> None:
     text = sl.scenario.scenario_text("hover").replace(
         'kind = "mba"', 'kind = "geometric"') + "\n"
     for bad, needle in [("gains = { kp_cable = -1.0 }", "kp_cable = -1.0"),
                         ("gains = { ki_pos = nan }", "ki_pos"),
                         ('gains = "paper"', "paper"),
-                        ("gains = { kd_cable = [1, 2] }", "kd_cable")]:
+                        ("gains = { kd_cable = [1, 2] }", "kd_cable"),
+                        ("gains = { position_error_limit = 0.0 }", "position_error_limit")]:
         path = tmp_path / "bad.toml"
         path.write_text(text.replace('gains = "tuned"', bad), encoding="utf-8")
         out = subprocess.run([sys.executable, "-m", "slungload", "run", str(path), "--out",

@@ -174,3 +174,25 @@ def test_bad_weights_are_one_line(tmp_path: Path) -> None:
         assert out.returncode == 2 and needle in out.stderr, out.stderr
         assert len(out.stderr.strip().splitlines()) == 1
         assert not (tmp_path / "o").exists()
+
+
+def test_a_steady_push_is_trimmed_while_the_yaw_turns() -> None:
+    # a constant 0.5 N on the load along x, the reference's yaw turning three times in
+    # 60 s: the integrals, kept in the world frame, trim the push; without them the
+    # hover sits off by about the push over the position gain
+    from slungload.environment.template import ConstantLoadForce
+    from slungload.trajectories import Waypoints
+
+    pts = np.tile([0.0, 0.0, 2.0], (4, 1))
+    path = Waypoints(pts, [0.0, 20.0, 40.0, 60.0], yaw=[0.0, 2 * math.pi, 4 * math.pi,
+                                                         6 * math.pi], hold=5.0)
+    push = ConstantLoadForce([0.5, 0.0, 0.0], start=0.0, length=100.0)
+
+    def late_error(gains: LQRGains) -> float:
+        res = sl.simulate(P, LQRController(P, gains), path, duration=65.0,
+                          disturbances=push)
+        k = (res.t > 25.0) & (res.t < 55.0)
+        return float(np.sqrt(np.mean(np.sum(res.position_error[k, :2] ** 2, axis=1))))
+
+    trimmed, untrimmed = late_error(LQRGains()), late_error(LQRGains(integral=False))
+    assert trimmed < 0.01 < 0.3 < untrimmed

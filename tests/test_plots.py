@@ -59,6 +59,13 @@ def test_the_views_draw_the_results_arrays(runs) -> None:
     assert np.array_equal(tax.get_lines()[0].get_ydata(), res.tension)
     labels = list(plots.labelled([runs["mba"], runs["mba"], runs["pid"]]))
     assert labels == ["mba", "mba 2", "pid"]
+    shaped = sl.run_scenario("line_curve_line", shaper="zvd", duration=8.0)
+    assert list(plots.labelled([runs["mba"], shaped])) == ["mba", "mba + zvd"]
+    # their references differ (the shaper delays it): each run's is drawn
+    refs = [ln for ln in sl.plots.plot([runs["mba"], shaped], "position").axes[0].get_lines()
+            if ln.get_linestyle() == "--"]
+    assert [ln.get_label() for ln in refs] == ["desired, mba", "desired, mba + zvd"]
+    assert np.array_equal(refs[1].get_ydata(), shaped.ref_pos[:, 0])
 
 
 def test_saved_atomically_and_bad_input(tmp_path: Path, runs) -> None:
@@ -70,13 +77,17 @@ def test_saved_atomically_and_bad_input(tmp_path: Path, runs) -> None:
         runs["mba"].plot("spectrum")
     with pytest.raises(ValueError, match="components"):
         runs["mba"].plot("error", components="xw")
-    with pytest.raises(ValueError, match="colour"):
+    with pytest.raises(ValueError, match="no option 'colour'; it takes title, rest_time"):
         runs["mba"].plot("swing", colour="red")
+    with pytest.raises(ValueError, match="rest_time"):
+        runs["mba"].plot("swing", rest_time="a")
     with pytest.raises(ValueError, match="not a flight"):
         plots.plot({"a": 3}, "swing")
-    with pytest.raises(FileNotFoundError):
+    with pytest.raises(ValueError, match="folder does not exist"):
         runs["mba"].plot("swing", path=tmp_path / "missing" / "s.png")
-    assert not (tmp_path / "missing").exists()
+    with pytest.raises(ValueError, match="extension, one of"):
+        runs["mba"].plot("swing", path=tmp_path / "s.foo")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["swing.png"]
 
 
 def test_the_paper_figures_are_the_views_with_the_papers_title(tmp_path: Path,

@@ -71,6 +71,8 @@ def run_command(args: argparse.Namespace) -> int:
     out = Path(args.out)
     if out.exists() and not out.is_dir():
         raise UsageError(f"--out {out}: is a file, not a folder")
+    if out.parent.exists() and not out.parent.is_dir():
+        raise UsageError(f"--out {out}: {out.parent} is a file, not a folder")
     if not out.parent.is_dir():
         raise UsageError(f"--out {out}: its folder {out.parent} does not exist")
     if (out / FILES[-1]).exists() and not args.force:
@@ -78,5 +80,6 @@ def run_command(args: argparse.Namespace) -> int:
     specs = comparison_specs(args.case or CASES, args.controller, seeds=args.seeds)
     runs = compare(specs, workers=args.workers, progress=not args.quiet)
     files = write_comparison(runs, out)
-    print(f"wrote {out}: {len(runs)} runs; " + ", ".join(str(f) for f in files))
+    plural = "s" if len(runs) != 1 else ""
+    print(f"wrote {out}: {len(runs)} run{plural}; " + ", ".join(str(f) for f in files))
     return 0

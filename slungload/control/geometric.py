@@ -53,11 +53,13 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
+from slungload.control.gains import GainError
 from slungload.control.model_based import (
     MBAGains,
     ModelBasedController,
     cable_motion,
     force_command,
+    integrate_bounded,
 )
 from slungload.models.state import VX, VY, VZ, X, Y, Z
 from slungload.params import I_G, I_KL, I_M, I_ML, I_R
@@ -66,7 +68,7 @@ from slungload.trajectories.base import R_ACC, R_POS, R_VEL
 __all__ = ["GeometricGains", "GeometricController", "geometric_update"]
 
 # Layout of GeometricGains.to_array: the MBA's 17 entries, then these.
-G_KI, G_I_LIMIT, G_KP_CABLE, G_KD_CABLE, G_CABLE_RATE = 17, 20, 21, 22, 23
+G_KI, G_I_LIMIT, G_KP_CABLE, G_KD_CABLE, G_CABLE_RATE, G_POSITION_LIMIT = 17, 20, 21, 22, 23, 24
 # Memory after the MBA's 6 entries: the previous commanded direction, a flag, integrals.
 C_QC, C_QC_PRIMED, C_INT = 6, 9, 10
 
@@ -79,16 +81,6 @@ def _cross(ax: float, ay: float, az: float, bx: float, by: float, bz: float) -> 
 @njit(cache=True, error_model="numpy", inline="always")
 def _bounded(v: float, lim: float) -> float:
     return min(max(v, -lim), lim)
-
-
-@njit(cache=True, error_model="numpy", inline="always")
-def _integrate(cstate: np.ndarray, i: int, e: float, ki: float, limit: float,
-               dt: float) -> float:
-    """Integrate an error into cstate[i] (m s), its contribution ki * int bounded by limit."""
-    if ki > 0.0:
-        bound = limit / ki
-        cstate[i] = min(max(cstate[i] + e * dt, -bound), bound)
-    return cstate[i]
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -128,14 +120,19 @@ def geometric_update(t: float, y: np.ndarray, ref: np.ndarray, gains: np.ndarray
     evx = ref[R_VEL] - (y[VX] + r * qdx)
     evy = ref[R_VEL + 1] - (y[VY] + r * qdy)
     evz = ref[R_VEL + 2] - (y[VZ] + r * qdz)
-    ix = _integrate(cstate, C_INT, ex, gains[G_KI], gains[G_I_LIMIT], dt)
-    iy = _integrate(cstate, C_INT + 1, ey, gains[G_KI + 1], gains[G_I_LIMIT], dt)
-    iz = _integrate(cstate, C_INT + 2, ez, gains[G_KI + 2], gains[G_I_LIMIT], dt)
+    lim = gains[G_POSITION_LIMIT]  # a reference far away asks no more than this
+    ex, ey, ez = _bounded(ex, lim), _bounded(ey, lim), _bounded(ez, lim)
+    ix = integrate_bounded(cstate, C_INT, ex, gains[G_KI], gains[G_I_LIMIT], dt)
+    iy = integrate_bounded(cstate, C_INT + 1, ey, gains[G_KI + 1], gains[G_I_LIMIT], dt)
+    iz = integrate_bounded(cstate, C_INT + 2, ez, gains[G_KI + 2], gains[G_I_LIMIT], dt)
     Ax = M * (ref[R_ACC] + gains[0] * ex + gains[3] * evx + gains[G_KI] * ix)
     Ay = M * (ref[R_ACC + 1] + gains[1] * ey + gains[4] * evy + gains[G_KI + 1] * iy)
     Az = M * (ref[R_ACC + 2] + g + gains[2] * ez + gains[5] * evz + gains[G_KI + 2] * iz)
     An = math.sqrt(Ax * Ax + Ay * Ay + Az * Az)
-    cx, cy, cz = -Ax / An, -Ay / An, -Az / An  # the commanded cable direction q_c
+    if An > 1e-9 * M * g:
+        cx, cy, cz = -Ax / An, -Ay / An, -Az / An  # the commanded cable direction q_c
+    else:  # no force asked of the load (a free fall commanded): keep the cable down
+        cx, cy, cz = 0.0, 0.0, -1.0
     # its rate and the rate of its angular velocity, differenced and bounded
     cdx = cdy = cdz = 0.0
     if cstate[C_QC_PRIMED] > 0.5 and dt > 0.0:
@@ -194,6 +191,9 @@ class GeometricGains(MBAGains):
     cable_rate_limit : float
         Bound on the commanded direction's differenced rate (1/s); 0 leaves the
         feed-forward out.
+    position_error_limit : float
+        Bound on each component of the load's position error fed to the law (m), > 0:
+        a reference far away (a step) asks no more than this.
     """
 
     kd_pos: tuple[float, float, float] | float = 3.6
@@ -204,9 +204,16 @@ class GeometricGains(MBAGains):
     kp_cable: float = 16.0
     kd_cable: float = 8.0
     cable_rate_limit: float = 5.0
+    position_error_limit: float = 2.0
 
     TRIPLES = (*MBAGains.TRIPLES, "ki_pos")
     PRESETS = {"tuned": {}}
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        if not self.position_error_limit > 0.0:
+            raise GainError(f"position_error_limit = {self.position_error_limit!r}: must be "
+                            "> 0 (m)")
 
     def to_array(self, params) -> np.ndarray:  # noqa: ANN001 (Params)
         """The array :func:`geometric_update` reads.
@@ -218,13 +225,14 @@ class GeometricGains(MBAGains):
 
         Returns
         -------
-        ndarray, shape (24,)
+        ndarray, shape (25,)
             :meth:`MBAGains.to_array`, then ``ki_pos`` (1/s^3), ``i_limit`` (m/s^2),
-            ``kp_cable`` (1/s^2), ``kd_cable`` (1/s) and ``cable_rate_limit`` (1/s).
+            ``kp_cable`` (1/s^2), ``kd_cable`` (1/s), ``cable_rate_limit`` (1/s) and
+            ``position_error_limit`` (m).
         """
         return np.concatenate([super().to_array(params), [
             *self.ki_pos, self.i_limit, self.kp_cable, self.kd_cable,
-            self.cable_rate_limit]])
+            self.cable_rate_limit, self.position_error_limit]])
 
 
 class GeometricController(ModelBasedController):

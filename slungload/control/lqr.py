@@ -20,15 +20,20 @@ reference: the reference's position and velocity, and the body z axis and the ca
 along the specific force ``s = a_d + g e3`` the reference asks for (a quadrotor and load
 accelerating together at ``a_d`` hang so, drag neglected), so that the roll and the
 cable's alpha are ``-asin(s_y / |s|)`` and the pitch and beta ``atan2(s_x, s_z)``; their
-rates are differenced over the control period and bounded by ``ref_rate_limit`` (the
-paper's paths have steps in acceleration); the yaw and its rate are the reference's. The
-feed-forward is the thrust ``(m + m_L) |s|`` and no torque.
+rates are those of the direction ``s / |s|``, differenced over the control period and
+bounded by ``ref_rate_limit`` (the paper's paths have steps in acceleration); the yaw
+and its rate are the reference's. The feed-forward is the thrust ``(m + m_L) |s|`` and
+no torque.
 
 The gain is computed at yaw 0; the hover is the same up to a turn about the vertical, so
 the horizontal errors (position, velocity, integral), the cable's direction and the
 equilibrium are expressed in the frame turned by the reference's yaw (at yaw 0 that frame
-is the world's and nothing is turned). The integrals are bounded by ``integral_limit``
-(anti-windup) and the position error fed to the gain by ``position_error_limit``, so a
+is the world's and nothing is turned); the rates are the world vectors' rates seen in
+that frame (the frame's own turn, at the yaw rate, is left out). The integrals are kept
+in the world frame, so that a steady push stays steady while the yaw turns, and turned
+into the heading frame for the gain; each is bounded by ``integral_limit`` (m s,
+anti-windup: a bound on the integral itself, where the other controllers bound its
+contribution), and the position error fed to the gain by ``position_error_limit``, so a
 reference far away (a takeoff, a step) does not demand a tilt the linearisation knows
 nothing of.
 """
@@ -48,7 +53,7 @@ from slungload.control.base import CompiledLoopController
 from slungload.control.gains import GainError, Gains
 from slungload.control.model_based import carried_direction, wrap_angle
 from slungload.environment.base import ZERO_ROW
-from slungload.frames import cable_direction_sc, cable_jacobian_sc
+from slungload.frames import cable_chart_rates, cable_direction_sc, cable_jacobian_sc
 from slungload.models.newton_euler import ne_derivative
 from slungload.models.state import (
     ALPHA,
@@ -83,8 +88,8 @@ G_K = 0
 G_INTEGRAL_LIMIT = 4 * N_AUG
 G_POSITION_LIMIT, G_REF_RATE_LIMIT, G_U1_MAX = G_INTEGRAL_LIMIT + 1, G_INTEGRAL_LIMIT + 2, \
     G_INTEGRAL_LIMIT + 3
-# Layout of the memory: the integrals, the previous equilibrium angles, a flag.
-C_INT_X, C_INT_Y, C_INT_Z, C_ROLL_EQ, C_PITCH_EQ, C_PRIMED = range(6)
+# Layout of the memory: the integrals (world frame), the previous carried direction, a flag.
+C_INT_X, C_INT_Y, C_INT_Z, C_U, C_PRIMED = 0, 1, 2, 3, 6
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -110,9 +115,10 @@ def lqr_update(t: float, y: np.ndarray, ref: np.ndarray, gains: np.ndarray,
         Layout of :meth:`LQRGains.to_array`: the gain ``K`` (4 x 19, row by row), the
         integral bound (m s), the position-error bound (m), the equilibrium rate bound
         (rad/s) and the largest thrust (N).
-    cstate : ndarray, shape (6,)
-        The position integrals (m s, heading frame), the previous equilibrium roll and
-        pitch (rad) and a flag. Mutated.
+    cstate : ndarray, shape (7,)
+        The position integrals (m s, world frame), the previous carried direction
+        (:func:`~slungload.control.model_based.carried_direction`, unit) and a flag.
+        Mutated.
     pm : ndarray
         The controller's model parameters (masses and g).
     dt : float
@@ -123,20 +129,22 @@ def lqr_update(t: float, y: np.ndarray, ref: np.ndarray, gains: np.ndarray,
     g = pm[I_G]
     psi_d = ref[R_YAW]
     cp, sp = math.cos(psi_d), math.sin(psi_d)
-    # the equilibrium of the reference: body z and cable along s = a_d + g e3
+    # the equilibrium of the reference: body z and cable along s = a_d + g e3, and its
+    # rate (the world direction's, differenced, bounded, then seen in the heading frame)
     ux, uy, uz, s = carried_direction(ref, g)
-    ux, uy = _heading(cp, sp, ux, uy)
-    roll_eq = -math.asin(min(1.0, max(-1.0, uy)))
-    pitch_eq = math.atan2(ux, uz)
-    roll_rate = 0.0
-    pitch_rate = 0.0
+    udx = udy = udz = 0.0
     if cstate[C_PRIMED] > 0.5 and dt > 0.0:
         lim = gains[G_REF_RATE_LIMIT]
-        roll_rate = min(max((roll_eq - cstate[C_ROLL_EQ]) / dt, -lim), lim)
-        pitch_rate = min(max((pitch_eq - cstate[C_PITCH_EQ]) / dt, -lim), lim)
-    cstate[C_ROLL_EQ] = roll_eq
-    cstate[C_PITCH_EQ] = pitch_eq
+        udx = min(max((ux - cstate[C_U]) / dt, -lim), lim)
+        udy = min(max((uy - cstate[C_U + 1]) / dt, -lim), lim)
+        udz = min(max((uz - cstate[C_U + 2]) / dt, -lim), lim)
+    cstate[C_U], cstate[C_U + 1], cstate[C_U + 2] = ux, uy, uz
     cstate[C_PRIMED] = 1.0
+    hx, hy = _heading(cp, sp, ux, uy)
+    roll_eq = -math.asin(min(1.0, max(-1.0, hy)))
+    pitch_eq = math.atan2(hx, uz)
+    hdx, hdy = _heading(cp, sp, udx, udy)
+    roll_rate, pitch_rate = cable_chart_rates(roll_eq, pitch_eq, hdx, hdy, udz)
     # the cable's angles, and their rates, in the heading frame
     alpha, beta = y[ALPHA], y[BETA]
     alpha_dot, beta_dot = y[ALPHA_DOT], y[BETA_DOT]
@@ -145,35 +153,34 @@ def lqr_update(t: float, y: np.ndarray, ref: np.ndarray, gains: np.ndarray,
         cb, sb = math.cos(beta), math.sin(beta)
         nx, ny, nz = cable_direction_sc(ca, sa, cb, sb)
         Jn = cable_jacobian_sc(ca, sa, cb, sb)
-        ndx = Jn[0] * alpha_dot + Jn[3] * beta_dot
-        ndy = Jn[1] * alpha_dot + Jn[4] * beta_dot
+        ndx, ndy = _heading(cp, sp, Jn[0] * alpha_dot + Jn[3] * beta_dot,
+                            Jn[1] * alpha_dot + Jn[4] * beta_dot)
         ndz = Jn[2] * alpha_dot + Jn[5] * beta_dot
         nx, ny = _heading(cp, sp, nx, ny)
-        ndx, ndy = _heading(cp, sp, ndx, ndy)
         alpha = -math.asin(min(1.0, max(-1.0, ny)))
         beta = math.atan2(nx, nz)
-        alpha_dot = -ndy / math.cos(alpha)
-        beta_dot = (ndx * nz - nx * ndz) / (nx * nx + nz * nz)
-    # the deviation from the equilibrium, in the order of the state
-    ex, ey = _heading(cp, sp, y[X] - ref[R_POS], y[Y] - ref[R_POS + 1])
-    ez = y[Z] - ref[R_POS + 2]
+        alpha_dot, beta_dot = cable_chart_rates(alpha, beta, ndx, ndy, ndz)
+    # the deviation from the equilibrium, in the order of the state; the integrals are
+    # kept in the world frame (a steady push stays steady while the yaw turns)
     lim = gains[G_POSITION_LIMIT]
-    ex = min(max(ex, -lim), lim)
-    ey = min(max(ey, -lim), lim)
-    ez = min(max(ez, -lim), lim)
+    wx = min(max(y[X] - ref[R_POS], -lim), lim)
+    wy = min(max(y[Y] - ref[R_POS + 1], -lim), lim)
+    ez = min(max(y[Z] - ref[R_POS + 2], -lim), lim)
+    ilim = gains[G_INTEGRAL_LIMIT]
+    cstate[C_INT_X] = min(max(cstate[C_INT_X] + wx * dt, -ilim), ilim)
+    cstate[C_INT_Y] = min(max(cstate[C_INT_Y] + wy * dt, -ilim), ilim)
+    cstate[C_INT_Z] = min(max(cstate[C_INT_Z] + ez * dt, -ilim), ilim)
+    ex, ey = _heading(cp, sp, wx, wy)
+    ix, iy = _heading(cp, sp, cstate[C_INT_X], cstate[C_INT_Y])
     evx, evy = _heading(cp, sp, y[VX] - ref[R_VEL], y[VY] - ref[R_VEL + 1])
     evz = y[VZ] - ref[R_VEL + 2]
-    ilim = gains[G_INTEGRAL_LIMIT]
-    cstate[C_INT_X] = min(max(cstate[C_INT_X] + ex * dt, -ilim), ilim)
-    cstate[C_INT_Y] = min(max(cstate[C_INT_Y] + ey * dt, -ilim), ilim)
-    cstate[C_INT_Z] = min(max(cstate[C_INT_Z] + ez * dt, -ilim), ilim)
     e = (ex, ey, ez,
          y[PHI] - roll_eq, y[THETA] - pitch_eq, wrap_angle(y[PSI] - psi_d),
-         alpha - roll_eq, beta - pitch_eq,
+         alpha - roll_eq, wrap_angle(beta - pitch_eq),
          evx, evy, evz,
          y[PHI_DOT] - roll_rate, y[THETA_DOT] - pitch_rate, y[PSI_DOT] - ref[R_YAW_RATE],
          alpha_dot - roll_rate, beta_dot - pitch_rate,
-         cstate[C_INT_X], cstate[C_INT_Y], cstate[C_INT_Z])
+         ix, iy, cstate[C_INT_Z])
     thrust_ff = (pm[I_M] + pm[I_ML]) * s
     for i in range(4):
         acc = 0.0
@@ -413,15 +420,15 @@ class LQRController(CompiledLoopController):
 
     name = "lqr"
     gains_class = LQRGains
-    state_size = 6  # integrals x, y, z; previous equilibrium roll and pitch; a flag
+    state_size = 7  # integrals x, y, z; the previous carried direction; a flag
     step = staticmethod(lqr_update)
 
     @classmethod
     def memory(cls, gains: np.ndarray) -> tuple[np.ndarray, np.ndarray, tuple[str, ...]]:
         """The integrals (when their gain is not zero); the equilibrium's memory is held.
 
-        At a hover the reference's acceleration is 0, so the previous equilibrium angles
-        are 0 whatever the state: held there (primed), out of the linearisation.
+        At a hover the reference's acceleration is 0, so the previous carried direction is
+        straight up whatever the state: held there (primed), out of the linearisation.
 
         Parameters
         ----------
@@ -430,7 +437,7 @@ class LQRController(CompiledLoopController):
 
         Returns
         -------
-        c0 : ndarray, shape (6,)
+        c0 : ndarray, shape (7,)
             The memory at hover.
         index : ndarray of int64
             The integrals the linearisation carries.
@@ -438,6 +445,7 @@ class LQRController(CompiledLoopController):
             Their names.
         """
         c0 = np.zeros(cls.state_size)
+        c0[C_U + 2] = 1.0
         c0[C_PRIMED] = 1.0
         K = gains[G_K:G_K + 4 * N_AUG].reshape(4, N_AUG)
         on = bool(np.any(K[:, N_STATE:] != 0.0))

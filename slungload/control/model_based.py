@@ -72,8 +72,8 @@ G_MAX_TILT, G_FZ_MIN, G_U1_MAX, G_RATE_LIMIT, G_ACCEL_LIMIT = 12, 13, 14, 15, 16
 C_PHI_D, C_THETA_D, C_PRIMED, C_PHI_D_RATE, C_THETA_D_RATE, C_RATES_PRIMED = range(6)
 
 __all__ = ["ModelBasedController", "MBAGains", "mba_update", "mba_command", "force_command",
-           "position_accel", "cable_motion", "carried_direction", "attitude_setpoint",
-           "wrap_angle"]
+           "position_accel", "cable_motion", "carried_direction", "integrate_bounded",
+           "attitude_setpoint", "wrap_angle"]
 
 
 @njit(cache=True, error_model="numpy")
@@ -208,6 +208,37 @@ def carried_direction(ref: np.ndarray, g: float) -> tuple:
     sx, sy, sz = ref[R_ACC], ref[R_ACC + 1], ref[R_ACC + 2] + g
     s = math.sqrt(sx * sx + sy * sy + sz * sz)
     return sx / s, sy / s, sz / s, s
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def integrate_bounded(cstate: np.ndarray, i: int, e: float, ki: float, limit: float,
+                      dt: float) -> float:
+    """Integrate an error into ``cstate[i]``, its contribution ``ki * cstate[i]`` bounded.
+
+    Parameters
+    ----------
+    cstate : ndarray
+        The controller's memory; entry i is the integral (the error's unit times s).
+    i : int
+        Which entry.
+    e : float
+        The error this period.
+    ki : float
+        The integral gain (>= 0); 0 leaves the integral as it is.
+    limit : float
+        Bound on ``|ki * integral|`` (anti-windup), in the contribution's unit.
+    dt : float
+        Control period (s).
+
+    Returns
+    -------
+    float
+        The integral after this period.
+    """
+    if ki > 0.0:
+        bound = limit / ki
+        cstate[i] = min(max(cstate[i] + e * dt, -bound), bound)
+    return cstate[i]
 
 
 @njit(cache=True, error_model="numpy", inline="always")

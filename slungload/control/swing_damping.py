@@ -53,6 +53,7 @@ from slungload.control.model_based import (
     ModelBasedController,
     cable_motion,
     carried_direction,
+    integrate_bounded,
     mba_command,
     position_accel,
 )
@@ -120,10 +121,8 @@ def swing_damping_update(t: float, y: np.ndarray, ref: np.ndarray, gains: np.nda
     # the height error's integral trims a thrust the model gets wrong (a load's mass)
     ki = gains[G_KI_Z]
     if ki > 0.0:
-        cand = cstate[C_INT_Z] + (ref[R_POS + 2] - y[Z]) * dt
-        bound = gains[G_I_LIMIT_Z] / ki
-        cstate[C_INT_Z] = min(max(cand, -bound), bound)
-        acz += ki * cstate[C_INT_Z]
+        acz += ki * integrate_bounded(cstate, C_INT_Z, ref[R_POS + 2] - y[Z], ki,
+                                      gains[G_I_LIMIT_Z], dt)
     mba_command(y, ref, gains, cstate, pm, dt, acx, acy, acz, nx, ny, nz, ndx, ndy, ndz, U)
 
 

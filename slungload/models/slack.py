@@ -37,7 +37,12 @@ import numpy as np
 from numba import njit
 
 from slungload.environment.base import D_FORCE_LOAD, D_FORCE_QUADROTOR, D_WIND
-from slungload.frames import cable_direction_sc, cable_jacobian_sc, rotation_sc
+from slungload.frames import (
+    cable_chart_rates,
+    cable_direction_sc,
+    cable_jacobian_sc,
+    rotation_sc,
+)
 from slungload.models.newton_euler import attitude_accelerations
 from slungload.models.state import (
     ALPHA,
@@ -332,12 +337,9 @@ def chart(c: np.ndarray) -> None:
     prev = c[BETA]
     if math.isfinite(prev):  # the turn beta is on: no 2 pi jump
         beta += 2.0 * math.pi * math.floor((prev - beta) / (2.0 * math.pi) + 0.5)
-    ca, sa, cb, sb = math.cos(alpha), math.sin(alpha), math.cos(beta), math.sin(beta)
-    Jn = cable_jacobian_sc(ca, sa, cb, sb)
     c[ALPHA] = alpha
     c[BETA] = beta
-    c[ALPHA_DOT] = Jn[0] * ndx + Jn[1] * ndy + Jn[2] * ndz
-    c[BETA_DOT] = (Jn[3] * ndx + Jn[4] * ndy + Jn[5] * ndz) / (ca * ca) if ca > 0.0 else 0.0
+    c[ALPHA_DOT], c[BETA_DOT] = cable_chart_rates(alpha, beta, ndx, ndy, ndz)
 
 
 @njit(cache=True, error_model="numpy")

@@ -35,7 +35,7 @@ from slungload.frames import rotation
 from slungload.results import replace_atomically
 
 __all__ = ["Flight", "read_run", "flight_of", "animate", "frame_times", "FORMATS", "FPS",
-           "MAX_LENGTH", "TRAIL"]
+           "MAX_LENGTH", "MAX_FPS", "MAX_FRAMES", "TRAIL"]
 
 #: Default frames per second.
 FPS = 25.0
@@ -45,6 +45,9 @@ MAX_LENGTH = 20.0
 TRAIL = 3.0
 #: The formats by file extension.
 FORMATS = (".gif", ".mp4")
+#: Most frames per second, and most frames, an animation may have.
+MAX_FPS = 120.0
+MAX_FRAMES = 20_000
 _ARM_COLOR, _LOAD_COLOR, _CABLE_COLOR = "0.15", "tab:red", "0.35"
 
 
@@ -122,6 +125,9 @@ def read_run(folder: str | os.PathLike) -> Flight:
 
     folder = Path(folder)
     csv = folder / "trajectory.csv"
+    if folder.is_file():
+        raise ValueError(f"RUN_DIR {check.show(str(folder), 200)}: is a file; give the "
+                         "folder that holds it")
     if not folder.is_dir():
         raise ValueError(f"RUN_DIR {check.show(str(folder), 200)}: no such folder")
     if not csv.is_file():
@@ -165,7 +171,7 @@ def frame_times(t0: float, t1: float, fps: float = FPS, speed: float | None = No
     t0, t1 : float
         The flight's first and last time (s).
     fps : float
-        Frames per second of video (> 0).
+        Frames per second of video, in (0, :data:`MAX_FPS`].
     speed : float, optional
         Seconds of flight per second of video (> 0); default real time (1), or what
         keeps the video within ``max_length``.
@@ -179,12 +185,16 @@ def frame_times(t0: float, t1: float, fps: float = FPS, speed: float | None = No
     speed : float
         The speed-up used.
     """
-    fps = check.positive("fps", fps, "1/s")
+    fps = check.in_range("fps", fps, 0.0, MAX_FPS, "1/s", low_open=True)
     span = max(t1 - t0, 0.0)
     if speed is None:
         speed = max(1.0, span / check.positive("max_length", max_length, "s"))
     speed = check.positive("speed", speed)
     n = int(math.floor(span * fps / speed + 1e-9)) + 1
+    if n > MAX_FRAMES:
+        raise ValueError(f"{n} frames ({span:g} s of flight at {fps:g} frames per second, "
+                         f"speed {speed:g}): at most {MAX_FRAMES}; raise --speed or lower "
+                         "--fps")
     return t0 + np.arange(n) * (speed / fps), speed
 
 

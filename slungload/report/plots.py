@@ -22,8 +22,10 @@ The views (:data:`KINDS`), every axis labelled with its unit:
 
 from __future__ import annotations
 
+import inspect
 import os
 from collections.abc import Callable, Mapping, Sequence
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -56,8 +58,9 @@ def labelled(results: Any) -> dict[str, Any]:
     Returns
     -------
     dict
-        A mapping as given; a list labelled by each result's controller (``"mba"``,
-        ``"mba 2"`` for a second one); one result under its controller's name.
+        A mapping as given; a list labelled by each result's controller and shaper
+        (``"mba"``, ``"mba + zvd"``; ``"mba 2"`` for a second one alike); one result
+        under the same name.
 
     Raises
     ------
@@ -69,12 +72,12 @@ def labelled(results: Any) -> dict[str, Any]:
     elif isinstance(results, Sequence) and not isinstance(results, str):
         out = {}
         for res in results:
-            label, k = str(getattr(res, "controller", "run")), 2
+            label, k = _name(res), 2
             while label in out:
-                label, k = f"{getattr(res, 'controller', 'run')} {k}", k + 1
+                label, k = f"{_name(res)} {k}", k + 1
             out[label] = res
     else:
-        out = {str(getattr(results, "controller", "run")): results}
+        out = {_name(results): results}
     if not out:
         raise ValueError("results: no result to plot")
     for label, res in out.items():
@@ -84,6 +87,25 @@ def labelled(results: Any) -> dict[str, Any]:
     return out
 
 
+def _name(res: Any) -> str:
+    """A run's label: its controller, and its shaper if it has one."""
+    name = str(getattr(res, "controller", "run"))
+    shaper = (getattr(res, "info", None) or {}).get("shaper")
+    kind = shaper.get("kind") if isinstance(shaper, dict) else None
+    return f"{name} + {kind}" if kind and kind != "none" else name
+
+
+def _references(runs: dict[str, Any]) -> list[tuple[str, Any, Any]]:
+    """The references to draw: one if the runs share it, else each run's own."""
+    first = next(iter(runs.values()))
+    same = all(r.ref_pos.shape == first.ref_pos.shape and np.allclose(r.ref_pos, first.ref_pos)
+               for r in runs.values())
+    if same:
+        return [("desired", first, DESIRED_STYLE["color"])]
+    return [(f"desired, {label}", res, line_color(label, i))
+            for i, (label, res) in enumerate(runs.items())]
+
+
 def _titled(fig: Figure, title: str | None) -> Figure:
     if title:
         fig.suptitle(title)
@@ -91,7 +113,8 @@ def _titled(fig: Figure, title: str | None) -> Figure:
 
 
 def path3d(results: Any, *, title: str | None = None, show_load: bool = True) -> Figure:
-    """The paths in 3D: each quadrotor's (solid), the first reference (dashed), the loads.
+    """The paths in 3D: each quadrotor's (solid), the reference (dashed; each run's if they
+    differ), the loads.
 
     Parameters
     ----------
@@ -109,8 +132,10 @@ def path3d(results: Any, *, title: str | None = None, show_load: bool = True) ->
     runs = labelled(results)
     fig = Figure(figsize=(7.0, 5.6), layout="constrained")
     ax = fig.add_subplot(projection="3d")
-    ref = next(iter(runs.values())).ref_pos
-    ax.plot(ref[:, 0], ref[:, 1], ref[:, 2], label="desired path", **DESIRED_STYLE)
+    for label, res, color in _references(runs):
+        ref = res.ref_pos
+        ax.plot(ref[:, 0], ref[:, 1], ref[:, 2], label=label.replace("desired", "desired path"),
+                **{**DESIRED_STYLE, "color": color})
     for i, (label, res) in enumerate(runs.items()):
         pos = res.position
         c = line_color(label, i)
@@ -128,7 +153,8 @@ def path3d(results: Any, *, title: str | None = None, show_load: bool = True) ->
 
 
 def position(results: Any, *, title: str | None = None) -> Figure:
-    """x, y and z (m) against time (s), one panel each, the first reference dashed.
+    """x, y and z (m) against time (s), one panel each, the reference dashed (each run's if
+    they differ).
 
     Parameters
     ----------
@@ -141,9 +167,10 @@ def position(results: Any, *, title: str | None = None) -> Figure:
     """
     runs = labelled(results)
     fig, axes = new_figure(3, 1, title=title)
-    first = next(iter(runs.values()))
+    refs = _references(runs)
     for j, ax in enumerate(axes):
-        ax.plot(first.t, first.ref_pos[:, j], label="desired", **DESIRED_STYLE)
+        for label, res, color in refs:
+            ax.plot(res.t, res.ref_pos[:, j], label=label, **{**DESIRED_STYLE, "color": color})
         for i, (label, res) in enumerate(runs.items()):
             color = AXIS_COLORS[j] if len(runs) == 1 else line_color(label, i)
             ax.plot(res.t, res.position[:, j], label=label, color=color, **RESPONSE_STYLE)
@@ -308,10 +335,24 @@ def plot(results: Any, kind: str = "path3d", path: str | os.PathLike | None = No
     """
     name = check.lookup("plot kind", kind, KINDS)
     view = KINDS[name]
-    try:
-        fig = view(results, **options)
-    except TypeError as exc:
-        raise ValueError(f"plot kind {name!r}: {exc}") from None
+    allowed = [p for p in inspect.signature(view).parameters if p != "results"]
+    unknown = [k for k in options if k not in allowed]
+    if unknown:
+        raise ValueError(f"plot kind {name!r}: no option {unknown[0]!r}; it takes "
+                         + ", ".join(allowed))
+    if options.get("rest_time") is not None:
+        check.real("rest_time", options["rest_time"], "s")
+    if path is not None:
+        target = Path(path)
+        if not target.parent.is_dir():
+            raise ValueError(f"path = {check.show(str(target), 200)}: its folder does not "
+                             "exist")
+        fmt = target.suffix.lstrip(".").lower()
+        formats = Figure().canvas.get_supported_filetypes()
+        if fmt not in formats:
+            raise ValueError(f"path = {check.show(str(target), 200)}: the format follows "
+                             "the extension, one of " + ", ".join(f".{f}" for f in formats))
+    fig = view(results, **options)
     if path is not None:
         save_figure(fig, path)
     return fig

@@ -3,12 +3,14 @@
 
 Both are interpolating splines with knots at the waypoints' times and the first
 derivatives clamped to zero at both ends, built by scipy's ``make_interp_spline``. An
-interpolating spline of odd degree ``2m - 1`` so clamped is, of every curve with a
-square-integrable m-th derivative through the same points with the same end
-derivatives, the one that minimises the integral of its m-th derivative squared
-(Holladay's theorem, de Boor, *A Practical Guide to Splines*, ch. V): degree 5 minimises
-the jerk's, degree 7 the snap's. So the minimum-snap path of Mellinger and Kumar (ICRA
-2011), for given times, is the clamped septic spline, solved here with no optimiser.
+interpolating spline of odd degree ``2m - 1`` with simple knots at the data and its first
+``m - 1`` derivatives given at both ends is, of every curve with a square-integrable m-th
+derivative through the same points with the same end derivatives, the one that
+minimises the integral of its m-th derivative squared (for cubics, m = 2, Holladay's
+theorem; the general degree is Schoenberg's; de Boor, *A Practical Guide to Splines*):
+degree 5 minimises the jerk's, degree 7 the snap's. So the minimum-snap path of Mellinger
+and Kumar (ICRA 2011), for given times, is the clamped septic spline, solved here with no
+optimiser.
 
 Units SI (m, s, rad), world frame, z up.
 """
@@ -170,10 +172,12 @@ class MinimumSnap(Waypoints):
     Passes through ``points[k]`` at ``times[k]`` and, of every such path starting and
     ending at rest with zero jerk, has the least integral of the snap squared
     (Mellinger and Kumar 2011; see the module for why the clamped septic spline is it).
-    Position and its first six derivatives are continuous (the snap too, so a
-    controller that needs the reference's fourth derivative, the geometric load
-    controller's flatness, has it everywhere); velocity, acceleration and jerk are 0 at
-    the first and last waypoint.
+    Position and its first six derivatives are continuous, the snap too
+    (:meth:`derivative` gives it: ``derivative(t, 4)``); velocity, acceleration and jerk
+    are 0 at the first and last waypoint. The simulator's packed reference carries the
+    position, velocity and acceleration; a controller that differences the acceleration
+    (the geometric load controller does, for its cable direction's rate) finds no step
+    to difference.
 
     Parameters
     ----------
