@@ -138,10 +138,14 @@ def report(
         "",
         f"Sampled closed loop (dt = {dt:g} s, zero-order hold, {model} model) linearized at "
         f"hover; s = log(z) / dt. Pendulum sqrt(g / r) = {wp:.4f} rad/s; free-vehicle swing "
-        f"sqrt(g (m + m_L) / (m r)) = {wf:.4f} rad/s. The swing is the x-z plane's "
-        "(zeta < 0: it grows). Designed poles: each loop on its own, roots of "
-        "s^2 + Kd s + Kp (MBA) or s^3 + Kd s^2 + Kp s + Ki (PID; perfect attitude for the "
-        "position loop).",
+        f"sqrt(g (m + m_L) / (m r)) = {wf:.4f} rad/s. The swing is the x-z plane's mode "
+        "with most of its weight on the cable (a zeta below 0 would mean it grows); '-' "
+        "where no oscillatory mode has a twentieth of its weight on the cable (a "
+        "controller that holds the load under the quadrotor). Designed poles: each loop "
+        "on its own, roots of s^2 + Kd s + Kp (the MBA's position loop, the quadrotor's; "
+        "for swing_damping without its swing feedback; for geometric the load's, without "
+        "its integral) or s^3 + Kd s^2 + Kp s + Ki (PID; perfect attitude for the "
+        "position loop); '-' for a controller with one gain on the whole state (lqr).",
         "",
         "| controller | gains | stable | max Re(s) (1/s) | swing w_n (rad/s) | swing zeta "
         "| w_n / sqrt(g/r) | w_n / w_free | position poles (1/s) | attitude poles (1/s) |",
