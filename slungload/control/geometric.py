@@ -55,9 +55,12 @@ from numba import njit
 
 from slungload.control.gains import GainError
 from slungload.control.model_based import (
+    G_KD_POS,
+    G_KP_POS,
     MBAGains,
     ModelBasedController,
     cable_motion,
+    clamp,
     force_command,
     integrate_bounded,
 )
@@ -76,11 +79,6 @@ C_QC, C_QC_PRIMED, C_INT = 6, 9, 10
 @njit(cache=True, error_model="numpy", inline="always")
 def _cross(ax: float, ay: float, az: float, bx: float, by: float, bz: float) -> tuple:
     return ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx
-
-
-@njit(cache=True, error_model="numpy", inline="always")
-def _bounded(v: float, lim: float) -> float:
-    return min(max(v, -lim), lim)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -121,25 +119,27 @@ def geometric_update(t: float, y: np.ndarray, ref: np.ndarray, gains: np.ndarray
     evy = ref[R_VEL + 1] - (y[VY] + r * qdy)
     evz = ref[R_VEL + 2] - (y[VZ] + r * qdz)
     lim = gains[G_POSITION_LIMIT]  # a reference far away asks no more than this
-    ex, ey, ez = _bounded(ex, lim), _bounded(ey, lim), _bounded(ez, lim)
+    ex, ey, ez = clamp(ex, lim), clamp(ey, lim), clamp(ez, lim)
     ix = integrate_bounded(cstate, C_INT, ex, gains[G_KI], gains[G_I_LIMIT], dt)
     iy = integrate_bounded(cstate, C_INT + 1, ey, gains[G_KI + 1], gains[G_I_LIMIT], dt)
     iz = integrate_bounded(cstate, C_INT + 2, ez, gains[G_KI + 2], gains[G_I_LIMIT], dt)
-    Ax = M * (ref[R_ACC] + gains[0] * ex + gains[3] * evx + gains[G_KI] * ix)
-    Ay = M * (ref[R_ACC + 1] + gains[1] * ey + gains[4] * evy + gains[G_KI + 1] * iy)
-    Az = M * (ref[R_ACC + 2] + g + gains[2] * ez + gains[5] * evz + gains[G_KI + 2] * iz)
+    kp, kd, ki = G_KP_POS, G_KD_POS, G_KI  # the load's position gains, per axis
+    Ax = M * (ref[R_ACC] + gains[kp] * ex + gains[kd] * evx + gains[ki] * ix)
+    Ay = M * (ref[R_ACC + 1] + gains[kp + 1] * ey + gains[kd + 1] * evy + gains[ki + 1] * iy)
+    Az = M * (ref[R_ACC + 2] + g + gains[kp + 2] * ez + gains[kd + 2] * evz
+              + gains[ki + 2] * iz)
     An = math.sqrt(Ax * Ax + Ay * Ay + Az * Az)
     if An > 1e-9 * M * g:
         cx, cy, cz = -Ax / An, -Ay / An, -Az / An  # the commanded cable direction q_c
     else:  # no force asked of the load (a free fall commanded): keep the cable down
         cx, cy, cz = 0.0, 0.0, -1.0
-    # its rate and the rate of its angular velocity, differenced and bounded
+    # its rate, differenced and bounded
     cdx = cdy = cdz = 0.0
     if cstate[C_QC_PRIMED] > 0.5 and dt > 0.0:
         lim = gains[G_CABLE_RATE]
-        cdx = _bounded((cx - cstate[C_QC]) / dt, lim)
-        cdy = _bounded((cy - cstate[C_QC + 1]) / dt, lim)
-        cdz = _bounded((cz - cstate[C_QC + 2]) / dt, lim)
+        cdx = clamp((cx - cstate[C_QC]) / dt, lim)
+        cdy = clamp((cy - cstate[C_QC + 1]) / dt, lim)
+        cdz = clamp((cz - cstate[C_QC + 2]) / dt, lim)
     cstate[C_QC], cstate[C_QC + 1], cstate[C_QC + 2] = cx, cy, cz
     cstate[C_QC_PRIMED] = 1.0
     wcx, wcy, wcz = _cross(cx, cy, cz, cdx, cdy, cdz)

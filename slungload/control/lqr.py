@@ -51,9 +51,9 @@ from numba import njit
 from slungload import validation as check
 from slungload.control.base import CompiledLoopController
 from slungload.control.gains import GainError, Gains
-from slungload.control.model_based import carried_direction, wrap_angle
+from slungload.control.model_based import cable_motion, carried_direction, clamp, wrap_angle
 from slungload.environment.base import ZERO_ROW
-from slungload.frames import cable_chart_rates, cable_direction_sc, cable_jacobian_sc
+from slungload.frames import cable_chart_rates
 from slungload.models.newton_euler import ne_derivative
 from slungload.models.state import (
     ALPHA,
@@ -135,9 +135,9 @@ def lqr_update(t: float, y: np.ndarray, ref: np.ndarray, gains: np.ndarray,
     udx = udy = udz = 0.0
     if cstate[C_PRIMED] > 0.5 and dt > 0.0:
         lim = gains[G_REF_RATE_LIMIT]
-        udx = min(max((ux - cstate[C_U]) / dt, -lim), lim)
-        udy = min(max((uy - cstate[C_U + 1]) / dt, -lim), lim)
-        udz = min(max((uz - cstate[C_U + 2]) / dt, -lim), lim)
+        udx = clamp((ux - cstate[C_U]) / dt, lim)
+        udy = clamp((uy - cstate[C_U + 1]) / dt, lim)
+        udz = clamp((uz - cstate[C_U + 2]) / dt, lim)
     cstate[C_U], cstate[C_U + 1], cstate[C_U + 2] = ux, uy, uz
     cstate[C_PRIMED] = 1.0
     hx, hy = _heading(cp, sp, ux, uy)
@@ -149,13 +149,8 @@ def lqr_update(t: float, y: np.ndarray, ref: np.ndarray, gains: np.ndarray,
     alpha, beta = y[ALPHA], y[BETA]
     alpha_dot, beta_dot = y[ALPHA_DOT], y[BETA_DOT]
     if psi_d != 0.0:
-        ca, sa = math.cos(alpha), math.sin(alpha)
-        cb, sb = math.cos(beta), math.sin(beta)
-        nx, ny, nz = cable_direction_sc(ca, sa, cb, sb)
-        Jn = cable_jacobian_sc(ca, sa, cb, sb)
-        ndx, ndy = _heading(cp, sp, Jn[0] * alpha_dot + Jn[3] * beta_dot,
-                            Jn[1] * alpha_dot + Jn[4] * beta_dot)
-        ndz = Jn[2] * alpha_dot + Jn[5] * beta_dot
+        nx, ny, nz, ndx, ndy, ndz = cable_motion(y)
+        ndx, ndy = _heading(cp, sp, ndx, ndy)
         nx, ny = _heading(cp, sp, nx, ny)
         alpha = -math.asin(min(1.0, max(-1.0, ny)))
         beta = math.atan2(nx, nz)
@@ -163,13 +158,13 @@ def lqr_update(t: float, y: np.ndarray, ref: np.ndarray, gains: np.ndarray,
     # the deviation from the equilibrium, in the order of the state; the integrals are
     # kept in the world frame (a steady push stays steady while the yaw turns)
     lim = gains[G_POSITION_LIMIT]
-    wx = min(max(y[X] - ref[R_POS], -lim), lim)
-    wy = min(max(y[Y] - ref[R_POS + 1], -lim), lim)
-    ez = min(max(y[Z] - ref[R_POS + 2], -lim), lim)
+    wx = clamp(y[X] - ref[R_POS], lim)
+    wy = clamp(y[Y] - ref[R_POS + 1], lim)
+    ez = clamp(y[Z] - ref[R_POS + 2], lim)
     ilim = gains[G_INTEGRAL_LIMIT]
-    cstate[C_INT_X] = min(max(cstate[C_INT_X] + wx * dt, -ilim), ilim)
-    cstate[C_INT_Y] = min(max(cstate[C_INT_Y] + wy * dt, -ilim), ilim)
-    cstate[C_INT_Z] = min(max(cstate[C_INT_Z] + ez * dt, -ilim), ilim)
+    cstate[C_INT_X] = clamp(cstate[C_INT_X] + wx * dt, ilim)
+    cstate[C_INT_Y] = clamp(cstate[C_INT_Y] + wy * dt, ilim)
+    cstate[C_INT_Z] = clamp(cstate[C_INT_Z] + ez * dt, ilim)
     ex, ey = _heading(cp, sp, wx, wy)
     ix, iy = _heading(cp, sp, cstate[C_INT_X], cstate[C_INT_Y])
     evx, evy = _heading(cp, sp, y[VX] - ref[R_VEL], y[VY] - ref[R_VEL + 1])

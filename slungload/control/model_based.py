@@ -72,7 +72,7 @@ G_MAX_TILT, G_FZ_MIN, G_U1_MAX, G_RATE_LIMIT, G_ACCEL_LIMIT = 12, 13, 14, 15, 16
 C_PHI_D, C_THETA_D, C_PRIMED, C_PHI_D_RATE, C_THETA_D_RATE, C_RATES_PRIMED = range(6)
 
 __all__ = ["ModelBasedController", "MBAGains", "mba_update", "mba_command", "force_command",
-           "position_accel", "cable_motion", "carried_direction", "integrate_bounded",
+           "position_accel", "cable_motion", "carried_direction", "clamp", "integrate_bounded",
            "attitude_setpoint", "wrap_angle"]
 
 
@@ -211,6 +211,24 @@ def carried_direction(ref: np.ndarray, g: float) -> tuple:
 
 
 @njit(cache=True, error_model="numpy", inline="always")
+def clamp(v: float, limit: float) -> float:
+    """``v`` held within ``[-limit, limit]``.
+
+    Parameters
+    ----------
+    v : float
+        A value.
+    limit : float
+        The bound (>= 0), in v's unit.
+
+    Returns
+    -------
+    float
+    """
+    return min(max(v, -limit), limit)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
 def integrate_bounded(cstate: np.ndarray, i: int, e: float, ki: float, limit: float,
                       dt: float) -> float:
     """Integrate an error into ``cstate[i]``, its contribution ``ki * cstate[i]`` bounded.
@@ -237,7 +255,7 @@ def integrate_bounded(cstate: np.ndarray, i: int, e: float, ki: float, limit: fl
     """
     if ki > 0.0:
         bound = limit / ki
-        cstate[i] = min(max(cstate[i] + e * dt, -bound), bound)
+        cstate[i] = clamp(cstate[i] + e * dt, bound)
     return cstate[i]
 
 
@@ -358,12 +376,12 @@ def force_command(y: np.ndarray, ref: np.ndarray, gains: np.ndarray, cstate: np.
     atheta = 0.0
     if gains[G_RATE_LIMIT] > 0.0 and cstate[C_PRIMED] > 0.5 and dt > 0.0:
         lim = gains[G_RATE_LIMIT]
-        rphi = min(max(wrap_angle(phi_d - cstate[C_PHI_D]) / dt, -lim), lim)
-        rtheta = min(max(wrap_angle(theta_d - cstate[C_THETA_D]) / dt, -lim), lim)
+        rphi = clamp(wrap_angle(phi_d - cstate[C_PHI_D]) / dt, lim)
+        rtheta = clamp(wrap_angle(theta_d - cstate[C_THETA_D]) / dt, lim)
         if gains[G_ACCEL_LIMIT] > 0.0 and cstate[C_RATES_PRIMED] > 0.5:
             alim = gains[G_ACCEL_LIMIT]
-            aphi = min(max((rphi - cstate[C_PHI_D_RATE]) / dt, -alim), alim)
-            atheta = min(max((rtheta - cstate[C_THETA_D_RATE]) / dt, -alim), alim)
+            aphi = clamp((rphi - cstate[C_PHI_D_RATE]) / dt, alim)
+            atheta = clamp((rtheta - cstate[C_THETA_D_RATE]) / dt, alim)
         cstate[C_RATES_PRIMED] = 1.0
     cstate[C_PHI_D] = phi_d
     cstate[C_THETA_D] = theta_d

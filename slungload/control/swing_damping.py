@@ -53,6 +53,7 @@ from slungload.control.model_based import (
     ModelBasedController,
     cable_motion,
     carried_direction,
+    clamp,
     integrate_bounded,
     mba_command,
     position_accel,
@@ -109,8 +110,8 @@ def swing_damping_update(t: float, y: np.ndarray, ref: np.ndarray, gains: np.nda
     rate_y = 0.0
     if cstate[C_NEQ_PRIMED] > 0.5 and dt > 0.0:
         lim = gains[G_SWING_REF_RATE]
-        rate_x = min(max((ex - cstate[C_NEQ_X]) / dt, -lim), lim)
-        rate_y = min(max((ey - cstate[C_NEQ_Y]) / dt, -lim), lim)
+        rate_x = clamp((ex - cstate[C_NEQ_X]) / dt, lim)
+        rate_y = clamp((ey - cstate[C_NEQ_Y]) / dt, lim)
     cstate[C_NEQ_X] = ex
     cstate[C_NEQ_Y] = ey
     cstate[C_NEQ_PRIMED] = 1.0

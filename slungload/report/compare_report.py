@@ -72,7 +72,10 @@ def comparison_text(runs: Any) -> str:
     str
         A title, how the cases were flown, and the table.
     """
-    table = comparison_table(runs)
+    return _text(runs, comparison_table(runs))
+
+
+def _text(runs: Any, table: Any) -> str:
     n_seeds = int(runs.loc[runs["case"] == "turbulence", "seed"].nunique()) \
         if "turbulence" in set(runs["case"]) else 0
     lines = [
@@ -105,8 +108,7 @@ _ROWS = (("max_swing_deg", "largest swing (deg)"),
          ("swing_settle_time_s", "swing settles (s)"))
 
 
-def _figure(runs: Any, path: Path) -> None:
-    table = comparison_table(runs)
+def _figure(table: Any, path: Path) -> None:
     cases = [c for c in CASES if c in set(table["case"])] + sorted(
         set(table["case"]) - set(CASES))
     ctrls = list(dict.fromkeys(table["controller"]))
@@ -177,6 +179,7 @@ def write_comparison(runs: Any, folder: str | os.PathLike) -> list[Path]:
     csv_name, png_name, md_name = FILES
     plain = runs.drop(columns=[c for c in ("trajectory",) if c in runs.columns])
     replace_atomically(folder / csv_name, lambda tmp: plain.to_csv(tmp, index=False))
-    _figure(runs, folder / png_name)
-    write_atomic(folder / md_name, comparison_text(runs))
+    table = comparison_table(runs)
+    _figure(table, folder / png_name)
+    write_atomic(folder / md_name, _text(runs, table))
     return [folder / n for n in FILES]

@@ -29,6 +29,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from matplotlib.backend_bases import FigureCanvasBase
 from matplotlib.figure import Figure
 
 from slungload import results as _results
@@ -348,7 +349,7 @@ def plot(results: Any, kind: str = "path3d", path: str | os.PathLike | None = No
             raise ValueError(f"path = {check.show(str(target), 200)}: its folder does not "
                              "exist")
         fmt = target.suffix.lstrip(".").lower()
-        formats = Figure().canvas.get_supported_filetypes()
+        formats = FigureCanvasBase.get_supported_filetypes()
         if fmt not in formats:
             raise ValueError(f"path = {check.show(str(target), 200)}: the format follows "
                              "the extension, one of " + ", ".join(f".{f}" for f in formats))

@@ -15,6 +15,7 @@ gives one line per case, controller and shaper (means over the turbulence seeds)
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Sequence
 from concurrent.futures import Executor
@@ -148,12 +149,17 @@ def _seen_at_rest(case: str, g: Any) -> bool:
     """Whether the runs go on a pendulum period after their reference rests."""
     rest = g["rest_time_s"].astype(float)
     left = g["duration_s"].astype(float) - rest
-    try:
-        scenario = CASE_SPECS[case][0] if case in CASE_SPECS else case
-        period = 2.0 * math.pi / load_scenario(scenario).params.pendulum_frequency
-    except (ValueError, OSError):
-        period = 0.0
+    period = _pendulum_period(CASE_SPECS[case][0] if case in CASE_SPECS else case)
     return bool((rest.notna() & (left >= period - 1e-9)).any())
+
+
+@functools.lru_cache(maxsize=32)
+def _pendulum_period(scenario: str) -> float:
+    """A scenario's pendulum period 2 pi sqrt(r / g) (s), read once; 0 if unreadable."""
+    try:
+        return 2.0 * math.pi / load_scenario(scenario).params.pendulum_frequency
+    except (ValueError, OSError):
+        return 0.0
 
 
 def comparison_table(runs: Any) -> Any:
