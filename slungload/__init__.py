@@ -31,13 +31,23 @@ from slungload.trajectories.base import Reference, Trajectory  # noqa: E402
 
 
 def __getattr__(name: str) -> object:
-    """``sl.plots`` (:mod:`slungload.report.plots`), imported on first use: matplotlib is
-    not loaded by ``import slungload``."""
+    """``sl.plots`` (:mod:`slungload.report.plots`) and ``sl.report_page``
+    (:func:`slungload.report.interactive.report_page`), imported on first use: matplotlib
+    is not loaded by ``import slungload``."""
     if name == "plots":
         from slungload.report import plots
 
         return plots
+    if name == "report_page":
+        from slungload.report.interactive import report_page
+
+        return report_page
     raise AttributeError(f"module 'slungload' has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    """The module's names, with those loaded on first use (tab completion shows them)."""
+    return sorted({*globals(), "plots", "report_page"})
 
 
 __all__ = [

@@ -30,6 +30,7 @@ COMMANDS = (
     "slungload.cli.sweep",
     "slungload.cli.compare",
     "slungload.cli.animate",
+    "slungload.cli.report",
 )
 
 EXIT_BAD_INPUT = 2

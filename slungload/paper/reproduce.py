@@ -24,7 +24,9 @@ from pathlib import Path
 from slungload.paper.antiswing import section_antiswing
 from slungload.paper.beyond import section_beyond
 from slungload.paper.study import CONTROLLERS, CSV_EVERY, PRESETS, Report, fmt
+from slungload.report.interactive import write_report
 from slungload.results import SimResult, write_atomic
+from slungload.validation import MissingExtra
 
 __all__ = ["reproduce", "Report", "CSV_EVERY"]
 
@@ -211,6 +213,9 @@ def write_summary(rep: Report, seconds: float) -> Path:
     lines.append("")
     for title, text in rep.paragraphs:
         lines += [f"## {title}", "", text, ""]
+    if (rep.out / "report.html").is_file():
+        lines += ["`report.html` (open it in a browser; it works offline) shows every run in "
+                  "3D, with their time plots, metrics and parameters, and the figures.", ""]
     lines += ["## Figures", ""]
     lines += [f"- `{p.name}`" for p in rep.files if p.suffix == ".png"]
     lines += ["", f"Wall time of the reproduction: {seconds:.1f} s.", ""]
@@ -249,4 +254,41 @@ def reproduce(out_dir: str | Path, *, log: Callable[[str], None] = print) -> Pat
         log(f"[{i}/{len(sections)}] {label}; {time.perf_counter() - t0:.0f} s so far, "
             f"{len(sections) - i} section{'s' if len(sections) - i != 1 else ''} after it")
         section(rep)
+    write_page(rep)
     return write_summary(rep, time.perf_counter() - t0)
+
+
+#: The runs report.html shows at first: the square without and with ZVD (section 3.4).
+FIRST_SHOWN = ("square_mba_none", "square_mba_zvd")
+
+
+def write_page(rep: Report) -> Path | None:
+    """Write ``report.html``: every saved run, and the figures; None without plotly.
+
+    Parameters
+    ----------
+    rep : Report
+        The reproduction so far (its runs and figures).
+
+    Returns
+    -------
+    Path or None
+        The page, or None if plotly (the ``report`` extra) is missing: a line says so and
+        the rest of the reproduction stands.
+    """
+    path = rep.out / "report.html"
+    names = {f.name for f in rep.flights}
+    figures = [(p.stem.replace("_", " "), p) for p in rep.files
+               if p.suffix == ".png" and p.is_file()]
+    try:
+        write_report(rep.flights, path, title="Reproduction of Sadr, Moosavian and "
+                     "Zarafshan (2014)", description="Every run of slungload reproduce: "
+                     "choose runs with the check boxes; the square without and with ZVD "
+                     "are shown first.", figures=figures,
+                     shown=[n for n in FIRST_SHOWN if n in names] or None)
+    except MissingExtra as exc:
+        rep.log(f"report.html not written: {exc}")
+        return None
+    rep.files.append(path)
+    rep.log(f"wrote {path}")
+    return path

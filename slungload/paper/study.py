@@ -11,11 +11,14 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from slungload.report.interactive import ReportRun, report_run
 from slungload.results import SimResult, write_atomic
 
-__all__ = ["Report", "CSV_EVERY", "CONTROLLERS", "PRESETS", "fmt"]
+__all__ = ["Report", "CSV_EVERY", "REPORT_RATE", "CONTROLLERS", "PRESETS", "fmt"]
 
 CSV_EVERY = 10  # trajectory.csv at 100 Hz (the control rate is 1 kHz)
+#: Samples per second of flight in report.html (37 runs: about 6 MB of data).
+REPORT_RATE = 25.0
 #: The paper's two controllers (registry names) and the two gain sets of each.
 CONTROLLERS = ("mba", "pid")
 PRESETS = ("tuned", "paper")
@@ -35,6 +38,8 @@ class Report:
         The summary's paragraphs as ``(title, Markdown text)``.
     files : list of Path
         Every file written (or to be written) so far.
+    flights : list of ReportRun
+        Every saved run, resampled for report.html (:data:`REPORT_RATE`).
     log : callable
         ``log(message)`` for progress lines; default :func:`print`.
     """
@@ -43,6 +48,7 @@ class Report:
     rows: list[dict] = field(default_factory=list)
     paragraphs: list[tuple[str, str]] = field(default_factory=list)
     files: list[Path] = field(default_factory=list)
+    flights: list[ReportRun] = field(default_factory=list)
     log: Callable[[str], None] = print
 
     def save_run(self, key: str, res: SimResult, extra: dict | None = None) -> dict:
@@ -70,6 +76,8 @@ class Report:
         res.to_csv(folder / "trajectory.csv", every=CSV_EVERY)
         write_atomic(folder / "metrics.json", json.dumps(m, indent=2) + "\n")
         self.files += [folder / "trajectory.csv", folder / "metrics.json"]
+        self.flights.append(report_run(res, name=key, group=str(res.info.get("scenario") or key),
+                                       rate=REPORT_RATE))
         row = {"run": key, **m}
         self.rows.append(row)
         return row

@@ -1,0 +1,193 @@
+"""The interactive report's page (slungload.report.interactive, slungload report), read as
+text: its data are the flights' own (resampled, rounded to what a view shows), it embeds
+everything it needs, every user text in it is escaped, and bad input is refused with
+nothing written. tests/test_report_browser.py opens it in a real browser.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from conftest import assert_one_error_line, cli
+from PIL import Image
+
+import slungload as sl
+from slungload.cli.main import main
+from slungload.paper.reproduce import write_page
+from slungload.paper.study import Report
+from slungload.report.interactive import (
+    DISPLAY_RATE,
+    report_html,
+    report_run,
+    write_report,
+)
+from slungload.validation import MissingExtra
+
+HOSTILE = "<img src=x onerror=alert(1)></script><script>alert(2)</script>&amp;"
+
+
+@pytest.fixture(scope="module")
+def squares() -> tuple[sl.SimResult, sl.SimResult]:
+    return sl.run_scenario("square"), sl.run_scenario("square", shaper="zvd")
+
+
+def _data(page: str) -> dict:
+    m = re.search(r'<script type="application/json" id="slungload-data">(.*?)</script>', page,
+                  re.S)
+    assert m, "no data block"
+    return json.loads(m.group(1))
+
+
+def test_the_page_holds_the_flights_resampled_and_rounded(squares) -> None:
+    a, _ = squares
+    run = report_run(a, "unshaped")
+    step = 1.0 / DISPLAY_RATE
+    t = run.columns["t"]
+    assert np.allclose(np.diff(t)[:-1], step) and t[-1] == a.t[-1]  # 50 Hz, and the end
+    k = np.searchsorted(a.t, 12.0)
+    j = int(round(12.0 / step))
+    assert t[j] == pytest.approx(12.0)
+    assert run.columns["xL"][j] == a.load_position[k, 0]
+    data = _data(report_html([run]))
+    s = data["runs"][0]["series"]
+    # rounded to 0.1 mm, 1e-5 rad, 1e-3 deg: within half of that of the flight
+    assert abs(s["x"][j] - a.position[k, 0]) <= 0.5e-4 + 1e-12
+    assert abs(s["phi"][j] - a.q[k, 3]) <= 0.5e-5 + 1e-12
+    assert abs(s["swing_deg"][j] - a.swing_deg[k]) <= 0.5e-3 + 1e-12
+    err = np.linalg.norm(a.ref_pos[k] - a.position[k])
+    assert abs(s["error_m"][j] - err) <= 0.5e-4 + 1e-12
+    # the cable drawn is the cable's length, and the scene holds every point
+    assert data["runs"][0]["cable"] == pytest.approx(a.params.cable_length, rel=1e-6)
+    lo, hi = np.array(data["runs"][0]["box"]["min"]), np.array(data["runs"][0]["box"]["max"])
+    pts = np.vstack([a.position, a.load_position, a.ref_pos])
+    assert (pts >= lo).all() and (pts <= hi).all()
+
+
+def test_the_page_is_self_contained_and_small(squares, tmp_path: Path) -> None:
+    out = write_report([report_run(r) for r in squares], tmp_path / "square.html")
+    page = out.read_text(encoding="utf-8")
+    assert out.stat().st_size < 10e6  # the issue's bound for the square without and with ZVD
+    assert "Plotly" in page and "window.slungloadReport" in page
+    # nothing is fetched: no script, link or image with a source outside the file
+    assert not re.search(r"<(script|link|img)[^>]+(src|href)=['\"]?(https?:)?//", page)
+    data = _data(page)
+    assert [r["name"] for r in data["runs"]] == ["square / mba", "square / mba / zvd"]
+    assert data["shown"] == [True, True] and data["view"] == "overlay"
+    # the metrics table is the results' own
+    assert f"{squares[0].metrics()['max_swing_deg']:.4g}" in page
+    assert f"{squares[1].metrics()['max_swing_deg']:.4g}" in page
+
+
+def test_every_user_text_is_escaped(squares, tmp_path: Path) -> None:
+    run = report_run(squares[0], HOSTILE, group=HOSTILE)
+    run.params["note"] = HOSTILE
+    page = report_html([run], title=HOSTILE, description=HOSTILE)
+    assert "<img src=x" not in page and "<script>alert" not in page
+    assert page.count("&lt;img src=x onerror=alert(1)&gt;") >= 4  # title, h1, text, table
+    assert _data(page)["runs"][0]["name"] == HOSTILE  # the data hold it intact, as JSON
+    blocks = re.findall(r"<script[^>]*>", page)
+    assert len(blocks) == 3  # plotly.js, the data, the page's script: none added
+
+
+def test_reproductions_page_embeds_its_figures(squares, tmp_path: Path) -> None:
+    rep = Report(out=tmp_path, log=lambda m: None)
+    rep.save_run("square_mba_none", squares[0])
+    rep.save_run("square_mba_zvd", squares[1])
+    rep.save_run("square_again", squares[0])
+    png = rep.figure("fig18_square_with_zvd.png")
+    Image.fromarray(np.full((20, 30, 3), 200, dtype=np.uint8)).save(png)
+    path = write_page(rep)
+    page = path.read_text(encoding="utf-8")
+    assert "data:image/png;base64," in page and "fig18 square with zvd" in page
+    data = _data(page)
+    assert data["shown"] == [True, True, False]  # the square without and with ZVD first
+    assert {r["group"] for r in data["runs"]} == {"square"}
+    step = np.diff(data["runs"][0]["series"]["t"])[:-1]
+    assert np.allclose(step, 1 / 25)  # a reproduction's page at 25 Hz
+
+
+def test_without_plotly_one_line_says_which_extra(squares, tmp_path: Path,
+                                                  monkeypatch) -> None:
+    monkeypatch.setitem(sys.modules, "plotly", None)  # an import of it now fails
+    monkeypatch.setitem(sys.modules, "plotly.offline", None)
+    with pytest.raises(MissingExtra, match=r'pip install "slungload\[report\]"'):
+        write_report([report_run(squares[0])], tmp_path / "r.html")
+    assert list(tmp_path.iterdir()) == []
+    said: list[str] = []
+    rep = Report(out=tmp_path, log=said.append)
+    rep.save_run("square_mba_none", squares[0])
+    assert write_page(rep) is None and "report.html not written" in said[0]
+    assert not (tmp_path / "report.html").exists()
+
+
+def test_bad_arguments(squares, tmp_path: Path) -> None:
+    run = report_run(squares[0])
+    with pytest.raises(ValueError, match="at least one flight"):
+        report_html([])
+    with pytest.raises(ValueError, match="view"):
+        report_html([run], view="stacked")
+    with pytest.raises(ValueError, match="shown: no run named"):
+        report_html([run], shown=["nope"])
+    with pytest.raises(ValueError, match="rate"):
+        report_run(squares[0], rate=0.0)
+    for bad, needle in ((tmp_path, "is a folder"), (tmp_path / "r.txt", "NAME.html"),
+                        (tmp_path / "no" / "r.html", "folder does not exist")):
+        with pytest.raises(ValueError, match=needle):
+            write_report([run], bad)
+    assert list(tmp_path.iterdir()) == []
+
+
+# ------------------------------------------------------------------ the command line
+@pytest.fixture(scope="module")
+def run_dirs(tmp_path_factory) -> list[Path]:
+    base = tmp_path_factory.mktemp("runs")
+    dirs = []
+    for name, extra in (("plain", []), ("zvd", ["--shaper", "zvd"])):
+        d = base / name
+        assert main(["run", "square", "--duration", "8", "--out", str(d), *extra]) == 0
+        dirs.append(d)
+    return dirs
+
+
+def test_report_command_writes_the_runs(run_dirs, tmp_path: Path, capsys) -> None:
+    out = tmp_path / "r.html"
+    rc, so, err = cli(["report", *map(str, run_dirs), "--out", str(out), "--title", "two"],
+                      capsys)
+    assert rc == 0, err
+    assert "wrote" in so and "2 runs" in so
+    data = _data(out.read_text(encoding="utf-8"))
+    assert len(data["runs"]) == 2 and data["runs"][1]["name"].endswith("zvd")
+    assert data["runs"][0]["series"]["t"][-1] == pytest.approx(8.0)
+    before = out.read_bytes()
+    rc, so, err = cli(["report", str(run_dirs[0]), "--out", str(out)], capsys)
+    assert_one_error_line(rc, so, err, "exists", "--force")
+    assert out.read_bytes() == before
+    rc, so, err = cli(["report", str(run_dirs[0]), "--out", str(out), "--force",
+                       "--view", "side"], capsys)
+    assert rc == 0 and _data(out.read_text(encoding="utf-8"))["view"] == "side"
+
+
+@pytest.mark.parametrize("case", ["missing_run", "file_as_run", "folder_out", "txt_out",
+                                  "no_parent"])
+def test_report_command_refuses_bad_input(case, run_dirs, tmp_path: Path, capsys) -> None:
+    out = tmp_path / "r.html"
+    runs = [str(run_dirs[0])]
+    if case == "missing_run":
+        runs, needle = [str(tmp_path / "nope")], "no such folder"
+    elif case == "file_as_run":
+        runs, needle = [str(run_dirs[0] / "metrics.json")], "is a file"
+    elif case == "folder_out":
+        out, needle = tmp_path, "is a folder"
+    elif case == "txt_out":
+        out, needle = tmp_path / "r.txt", "NAME.html"
+    else:
+        out, needle = tmp_path / "no" / "r.html", "does not exist"
+    before = sorted(tmp_path.rglob("*"))
+    rc, so, err = cli(["report", *runs, "--out", str(out)], capsys)
+    assert_one_error_line(rc, so, err, needle)
+    assert sorted(tmp_path.rglob("*")) == before
