@@ -34,19 +34,96 @@ from slungload.models.state import (
     StateLayout,
 )
 from slungload.params import Params
-from slungload.trajectories.base import R_POS, R_YAW
+from slungload.rotors import mixer_matrix
+from slungload.trajectories.base import R_ACC, R_POS, R_VEL, R_YAW
 
 __all__ = ["SimResult", "Event", "event_from_code", "write_atomic", "write_files", "check_folder",
            "replace_atomically",
            "EVENT_NONE",
-           "CSV_COLUMNS", "csv_columns", "METRIC_KINDS", "SETTLED_SWING_DEG"]
+           "CSV_COLUMNS", "csv_columns", "trajectory_columns", "TRAJECTORY_TAIL",
+           "sample_rows", "METRIC_KINDS", "SETTLED_SWING_DEG"]
 
 #: Rows of trajectory.csv formatted at a time (bounds the memory a long run's file needs).
 _CSV_CHUNK = 100_000
 
-#: Columns of trajectory.csv after the state's: reference, swing, tension, commands.
-_CSV_TAIL = ("x_ref", "y_ref", "z_ref", "yaw_ref", "swing_deg", "tension_N",
-             "U1_N", "U2_Nm", "U3_Nm", "U4_Nm", "xL", "yL", "zL", "taut")
+#: The columns of a run's trajectory file after the state's, in order, as
+#: ``(name, unit, description)``: the one list of them (:func:`trajectory_columns`,
+#: :func:`csv_columns` and :meth:`SimResult.table` follow it). The first fourteen are the
+#: original columns, whose order outside checks read; later ones are only ever appended.
+TRAJECTORY_TAIL: tuple[tuple[str, str, str], ...] = (
+    ("x_ref", "m", "reference position, x"),
+    ("y_ref", "m", "reference position, y"),
+    ("z_ref", "m", "reference position, z"),
+    ("yaw_ref", "rad", "reference yaw"),
+    ("swing_deg", "deg", "swing: the cable's angle from the downward vertical, "
+                         "arccos(cos alpha cos beta)"),
+    ("tension_N", "N", "cable tension (0 while slack; with a winch, the winch's pull)"),
+    ("U1_N", "N", "delivered thrust: the command after the rotor limits, held over the "
+                  "control period"),
+    ("U2_Nm", "N m", "delivered roll torque (after the rotor limits)"),
+    ("U3_Nm", "N m", "delivered pitch torque (after the rotor limits)"),
+    ("U4_Nm", "N m", "delivered yaw torque (after the rotor limits)"),
+    ("xL", "m", "load position, x (as flown, taut or slack)"),
+    ("yL", "m", "load position, y"),
+    ("zL", "m", "load position, z"),
+    ("taut", "1", "1 while the cable is taut, 0 while slack"),
+    ("vx_ref", "m/s", "reference velocity, x"),
+    ("vy_ref", "m/s", "reference velocity, y"),
+    ("vz_ref", "m/s", "reference velocity, z"),
+    ("ax_ref", "m/s^2", "reference acceleration, x"),
+    ("ay_ref", "m/s^2", "reference acceleration, y"),
+    ("az_ref", "m/s^2", "reference acceleration, z"),
+    ("U1_cmd_N", "N", "the controller's thrust command, before the rotor limits"),
+    ("U2_cmd_Nm", "N m", "the controller's roll torque command, before the rotor limits"),
+    ("U3_cmd_Nm", "N m", "the controller's pitch torque command, before the rotor limits"),
+    ("U4_cmd_Nm", "N m", "the controller's yaw torque command, before the rotor limits"),
+    ("w1_rad_s", "rad/s", "speed of rotor 1 (+x arm) for the delivered command (inverse "
+                          "mixer, eq. 7)"),
+    ("w2_rad_s", "rad/s", "speed of rotor 2 (-y arm) for the delivered command"),
+    ("w3_rad_s", "rad/s", "speed of rotor 3 (-x arm) for the delivered command"),
+    ("w4_rad_s", "rad/s", "speed of rotor 4 (+y arm) for the delivered command"),
+    ("vxL", "m/s", "load velocity, x (as flown, taut or slack)"),
+    ("vyL", "m/s", "load velocity, y"),
+    ("vzL", "m/s", "load velocity, z"),
+)
+
+#: What each state entry is, for a column's description (a rate's is derived).
+_STATE_DESCRIPTIONS = {
+    "x": "quadrotor position, x (world frame, z up)",
+    "y": "quadrotor position, y",
+    "z": "quadrotor position, z",
+    "phi": "roll (Z-Y-X Euler angles)",
+    "theta": "pitch",
+    "psi": "yaw",
+    "alpha": "cable angle alpha (the load swings in the y-z plane)",
+    "beta": "cable angle beta (the load swings in the x-z plane)",
+    "r": "cable length (winch)",
+}
+
+
+def trajectory_columns(layout: StateLayout = TAUT_CABLE) -> tuple[tuple[str, str, str], ...]:
+    """The columns of a run's trajectory file for a model's state layout, in order.
+
+    Parameters
+    ----------
+    layout : StateLayout
+        The model's state layout (its names and units).
+
+    Returns
+    -------
+    tuple of (str, str, str)
+        ``(name, unit, description)`` of each column: ``t`` (s), the state's entries
+        (``layout.names``, units ``layout.state_units``), then :data:`TRAJECTORY_TAIL`.
+        Units are written as ``"s"``, ``"m"``, ``"rad"``, ``"m/s"``, ``"rad/s"``,
+        ``"m/s^2"``, ``"deg"``, ``"N"``, ``"N m"``, ``"1"`` (no unit).
+    """
+    state = []
+    for name, unit in zip(layout.names, layout.state_units, strict=True):
+        base = name[:-4] if name.endswith("_dot") else name
+        what = _STATE_DESCRIPTIONS.get(base, f"state entry {base}")
+        state.append((name, unit, what if base == name else
+                      f"time derivative of {base} ({what.split(' (')[0]})"))
+    return (("t", "s", "time"), *state, *TRAJECTORY_TAIL)
 
 
 def csv_columns(layout: StateLayout = TAUT_CABLE) -> tuple[str, ...]:
@@ -60,9 +137,35 @@ def csv_columns(layout: StateLayout = TAUT_CABLE) -> tuple[str, ...]:
     Returns
     -------
     tuple of str
-        ``t``, the state's names, then the reference, swing, tension and command columns.
+        The names of :func:`trajectory_columns`: ``t``, the state's names, then the
+        reference, swing, tension, delivered command, load and cable-mode columns, then
+        (appended) the reference's velocity and acceleration, the controller's command,
+        the rotor speeds and the load's velocity.
     """
-    return ("t", *layout.names, *_CSV_TAIL)
+    return tuple(name for name, _, _ in trajectory_columns(layout))
+
+
+def sample_rows(n: int, every: int = 1) -> np.ndarray:
+    """Which of ``n`` samples a file keeps: every ``every``-th from the first, and the last.
+
+    Parameters
+    ----------
+    n : int
+        Number of samples.
+    every : int
+        Keep one sample in ``every`` (1: all).
+
+    Returns
+    -------
+    ndarray of int
+        ``0, every, 2 every, ...`` and ``n - 1`` if that is not among them (none if
+        ``n`` is 0).
+    """
+    every = check.integer("every", every, 1)
+    rows = np.arange(0, n, every)
+    if n and rows[-1] != n - 1:
+        rows = np.append(rows, n - 1)
+    return rows
 
 
 #: Column names of trajectory.csv for the taut-cable models.
@@ -507,7 +610,7 @@ class SimResult:
 
     # ------------------------------------------------------------------ files
     def table(self, rows: np.ndarray | slice | None = None) -> np.ndarray:
-        """The rows of trajectory.csv, shape (N, len(columns)).
+        """The rows of the trajectory file, shape (N, len(columns)).
 
         Parameters
         ----------
@@ -517,17 +620,34 @@ class SimResult:
         Returns
         -------
         ndarray, shape (N, len(csv_columns(layout)))
-            One row per sample, in the order of :func:`csv_columns`; units as in
-            :meth:`to_csv`.
+            One row per sample, in the order of :func:`trajectory_columns` (whose units
+            it has).
         """
         k = slice(None) if rows is None else rows
         st = self.state[k]
+        ref = self.reference[k]
+        U = self.U[k]
+        load = (self.load[k] if self.load is not None else
+                np.column_stack([self.load_position, self.load_velocity])[k])
         taut = np.ones(st.shape[0]) if self.taut is None else self.taut[k]
-        return np.column_stack([
-            self.t[k], st, self.reference[k][:, R_POS:R_POS + 3], self.reference[k][:, R_YAW],
-            np.degrees(_swing(st[:, ALPHA], st[:, BETA])), self.tension[k], self.U[k],
-            self.load_position[k], taut,
-        ])
+        tail = {
+            "x_ref": ref[:, R_POS], "y_ref": ref[:, R_POS + 1], "z_ref": ref[:, R_POS + 2],
+            "yaw_ref": ref[:, R_YAW],
+            "swing_deg": np.degrees(_swing(st[:, ALPHA], st[:, BETA])),
+            "tension_N": self.tension[k],
+            "U1_N": U[:, 0], "U2_Nm": U[:, 1], "U3_Nm": U[:, 2], "U4_Nm": U[:, 3],
+            "xL": load[:, 0], "yL": load[:, 1], "zL": load[:, 2], "taut": taut,
+            "vx_ref": ref[:, R_VEL], "vy_ref": ref[:, R_VEL + 1], "vz_ref": ref[:, R_VEL + 2],
+            "ax_ref": ref[:, R_ACC], "ay_ref": ref[:, R_ACC + 1], "az_ref": ref[:, R_ACC + 2],
+        }
+        cmd = self.U_cmd[k]
+        for i, name in enumerate(("U1_cmd_N", "U2_cmd_Nm", "U3_cmd_Nm", "U4_cmd_Nm")):
+            tail[name] = cmd[:, i]
+        w = _rotor_speeds(U, self.params)
+        for i in range(4):
+            tail[f"w{i + 1}_rad_s"] = w[:, i]
+        tail.update(vxL=load[:, 3], vyL=load[:, 4], vzL=load[:, 5])
+        return np.column_stack([self.t[k], st, *(tail[name] for name, _, _ in TRAJECTORY_TAIL)])
 
     def plot(self, kind: str = "path3d", path: str | os.PathLike | None = None,
              **options: Any) -> Any:
@@ -553,19 +673,26 @@ class SimResult:
         return PLOTTERS[-1](self, kind, path, **options)
 
     def to_csv(self, path: str | os.PathLike, every: int = 1) -> None:
-        """Write trajectory.csv: a header naming the columns, one row per sample.
+        """Write trajectory.csv: a header naming the columns, one row per sample kept.
 
-        Columns (:func:`csv_columns` of the model's layout): t (s); x, y, z (m); phi,
-        theta, psi, alpha, beta (rad); their rates; x_ref, y_ref, z_ref (m); yaw_ref (rad);
-        swing_deg; tension_N; U1_N, U2_Nm, U3_Nm, U4_Nm (delivered); xL, yL, zL (the
-        load's position, m); taut (1 taut, 0 slack).
+        Columns (:func:`trajectory_columns` of the model's layout, which gives each one's
+        unit and meaning): t (s); the state's entries in the layout's order (x, y, z in m;
+        phi, theta, psi, alpha, beta in rad; a winch's r in m; then their rates, per s);
+        x_ref, y_ref, z_ref (m); yaw_ref (rad); swing_deg; tension_N; U1_N, U2_Nm, U3_Nm,
+        U4_Nm (the command the rotors delivered, after their limits); xL, yL, zL (the
+        load's position, m); taut (1 taut, 0 slack); then, appended: vx_ref, vy_ref,
+        vz_ref (m/s); ax_ref, ay_ref, az_ref (m/s^2); U1_cmd_N, U2_cmd_Nm, U3_cmd_Nm,
+        U4_cmd_Nm (the controller's command, before the limits); w1_rad_s .. w4_rad_s
+        (the rotor speeds of the delivered command); vxL, vyL, vzL (the load's velocity,
+        m/s). Numbers are printed as ``%.10g``.
 
         Parameters
         ----------
         path : path
             File to write (atomically).
         every : int
-            Keep every ``every``-th sample (1: all, at the control rate).
+            Keep every ``every``-th sample (1: all, at the control rate), and always the
+            last one (:func:`sample_rows`).
         """
         if not isinstance(every, int) or isinstance(every, bool) or every < 1:
             raise ValueError(f"every = {every!r}: must be an integer >= 1")
@@ -575,7 +702,7 @@ class SimResult:
         def write(tmp: Path) -> None:
             with open(tmp, "w", encoding="utf-8", newline="\n") as fh:
                 fh.write(",".join(csv_columns(self.layout)) + "\n")
-                rows = np.arange(0, self.t.size, every)
+                rows = sample_rows(self.t.size, every)
                 for start in range(0, rows.size, _CSV_CHUNK):  # memory stays flat
                     np.savetxt(fh, self.table(rows[start:start + _CSV_CHUNK]),
                                delimiter=",", fmt="%.10g")
@@ -606,6 +733,18 @@ class SimResult:
         """
         write_files(out_dir, {"trajectory.csv": self.to_csv,
                               "metrics.json": lambda p: write_atomic(p, self.metrics_json())})
+
+
+def _rotor_speeds(U: np.ndarray, params: Params) -> np.ndarray:
+    """Rotor speeds (N, 4) (rad/s) of commands U (N, 4): the mixer of eq. 7 inverted.
+
+    What :func:`slungload.rotors.rotor_speeds_from_inputs` gives row by row (squared
+    speeds clipped to the rotor limits), for many rows at once.
+    """
+    U = np.asarray(U, dtype=float).reshape(-1, 4)
+    squares = np.linalg.solve(mixer_matrix(params), U.T).T
+    squares = np.clip(squares, params.rotor_speed_min ** 2, params.rotor_speed_max ** 2)
+    return np.sqrt(squares)
 
 
 def _swing(alpha: np.ndarray, beta: np.ndarray) -> np.ndarray:

@@ -216,11 +216,14 @@ def test_the_csv_has_the_load_and_the_mode(tmp_path):
     path = tmp_path / "t.csv"
     res.to_csv(path)
     header = path.read_text(encoding="utf-8").splitlines()[0].split(",")
-    assert header[-4:] == ["xL", "yL", "zL", "taut"]
+    i = header.index("xL")  # the original columns end there; later ones are appended
+    assert header[i:i + 4] == ["xL", "yL", "zL", "taut"] and i + 4 == 31
     data = np.loadtxt(path, delimiter=",", skiprows=1)
-    np.testing.assert_allclose(data[:, -2], res.load_position[:, 2], rtol=1e-9)
-    np.testing.assert_array_equal(data[:, -1], res.taut.astype(float))
-    assert 0 < (data[:, -1] == 0).sum() < data.shape[0]
+    np.testing.assert_allclose(data[:, i + 2], res.load_position[:, 2], rtol=1e-9)
+    np.testing.assert_array_equal(data[:, i + 3], res.taut.astype(float))
+    assert 0 < (data[:, i + 3] == 0).sum() < data.shape[0]
+    vz = data[:, header.index("vzL")]  # the load's velocity, taut or slack
+    np.testing.assert_allclose(vz, res.load_velocity[:, 2], rtol=1e-9, atol=1e-12)
 
 
 BASE = """\
