@@ -23,11 +23,11 @@ def register(sub: argparse._SubParsersAction) -> None:
         "animate",
         help="a run's flight (a folder slungload run wrote) as a GIF or an MP4",
         description=(
-            "Animate the flight in RUN_DIR (its trajectory.csv): the quadrotor turned by "
-            "its attitude, the cable, the load, the reference path and trails, the camera "
-            f"following the vehicle. {FPS:g} frames per second, real time, sped up to last "
-            f"at most {MAX_LENGTH:g} s unless --speed says otherwise. GIF by Pillow; MP4 "
-            "needs slungload[animate] (ffmpeg)."
+            "Animate the flight in RUN_DIR (its trajectory.csv, .parquet or .npz): the "
+            "quadrotor turned by its attitude, the cable, the load, the reference path and "
+            f"trails, the camera following the vehicle. {FPS:g} frames per second, real "
+            f"time, sped up to last at most {MAX_LENGTH:g} s unless --speed says "
+            "otherwise. GIF by Pillow; MP4 needs slungload[animate] (ffmpeg)."
         ),
     )
     p.add_argument("run_dir", metavar="RUN_DIR", help="a folder slungload run wrote")

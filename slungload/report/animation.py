@@ -33,6 +33,8 @@ from matplotlib.figure import Figure
 from slungload import validation as check
 from slungload.frames import rotation
 from slungload.results import replace_atomically
+from slungload.run_files import TRAJECTORY_FILES
+from slungload.run_files import read_run as read_run_files
 
 __all__ = ["Flight", "read_run", "flight_of", "animate", "frame_times", "FORMATS", "FPS",
            "MAX_LENGTH", "MAX_FPS", "MAX_FRAMES", "TRAIL"]
@@ -104,7 +106,10 @@ def flight_of(res: Any, name: str | None = None) -> Flight:
 
 
 def read_run(folder: str | os.PathLike) -> Flight:
-    """The :class:`Flight` a run's folder holds (``trajectory.csv``, ``metrics.json``).
+    """The :class:`Flight` a run's folder holds (its trajectory file and ``metrics.json``).
+
+    The trajectory file may be any of ``trajectory.csv``, ``trajectory.parquet`` or
+    ``trajectory.npz`` (:func:`slungload.run_files.read_run` reads it).
 
     Parameters
     ----------
@@ -118,47 +123,29 @@ def read_run(folder: str | os.PathLike) -> Flight:
     Raises
     ------
     ValueError
-        If the folder or its ``trajectory.csv`` is missing, or the file lacks a column
-        the animation needs (the message names it).
+        If the folder or its trajectory file is missing, the file cannot be read, or it
+        lacks a column the animation needs (the message names it).
     """
-    import json
-
-    folder = Path(folder)
-    csv = folder / "trajectory.csv"
-    if folder.is_file():
-        raise ValueError(f"RUN_DIR {check.show(str(folder), 200)}: is a file; give the "
-                         "folder that holds it")
-    if not folder.is_dir():
-        raise ValueError(f"RUN_DIR {check.show(str(folder), 200)}: no such folder")
-    if not csv.is_file():
-        raise ValueError(f"RUN_DIR {check.show(str(folder), 200)}: holds no trajectory.csv "
-                         "(a folder that slungload run wrote)")
-    with open(csv, encoding="utf-8") as fh:
-        header = fh.readline().strip().split(",")
+    run = read_run_files(folder)
     need = ("t", "x", "y", "z", "phi", "theta", "psi", "xL", "yL", "zL", "x_ref", "y_ref",
             "z_ref")
-    missing = [c for c in need if c not in header]
+    missing = [c for c in need if c not in run.columns]
     if missing:
-        raise ValueError(f"{check.show(str(csv), 200)}: no column {missing[0]!r}; it needs "
+        path = run.folder / TRAJECTORY_FILES[run.fmt]
+        raise ValueError(f"{check.show(str(path), 200)}: no column {missing[0]!r}; it needs "
                          + ", ".join(need))
-    data = np.loadtxt(csv, delimiter=",", skiprows=1, ndmin=2)
-    if data.shape[0] < 2:
-        raise ValueError(f"{check.show(str(csv), 200)}: fewer than two samples")
-    col = {c: header.index(c) for c in need}
 
     def cols(*names: str) -> np.ndarray:
-        return data[:, [col[n] for n in names]]
+        return np.column_stack([run.columns[n] for n in names])
 
-    arm, name = 0.232, folder.name
-    meta = folder / "metrics.json"
-    if meta.is_file():
-        try:
-            m = json.loads(meta.read_text(encoding="utf-8"))
-            arm = float((m.get("params") or {}).get("arm_length", arm))
-            name = f"{m.get('scenario') or folder.name} / {m.get('controller', '')}".strip()
-        except (ValueError, TypeError, AttributeError):
-            pass  # the drawing's arm and the title only; the flight is the CSV's
-    return Flight(data[:, col["t"]], cols("x", "y", "z"), cols("phi", "theta", "psi"),
+    arm, name = 0.232, run.folder.name
+    m = run.metrics
+    try:
+        arm = float((m.get("params") or {}).get("arm_length", arm))
+        name = f"{m.get('scenario') or run.folder.name} / {m.get('controller', '')}".strip()
+    except (ValueError, TypeError, AttributeError):
+        pass  # the drawing's arm and the title only; the flight is the trajectory file's
+    return Flight(run.columns["t"], cols("x", "y", "z"), cols("phi", "theta", "psi"),
                   cols("xL", "yL", "zL"), cols("x_ref", "y_ref", "z_ref"), arm, name)
 
 
