@@ -7,7 +7,8 @@ here must end in exactly one of
 (a) a refusal: exit status 2 with one line on stderr (``slungload: error: ...`` or
     ``slungload CMD: error: ...``, at most 400 characters), or a ``ValueError`` (any
     subclass) from the Python API, and no file written;
-(b) a completed run: exit status 0 with its output complete (``run``: trajectory.csv and
+(b) a completed run: exit status 0 with its output complete (``run``: one trajectory
+    file, trajectory.csv, .parquet or .npz, columns.json naming its columns, and
     metrics.json, valid JSON, ``event`` null);
 (c) a run stopped by a named flight event: exit status 1 with both files written and
     metrics.json's ``event`` not null (for ``verify``, exit 1 is a failed check).
@@ -84,6 +85,8 @@ pytestmark = [
 EXAMPLES = int(os.environ.get("SLUNGLOAD_FUZZ_EXAMPLES", "20"))
 TIMEOUT = float(os.environ.get("SLUNGLOAD_FUZZ_TIMEOUT", "10"))
 MAX_ERROR_LINE = 400
+#: A run's trajectory file, one of them by --format.
+TRAJECTORY_FILES = ("trajectory.csv", "trajectory.parquet", "trajectory.npz")
 ERROR_LINE = re.compile(r"^slungload(?: [a-z]+)?: error: \S")
 
 
@@ -284,7 +287,7 @@ def check_run_outputs(res: CliResult, out: str | None) -> None:
     tmp = [f for f in res.new_files if f.endswith(".tmp")]
     if tmp:
         fail("partial-output", f"temporary files left behind: {tmp}", case)
-    if out is None:  # the default folder out/NAME_CONTROLLER
+    if out is None:  # the default folder out/NAME (scenario, controller, ...)
         dirs = {os.path.dirname(f) for f in res.new_files}
         if len(dirs) != 1:
             fail("partial-output", f"exit {res.rc}: expected one output folder, new files "
@@ -292,15 +295,20 @@ def check_run_outputs(res: CliResult, out: str | None) -> None:
         out_dir = res.box.path / dirs.pop()
     else:
         out_dir = res.box.path / out
-    names = {f: (out_dir / f).is_file() for f in ("trajectory.csv", "metrics.json")}
-    if not all(names.values()):
-        fail("partial-output", f"exit {res.rc}: in {out_dir.name}/ present {names}; all new "
-                               f"files {res.new_files[:8]}", case)
+    trajectories = [f for f in TRAJECTORY_FILES if (out_dir / f).is_file()]
+    names = {f: (out_dir / f).is_file() for f in ("columns.json", "metrics.json")}
+    if not all(names.values()) or len(trajectories) != 1:
+        fail("partial-output", f"exit {res.rc}: in {out_dir.name}/ present {names}, "
+                               f"trajectories {trajectories}; all new files "
+                               f"{res.new_files[:8]}", case)
     stray = [f for f in res.new_files
              if (res.box.path / f).parent != out_dir
-             or Path(f).name not in ("trajectory.csv", "metrics.json")]
+             or Path(f).name not in (*TRAJECTORY_FILES, "columns.json", "metrics.json")]
     if stray:
         fail("partial-output", f"unexpected files written: {stray[:8]}", case)
+    listed = strict_json((out_dir / "columns.json").read_text(encoding="utf-8"),
+                         "columns.json", case)
+    columns = [c.get("name") for c in listed] if isinstance(listed, list) else None
     metrics = strict_json((out_dir / "metrics.json").read_text(encoding="utf-8"),
                           "metrics.json", case)
     if not isinstance(metrics, dict) or "event" not in metrics:
@@ -310,11 +318,29 @@ def check_run_outputs(res: CliResult, out: str | None) -> None:
     if res.rc == 1 and metrics["event"] is None:
         fail("bad-exit", f"exit 1 but metrics.json event is null; stderr "
                          f"{short(res.stderr, 300)!r}", case)
+    rows_needed = 1 if res.rc == 0 else 0  # an event at t = 0 leaves no sample
+    if trajectories[0] != "trajectory.csv":
+        path = out_dir / trajectories[0]
+        if path.suffix == ".npz":
+            with np.load(path, allow_pickle=False) as z:
+                found = {k: z[k].shape for k in z.files}
+        else:
+            import pyarrow.parquet as pq
+
+            table = pq.read_table(path)
+            found = {k: (table.num_rows,) for k in table.column_names}
+        if list(found) != columns or len(set(found.values())) != 1 or \
+                next(iter(found.values()))[0] < rows_needed:
+            fail("partial-output", f"{path.name}: columns {list(found)[:5]}..., shapes "
+                                   f"{set(found.values())}; columns.json {columns}", case)
+        return
     csv = (out_dir / "trajectory.csv").read_text(encoding="utf-8").splitlines()
-    rows_needed = 2 if res.rc == 0 else 1  # an event at t = 0 leaves only the header
-    if len(csv) < rows_needed or not csv[0].startswith("t,"):
+    if len(csv) < rows_needed + 1 or not csv[0].startswith("t,"):
         fail("partial-output", f"trajectory.csv has {len(csv)} lines, header "
                                f"{csv[:1]!r}", case)
+    if csv[0].split(",") != columns:
+        fail("partial-output", f"trajectory.csv's header is not columns.json's names: "
+                               f"{csv[0][:200]!r}", case)
     width = csv[0].count(",")
     bad = [i for i, row in enumerate(csv[1:], 1) if row.count(",") != width]
     if bad:
@@ -516,6 +542,11 @@ SHAPERS = [("none", A), ("zv", A), ("zvd", A), ("ZVD", A), ("mzv", A), ("ei", A)
            ("ei(v_tol=nan)", R), ("ei(v_tol=0)", R), ("ei(v_tol=1)", R), ("ei(", R), ("", R),
            ("q" * 1000, R), ("ei(v_tol=" + "9" * 1000 + ")", R)]
 OUTS = [("o", A), ("o/sub/dir", A), ("adir", A), ("afile", R), ("afile/sub", R)]
+# the built-in scenarios' control rate is 1 kHz: a sample rate must divide it
+SAMPLE_RATES = ([("100", A), ("1000", A), ("50", A), ("250", A), ("1", A), ("300", R),
+                 ("2000", R), ("3", R), ("1e300", R), ("1e-300", ANY)] + NUM_BAD)
+FILE_FORMATS = [("csv", A), ("npz", A), ("parquet", A), ("CSV", A), ("Npz", A), ("xyz", R),
+                ("json", R), ("", R)]
 EXTRAS = [("--bogus", R), ("-x", R), ("--duration", R), ("--shaper=zv", A)]
 RUN_SPECS = [
     ("--duration", RUN_DURATION, 0),
@@ -526,6 +557,9 @@ RUN_SPECS = [
     ("--model", [("newton_euler", A), ("lagrange", A), ("euler", R)], 2),
     ("--cable-length", CABLE, 4),
     ("--out", OUTS, 0),
+    ("--sample-rate", SAMPLE_RATES, 4),
+    ("--format", FILE_FORMATS, 4),
+    ("--force", FLAG, 4),
 ]
 
 

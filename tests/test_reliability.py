@@ -216,9 +216,9 @@ def test_a_run_too_long_for_the_machine_is_refused_up_front(tmp_path, capsys):
     rc, out, err = cli(["run", "hover", "--duration", "1e9", "--out", str(tmp_path / "o")],
                        capsys)
     assert_one_error_line(rc, out, err, "duration = 1e+09", "GB")
-    rc, out, err = cli(["run", "hover", "--duration", "2e5", "--out", str(tmp_path / "o")],
-                       capsys)
-    # 2e8 samples: about 60 GB of arrays, and a 130 GB trajectory.csv
+    rc, out, err = cli(["run", "hover", "--duration", "2e5", "--sample-rate", "1000",
+                        "--out", str(tmp_path / "o")], capsys)
+    # 2e8 samples: about 60 GB of arrays, and a 170 GB trajectory.csv at 1 kHz
     assert_one_error_line(rc, out, err, "duration = 2", "GB")
     assert not (tmp_path / "o").exists()
     p = sl.Params.sadr2014()

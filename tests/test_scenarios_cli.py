@@ -28,6 +28,8 @@ CSV_REQUIRED = ("x_ref", "y_ref", "z_ref", "swing_deg")
 METRIC_KEYS = ("rms_position_error_m", "max_position_error_m", "final_position_error_m",
                "max_swing_deg", "residual_swing_deg", "rms_swing_deg")
 RATE = 1000.0  # Hz, the built-in scenarios' control rate
+SAMPLE_RATE = 100.0  # Hz, the trajectory file's rows by default (CONVENTIONS.md)
+RUN_FILES = ["columns.json", "metrics.json", "trajectory.csv"]
 
 # A user's own scenario: hover at (1, 2, 3) m for 1 s with the PID controller.
 USER_TOML = """\
@@ -153,14 +155,14 @@ def test_run_circle_writes_csv_and_metrics(tmp_path: Path,
                            "--duration", "2"], capsys)
     assert rc == 0, err
     assert "Traceback" not in err
-    assert sorted(os.listdir(out)) == ["metrics.json", "trajectory.csv"]  # no temp files
+    assert sorted(os.listdir(out)) == RUN_FILES  # no temp files
     header, data = read_csv(out / "trajectory.csv")
     assert tuple(header[:len(CSV_HEAD)]) == CSV_HEAD
     for col in CSV_REQUIRED:
         assert col in header
-    assert data.shape == (int(2.0 * RATE) + 1, len(header))
+    assert data.shape == (int(2.0 * SAMPLE_RATE) + 1, len(header))
     col = {name: data[:, i] for i, name in enumerate(header)}
-    np.testing.assert_allclose(col["t"], np.arange(data.shape[0]) / RATE, atol=1e-9)
+    np.testing.assert_allclose(col["t"], np.arange(data.shape[0]) / SAMPLE_RATE, atol=1e-9)
     # The reference is the circle: x = 2 cos(0.2 t), y = 2 sin(0.2 t), z = 3.
     np.testing.assert_allclose(col["x_ref"], 2.0 * np.cos(0.2 * col["t"]), atol=1e-8)
     np.testing.assert_allclose(col["y_ref"], 2.0 * np.sin(0.2 * col["t"]), atol=1e-8)
@@ -207,9 +209,9 @@ def test_user_toml_through_cli(tmp_path: Path, capsys: pytest.CaptureFixture[str
     out = tmp_path / "out"
     rc, _, err = cli(["run", str(path), "--out", str(out)], capsys)
     assert rc == 0, err
-    assert sorted(os.listdir(out)) == ["metrics.json", "trajectory.csv"]
+    assert sorted(os.listdir(out)) == RUN_FILES
     header, data = read_csv(out / "trajectory.csv")
-    assert data.shape[0] == int(RATE) + 1
+    assert data.shape[0] == int(SAMPLE_RATE) + 1
     col = {name: data[:, i] for i, name in enumerate(header)}
     np.testing.assert_allclose(np.column_stack([col["x_ref"], col["y_ref"], col["z_ref"]]),
                                np.tile([1.0, 2.0, 3.0], (data.shape[0], 1)), atol=1e-9)
@@ -331,16 +333,16 @@ def test_run_square_with_zvd(tmp_path: Path, capsys: pytest.CaptureFixture[str])
     assert sh["frequency"] == pytest.approx(math.sqrt(G / 1.0))
 
     header, data = read_csv(out / "trajectory.csv")
-    assert data.shape[0] == int(30 * RATE) + 1
+    assert data.shape[0] == int(30 * SAMPLE_RATE) + 1
     col = {name: data[:, i] for i, name in enumerate(header)}
     ref = np.column_stack([col["x_ref"], col["y_ref"], col["z_ref"]])
     np.testing.assert_allclose(ref[-1], [0.0, 0.0, 3.0], atol=1e-8)
     # Shaping convolves the reference with the impulses: r_s(t) = sum A_i r(t - t_i).
     square = load_scenario("square").trajectory
-    t = col["t"][::250]
+    t = col["t"][::25]
     expected = sum(a * square.evaluate(t - ti).pos
                    for a, ti in zip([0.25, 0.5, 0.25], times, strict=True))
-    np.testing.assert_allclose(ref[::250], expected, atol=1e-7)
+    np.testing.assert_allclose(ref[::25], expected, atol=1e-7)
     # The shaped reference comes to rest one shaper length after the square's 24 s.
     assert metrics["rest_time_s"] == pytest.approx(24.0 + times[-1], abs=1e-9)
 

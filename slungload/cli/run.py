@@ -1,11 +1,13 @@
-"""``slungload run``: fly a scenario and write trajectory.csv and metrics.json."""
+"""``slungload run``: fly a scenario and write its trajectory, columns.json and metrics.json."""
 
 from __future__ import annotations
 
 import argparse
+import hashlib
 import json
 import math
 import os
+import re
 import shutil
 import sys
 from pathlib import Path
@@ -13,7 +15,17 @@ from pathlib import Path
 from slungload import validation as check
 from slungload.cli.options import as_option, loose
 from slungload.control.registry import controller_class
-from slungload.results import check_folder, csv_columns, write_atomic, write_files
+from slungload.models.state import TAUT_CABLE, WINCH_CABLE
+from slungload.results import check_folder, csv_columns
+from slungload.run_files import (
+    BYTES_PER_VALUE,
+    FORMATS,
+    RUN_FILES,
+    held_run_files,
+    require_format,
+    trajectory_file,
+    write_run,
+)
 from slungload.scenario import (
     CONTROLLERS,
     MODELS,
@@ -27,7 +39,15 @@ from slungload.scenario import (
 from slungload.shaping.registry import KINDS
 from slungload.sim.hybrid import CABLE_MODELS
 
-__all__ = ["register", "run", "summary_line"]
+__all__ = ["register", "run", "summary_line", "default_out", "sample_every",
+           "DEFAULT_SAMPLE_RATE"]
+
+#: Samples per second written to the trajectory file by default (Hz).
+DEFAULT_SAMPLE_RATE = 100.0
+#: The relative tolerance within which the control rate over the sample rate is whole.
+_WHOLE = 1e-9
+#: Longest default folder name (characters); a longer one ends in a hash of the whole.
+_MAX_NAME = 120
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -41,11 +61,22 @@ def register(sub: argparse._SubParsersAction) -> None:
     """
     p = sub.add_parser(
         "run",
-        help="fly a scenario (built-in or TOML) and write trajectory.csv and metrics.json",
+        help="fly a scenario (built-in or TOML) and write its trajectory and metrics.json",
         description=(
-            "Fly a scenario and write DIR/trajectory.csv (one row per control instant: time "
-            "in s, positions in m, angles in rad, swing in deg, tension in N, inputs in N "
-            "and N m) and DIR/metrics.json. Built-in scenarios: "
+            "Fly a scenario and write DIR/trajectory.csv (or .parquet, .npz: --format; one "
+            "row per sample, --sample-rate of them per second, the last sample always; "
+            "time in s, positions in m, angles in rad, swing in deg, tension in N, inputs "
+            "in N and N m, rotor speeds in rad/s), DIR/columns.json (every column's name, "
+            "unit and meaning, in order) and DIR/metrics.json (computed from the flight at "
+            "its full control rate). The default DIR is out/NAME: the scenario, the "
+            "controller, the shaper (given or the scenario's) unless none, then each "
+            "flight option given on the command line in alphabetical order (cable, "
+            "cable-length, duration, gains, model, restitution, shaper-tuning), a number "
+            "after its option's name, a name after a hyphen; joined by '_', any "
+            "character but letters, digits and ._-+ made '-': out/square_mba_zvd, "
+            "out/circle_pid_cable-length1.2_duration20, "
+            "out/square_mba_model-lagrange. A folder that already holds a run is never "
+            "overwritten without --force. Built-in scenarios: "
             + ", ".join(builtin_scenarios())
             + ". Exit status: 0 on success, 1 if the flight stopped on an event (a slack "
               "cable with the taut cable model, divergence, singularity; the files are "
@@ -61,7 +92,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="input shaper for the reference: none, " + ", ".join(KINDS)
                         + ", options allowed as in 'ei(v_tol=0.02)'; designed for "
                         "sqrt(g / r) (default: the scenario's, usually none)")
-    p.add_argument("--shaper-tuning", choices=SHAPER_TUNINGS, default="pendulum",
+    p.add_argument("--shaper-tuning", choices=SHAPER_TUNINGS, default=None,
                    type=loose(SHAPER_TUNINGS),
                    help="design the shaper for the pendulum sqrt(g / r) (default, the paper's "
                         "choice) or for the swing mode identified from the linearised closed "
@@ -81,8 +112,22 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--restitution", type=float, default=None, metavar="E",
                    help="Newton's restitution of the hybrid cable's jerks, in [0, 1] (0: "
                         "inelastic); default the scenario's [cable], 0")
+    p.add_argument("--sample-rate", type=float, default=None, metavar="HZ",
+                   help="samples per second in the trajectory file (default "
+                        f"{DEFAULT_SAMPLE_RATE:g} Hz, or below it the fastest rate that "
+                        "divides the control rate); the control rate over HZ must be whole "
+                        "(1000, 500, 250, 200, 125, 100, 50, ... Hz at 1 kHz). The flight "
+                        "and metrics.json are the same whatever it is")
+    p.add_argument("--format", choices=FORMATS, default="csv", type=loose(FORMATS),
+                   help="trajectory file: csv (default; %%.10g), parquet (needs "
+                        "slungload[sweep]: pyarrow; units in its field metadata) or npz "
+                        "(numpy, one array per column)")
     p.add_argument("--out", default=None, metavar="DIR",
-                   help="output folder (default out/SCENARIO_CONTROLLER)")
+                   help="output folder (default out/NAME, named as above)")
+    p.add_argument("--force", action="store_true",
+                   help="replace the run that DIR already holds (its trajectory file of "
+                        "any format, columns.json, metrics.json); without it such a folder "
+                        "is refused before the flight")
     p.set_defaults(func=run)
 
 
@@ -117,13 +162,15 @@ def run(args: argparse.Namespace) -> int:
         gains = check.lookup("--gains", gains, presets, error=ScenarioError)
     if args.out is not None and not args.out:
         raise ScenarioError("--out '': must name a folder")
-    ctrl_name = args.controller or sc.controller
-    out = Path(args.out) if args.out is not None else Path("out") / f"{sc.name}_{ctrl_name}"
-    _check_out(out, sc, args.duration)  # before the flight: nothing is written on bad input
+    every = sample_every(1.0 / sc.dt, args.sample_rate)
+    fmt = require_format(args.format)  # pyarrow for parquet, before the flight
+    out = Path(args.out) if args.out is not None else default_out(sc, args, gains)
+    _check_out(out, sc, args.duration, every, fmt, args.force,  # nothing written on bad input
+               model=args.model)
     res = run_scenario(sc, controller=args.controller, shaper=args.shaper, params=params,
                        controller_params=cparams, gains=gains, duration=args.duration,
-                       model=args.model, shaper_tuning=args.shaper_tuning, cable=args.cable,
-                       restitution=args.restitution)
+                       model=args.model, shaper_tuning=args.shaper_tuning or "pendulum",
+                       cable=args.cable, restitution=args.restitution)
     metrics = res.metrics()
     metrics["scenario"] = res.info.get("scenario")
     metrics["shaper"] = res.info.get("shaper")
@@ -134,9 +181,11 @@ def run(args: argparse.Namespace) -> int:
     metrics["controller_params"] = res.info.get("controller_params")
     metrics["trajectory"] = res.info.get("trajectory")
     metrics["environment"] = res.info.get("environment")
+    metrics["files"] = {"trajectory": trajectory_file(fmt), "format": fmt,
+                        "sample_rate_Hz": float(f"{1.0 / sc.dt / every:.12g}"), "every": every,
+                        "columns": "columns.json"}
     text = json.dumps(metrics, indent=2) + "\n"
-    write_files(out, {"trajectory.csv": res.to_csv,
-                      "metrics.json": lambda path: write_atomic(path, text)})
+    write_run(res, out, text, fmt=fmt, every=every)
     print(summary_line(metrics, out))
     if res.event is not None:
         print(f"slungload: event: {res.event.message}", file=sys.stderr)
@@ -172,32 +221,144 @@ def summary_line(metrics: dict, out: Path) -> str:
             f"residual swing {_fmt(metrics['residual_swing_deg'])} deg{slack} -> {out}")
 
 
-#: Bytes per value in trajectory.csv (``%.10g`` and a separator), for the size estimate.
-_CSV_BYTES_PER_VALUE = 18
+def sample_every(control_rate: float, sample_rate: float | None = None) -> int:
+    """Control periods per written sample, from ``--sample-rate``.
+
+    Parameters
+    ----------
+    control_rate : float
+        The flight's control rate 1 / dt (Hz).
+    sample_rate : float, optional
+        The samples per second asked for (Hz): > 0, finite, and ``control_rate /
+        sample_rate`` a whole number (to 1e-9 relative). Default
+        :data:`DEFAULT_SAMPLE_RATE`, or, where the control rate is not a multiple of
+        it, the fastest rate below it that divides the control rate.
+
+    Returns
+    -------
+    int
+        ``every``: one sample kept in ``every`` control instants (and the last one).
+
+    Raises
+    ------
+    ScenarioError
+        ``--sample-rate`` not a number > 0, or not dividing the control rate into whole
+        steps; the message lists the rates that do.
+    """
+    if sample_rate is None:
+        return max(1, math.ceil(control_rate / DEFAULT_SAMPLE_RATE * (1.0 - _WHOLE)))
+    hz = check.positive("--sample-rate", sample_rate, "Hz", error=ScenarioError)
+    ratio = control_rate / hz
+    k = round(ratio)
+    if k >= 1 and abs(ratio - k) <= _WHOLE * ratio:
+        return int(k)
+    whole = [control_rate / n for n in range(1, 10_000)
+             if abs(control_rate / n - round(control_rate / n)) <= _WHOLE * control_rate / n]
+    rates = (whole if len(whole) >= 3 else [control_rate / n for n in range(1, 8)])[:7]
+    raise ScenarioError(
+        f"--sample-rate = {hz:g}: must divide the control rate {control_rate:g} Hz into "
+        f"whole steps ({', '.join(f'{r:g}' for r in rates)}, ... Hz)")
 
 
-def _check_out(out: Path, sc: Scenario, duration: float | None) -> None:
-    """Refuse an output folder that cannot take the files, and a file the disk cannot hold."""
-    check_folder(out, ("trajectory.csv", "metrics.json"))
+def default_out(sc: Scenario, args: argparse.Namespace, gains: str | None = None) -> Path:
+    """The default output folder of a run: ``out/NAME``, named by what was flown.
+
+    NAME is the scenario's name, the controller, the shaper (given or the scenario's,
+    unless none; its options after its kind), then each flight option given on the
+    command line, in alphabetical order: a number straight after its option's name
+    (``cable-length1.2``), a name after a hyphen (``model-lagrange``); the parts joined
+    by ``_``. Only letters, digits and ``._-+`` are kept (any other run of characters
+    becomes ``-``); a name longer than 120 characters is cut and ends in a hash of the
+    whole. ``--out``, ``--force``, ``--format`` and ``--sample-rate`` do not change the
+    flight and are not part of it.
+
+    Parameters
+    ----------
+    sc : Scenario
+        The scenario flown.
+    args : argparse.Namespace
+        The parsed arguments of ``slungload run``.
+    gains : str, optional
+        The gain preset's canonical name, if ``--gains`` was given.
+
+    Returns
+    -------
+    Path
+        ``out/NAME``, e.g. ``out/square_mba_zvd``,
+        ``out/circle_pid_cable-length1.2_duration20``.
+    """
+    parts = [sc.name, args.controller or sc.controller]
+    shaper = args.shaper if args.shaper is not None else (sc.shaper or {}).get("kind")
+    if isinstance(shaper, str) and check.name_key(shaper) != "none":
+        parts.append(_shaper_part(shaper))
+    options = {"cable": args.cable, "cable-length": args.cable_length,
+               "duration": args.duration, "gains": gains if gains is not None else args.gains,
+               "model": args.model, "restitution": args.restitution,
+               "shaper-tuning": args.shaper_tuning}
+    for option, value in sorted(options.items()):
+        if value is None:
+            continue
+        parts.append(f"{option}{value:.10g}" if isinstance(value, float)
+                     else f"{option}-{value}")
+    name = "_".join(_safe(str(x)) for x in parts)
+    if len(name) > _MAX_NAME:
+        digest = hashlib.sha256(name.encode("utf-8", "surrogatepass")).hexdigest()[:16]
+        name = name[:_MAX_NAME - 17].rstrip("-._") + "-" + digest
+    return Path("out") / name
+
+
+def _shaper_part(text: str) -> str:
+    """A shaper spec as a folder name's part: ``ei(v_tol=0.02)`` -> ``ei-v_tol0.02``."""
+    from slungload.shaping.registry import parse_spec
+
+    try:
+        kind, options = parse_spec(text)
+    except ValueError:
+        return text.lower()  # the flight refuses it; the name is never used
+    return "-".join([kind, *(f"{k}{v:.10g}" for k, v in options.items())])
+
+
+def _safe(text: str) -> str:
+    """Only letters, digits and ``._-+``: any other run of characters becomes ``-``."""
+    text = re.sub(r"[^A-Za-z0-9._+-]+", "-", text).strip("-.")
+    return text or "x"
+
+
+def _check_out(out: Path, sc: Scenario, duration: float | None, every: int = 1,
+               fmt: str = "csv", force: bool = False, model: str | None = None) -> None:
+    """Refuse an output folder that cannot take the files, holds a run (unless ``force``),
+    or whose disk cannot hold the trajectory file."""
+    shown = check.show(str(out), 240)
+    base = next(p for p in (out, *out.parents) if os.path.lexists(p))
+    if base != out and not base.is_dir():
+        raise ScenarioError(f"--out {shown}: {check.show(str(base), 240)} is a file, not a "
+                            "folder")
+    check_folder(out, RUN_FILES)
+    held = held_run_files(out)
+    if held and not force:
+        raise ScenarioError(f"--out {shown}: already holds a run ({', '.join(held)}); give "
+                            "--force to overwrite it, or another --out")
     dur = duration if duration is not None else sc.duration
     if dur is None:
         dur = sc.trajectory.duration
     if not math.isfinite(dur):
         return  # run_scenario refuses it
-    rows = dur / sc.dt + 1
-    need = rows * len(csv_columns()) * _CSV_BYTES_PER_VALUE
-    base = next(p for p in (out, *out.parents) if p.exists())
+    rows = math.floor(dur / sc.dt / every) + 2  # the last sample too
+    winch = sc.winch is not None or (model or sc.model).endswith("_winch")
+    layout = WINCH_CABLE if winch else TAUT_CABLE
+    need = rows * len(csv_columns(layout)) * BYTES_PER_VALUE[fmt]
     if not os.access(base, os.W_OK | os.X_OK):
-        raise ScenarioError(f"--out {check.show(str(out), 240)}: cannot write under "
+        raise ScenarioError(f"--out {shown}: cannot write under "
                             f"{check.show(str(base), 240)}")
     free = shutil.disk_usage(base).free
     if free == 0:
-        raise ScenarioError(f"--out {check.show(str(out), 240)}: no space is free under "
+        raise ScenarioError(f"--out {shown}: no space is free under "
                             f"{check.show(str(base), 240)}")
     if need > free:
-        raise ScenarioError(f"duration = {dur:g} s: trajectory.csv would take about "
+        raise ScenarioError(f"duration = {dur:g} s: {trajectory_file(fmt)} would take about "
                             f"{need / 1e9:.3g} GB and {free / 1e9:.3g} GB are free under "
-                            f"{check.show(str(base), 240)}; shorten the duration")
+                            f"{check.show(str(base), 240)}; shorten the duration or lower "
+                            "--sample-rate")
 
 
 def _fmt(x: float | None, spec: str = ".3g") -> str:
