@@ -42,7 +42,7 @@ from slungload.trajectories import TRAJECTORIES
 __all__ = ["ScenarioFile", "SchemaError", "validate", "json_schema"]
 
 
-#: What a scenario's name may be: it names the default output folder ``out/NAME_CONTROLLER``.
+#: What a scenario's name may be: it begins the default output folder's name (``out/NAME_...``).
 NAME_PATTERN = r"^[A-Za-z0-9][A-Za-z0-9_.\-]{0,63}$"
 
 
