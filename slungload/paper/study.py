@@ -12,7 +12,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from slungload.report.interactive import ReportRun, report_run
-from slungload.results import SimResult, write_atomic
+from slungload.results import SimResult
+from slungload.run_files import write_run
 
 __all__ = ["Report", "CSV_EVERY", "REPORT_RATE", "CONTROLLERS", "PRESETS", "fmt"]
 
@@ -52,7 +53,8 @@ class Report:
     log: Callable[[str], None] = print
 
     def save_run(self, key: str, res: SimResult, extra: dict | None = None) -> dict:
-        """Write one run's files under ``runs/KEY`` and add its row to the table.
+        """Write one run's files under ``runs/KEY`` (trajectory.csv at 100 Hz, columns.json,
+        metrics.json: :func:`slungload.run_files.write_run`) and add its row to the table.
 
         Parameters
         ----------
@@ -69,13 +71,10 @@ class Report:
             The row: ``run`` and every metric.
         """
         folder = self.out / "runs" / key
-        folder.mkdir(parents=True, exist_ok=True)
         m = res.metrics()
         m.update(extra or {})
         m["info"] = {k: v for k, v in res.info.items() if k != "params"}
-        res.to_csv(folder / "trajectory.csv", every=CSV_EVERY)
-        write_atomic(folder / "metrics.json", json.dumps(m, indent=2) + "\n")
-        self.files += [folder / "trajectory.csv", folder / "metrics.json"]
+        self.files += write_run(res, folder, json.dumps(m, indent=2) + "\n", every=CSV_EVERY)
         self.flights.append(report_run(res, name=key, group=str(res.info.get("scenario") or key),
                                        rate=REPORT_RATE))
         row = {"run": key, **m}
