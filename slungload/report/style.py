@@ -20,12 +20,13 @@ half-written image.
 from __future__ import annotations
 
 import os
-import tempfile
 from pathlib import Path
 from typing import Any
 
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
+
+from slungload.results import replace_atomically
 
 __all__ = ["PAPER", "FIGSIZE", "DPI", "RESPONSE_STYLE", "DESIRED_STYLE", "ERROR_STYLE",
            "AXIS_COLORS", "CONTROLLER_COLORS", "paper_title", "new_figure", "style_axes",
@@ -42,9 +43,6 @@ DPI = 120
 RESPONSE_STYLE: dict[str, Any] = {"linestyle": "-", "linewidth": 1.6}
 DESIRED_STYLE: dict[str, Any] = {"linestyle": "--", "linewidth": 1.6, "color": "k"}
 ERROR_STYLE: dict[str, Any] = {"linestyle": "-", "linewidth": 1.4, "color": "tab:red"}
-
-#: Permissions of a new image file (rw-r--r--).
-_FILE_MODE = 0o644
 
 #: One colour per world axis x, y, z.
 AXIS_COLORS = ("tab:blue", "tab:green", "tab:orange")
@@ -143,8 +141,9 @@ def save_figure(fig: Figure, path: str | os.PathLike, *, dpi: int = DPI) -> Path
     """Save a figure atomically.
 
     The image is rendered to a temporary file in the destination folder and moved into
-    place with ``os.replace``; on any failure the temporary file is removed and nothing
-    appears at ``path``. The figure is not held by pyplot, so nothing is left open.
+    place with ``os.replace`` (:func:`slungload.results.replace_atomically`); on any
+    failure the temporary file is removed and nothing appears at ``path``. The figure is
+    not held by pyplot, so nothing is left open.
 
     Parameters
     ----------
@@ -162,18 +161,7 @@ def save_figure(fig: Figure, path: str | os.PathLike, *, dpi: int = DPI) -> Path
     """
     path = Path(path)
     fmt = path.suffix.lstrip(".").lower() or "png"
-    tmp: str | None = None
-    try:
-        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-        with os.fdopen(fd, "wb") as fh:
-            fig.savefig(fh, format=fmt, dpi=dpi)
-        # mkstemp creates the file private (0600); give it an ordinary file's mode.
-        os.chmod(tmp, path.stat().st_mode & 0o777 if path.exists() else _FILE_MODE)
-        os.replace(tmp, path)
-        tmp = None
-    finally:
-        if tmp is not None and os.path.exists(tmp):
-            os.unlink(tmp)
+    replace_atomically(path, lambda tmp: fig.savefig(tmp, format=fmt, dpi=dpi))
     return path
 
 
