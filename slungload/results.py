@@ -161,7 +161,7 @@ def sample_rows(n: int, every: int = 1) -> np.ndarray:
         ``0, every, 2 every, ...`` and ``n - 1`` if that is not among them (none if
         ``n`` is 0).
     """
-    every = check.integer("every", every, 1)
+    every = min(check.integer("every", every, 1), max(int(n), 1))  # beyond n: first, last
     rows = np.arange(0, n, every)
     if n and rows[-1] != n - 1:
         rows = np.append(rows, n - 1)

@@ -61,8 +61,8 @@ def test_the_page_holds_the_flights_resampled_and_rounded(squares) -> None:
     assert abs(s["swing_deg"][j] - a.swing_deg[k]) <= 0.5e-3 + 1e-12
     err = np.linalg.norm(a.ref_pos[k] - a.position[k])
     assert abs(s["error_m"][j] - err) <= 0.5e-4 + 1e-12
-    # the cable drawn is the cable's length, and the scene holds every point
-    assert data["runs"][0]["cable"] == pytest.approx(a.params.cable_length, rel=1e-6)
+    assert set(s["taut"]) == {1}  # the square never slackens its cable
+    # the scene holds every point
     lo, hi = np.array(data["runs"][0]["box"]["min"]), np.array(data["runs"][0]["box"]["max"])
     pts = np.vstack([a.position, a.load_position, a.ref_pos])
     assert (pts >= lo).all() and (pts <= hi).all()
@@ -81,6 +81,12 @@ def test_the_page_is_self_contained_and_small(squares, tmp_path: Path) -> None:
     # the metrics table is the results' own
     assert f"{squares[0].metrics()['max_swing_deg']:.4g}" in page
     assert f"{squares[1].metrics()['max_swing_deg']:.4g}" in page
+
+
+def test_runs_that_share_a_name_are_numbered(squares) -> None:
+    runs = [report_run(squares[0]), report_run(squares[0]), report_run(squares[1])]
+    names = [r["name"] for r in _data(report_html(runs))["runs"]]
+    assert names == ["square / mba", "square / mba (2)", "square / mba / zvd"]
 
 
 def test_every_user_text_is_escaped(squares, tmp_path: Path) -> None:
@@ -161,8 +167,9 @@ def test_report_command_writes_the_runs(run_dirs, tmp_path: Path, capsys) -> Non
     assert rc == 0, err
     assert "wrote" in so and "2 runs" in so
     data = _data(out.read_text(encoding="utf-8"))
-    assert len(data["runs"]) == 2 and data["runs"][1]["name"].endswith("zvd")
-    assert data["runs"][0]["series"]["t"][-1] == pytest.approx(8.0)
+    assert [r["name"] for r in data["runs"]] == ["plain", "zvd"]  # the folders' names
+    t = data["runs"][0]["series"]["t"]
+    assert t[-1] == pytest.approx(8.0) and len(t) == 801  # the files' 100 Hz, every sample
     before = out.read_bytes()
     rc, so, err = cli(["report", str(run_dirs[0]), "--out", str(out)], capsys)
     assert_one_error_line(rc, so, err, "exists", "--force")

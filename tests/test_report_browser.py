@@ -25,6 +25,7 @@ import pytest
 from PIL import Image
 
 import slungload as sl
+from slungload.frames import rotation
 from slungload.report.interactive import DISPLAY_RATE, report_run, write_report
 
 CHROMIUM = (os.environ.get("SLUNGLOAD_CHROMIUM") or shutil.which("chromium")
@@ -135,24 +136,61 @@ def test_the_slider_moves_the_cursor_and_the_scene(page, flights) -> None:
     assert cable == pytest.approx(res.params.cable_length, abs=3e-4)
 
 
-def test_the_scene_is_not_blank(page) -> None:
+def _canvas(page) -> np.ndarray:
+    """The 3D scene's pixels, the legend hidden (only what WebGL drew), RGB."""
+    page.evaluate("Plotly.relayout('scene-0', {showlegend: false})")
     png = page.locator("#scene-0").screenshot()
-    img = np.asarray(Image.open(io.BytesIO(png)).convert("RGB"), dtype=int)
+    page.evaluate("Plotly.relayout('scene-0', {showlegend: true})")
+    return np.asarray(Image.open(io.BytesIO(png)).convert("RGB"), dtype=int)
+
+
+def test_the_scene_is_not_blank(page) -> None:
+    page.evaluate("slungloadReport.seek(12.5)")
+    img = _canvas(page)
     background = np.all(img >= 250, axis=2)  # white
     assert img.shape[0] > 300 and img.shape[1] > 300
-    assert 0.01 < 1.0 - background.mean() < 0.9  # something is drawn, not a solid block
+    assert 0.005 < 1.0 - background.mean() < 0.9  # something is drawn, not a solid block
+    body = np.all(np.abs(img - [51, 51, 51]) <= 30, axis=2)  # the quadrotors' #333 arms
     blue = np.all(np.abs(img - [31, 119, 180]) <= 40, axis=2)  # the first run's colour
-    assert blue.sum() > 50
+    assert body.sum() > 100 and blue.sum() > 50
+    page.evaluate("slungloadReport.seek(25)")
+    later = _canvas(page)
+    assert later.shape == img.shape
+    assert np.mean(np.any(later != img, axis=2)) > 0.002  # the vehicles have moved
+
+
+def test_the_body_is_drawn_turned_by_the_attitude(page, flights) -> None:
+    res = flights[0]
+    tilt = np.degrees(np.hypot(res.q[:, 3], res.q[:, 4]))
+    k = int(np.argmax(tilt))  # the most tilted instant: a corner of the square
+    t = float(res.t[k])
+    page.evaluate(f"slungloadReport.seek({t})")
+    j = page.evaluate("slungloadReport.frame()")
+    i = int(round(j / DISPLAY_RATE / res.dt))  # the sample drawn
+    assert tilt[i] > 3.0
+    pts = page.evaluate("""() => { const d = document.getElementById('scene-0').data[3];
+        return [d.x, d.y, d.z]; }""")
+    tips = np.array(pts, dtype=float).T  # its first points: nose (past rotor 1), rotor 3
+    R = rotation(*res.q[i, 3:6])
+    arm, disc = res.params.arm_length, 0.4 * res.params.arm_length
+    expected = res.position[i] + np.array([[arm + 1.6 * disc, 0, 0], [-arm, 0, 0]]) @ R.T
+    assert np.allclose(tips[:2], expected, atol=2e-4)  # to the page's rounding
+    assert np.allclose(tips[3], res.position[i] + np.array([0, arm, 0]) @ R.T, atol=2e-4)
 
 
 def test_views_and_run_boxes(page) -> None:
     page.select_option("#view", "side")
     assert page.locator(".scene").count() == 2
+    widths = page.evaluate("""() => [...document.querySelectorAll('.scene')].map(
+        d => [d.getBoundingClientRect().width, d._fullLayout.width])""")
+    for box, drawn in widths:  # each scene drawn at its own div's size, side by side
+        assert abs(box - drawn) <= 2 and box < 700
     page.locator("#runs input").nth(1).uncheck()
     assert page.locator(".scene").count() == 1
     page.select_option("#view", "overlay")
     page.locator("#runs input").nth(1).check()
     assert page.locator(".scene").count() == 1
+    assert page.inner_text("#shown") == "2 of 2 runs shown; tick the boxes to choose"
     assert page.evaluate("document.getElementById('scene-0').data.length") == 12
     assert page.seen["errors"] == []
 

@@ -283,37 +283,33 @@ def test_run_circle_by_default(tmp_path: Path, capsys: pytest.CaptureFixture[str
 
 
 # ------------------------------------------------------------------ never overwritten
-def test_a_folder_that_holds_a_run_is_refused_unless_forced(
+def test_a_folder_given_by_out_is_replaced_whole(
         tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     out = tmp_path / "run"
     base = ["run", "hover", "--duration", "0.5", "--out", str(out)]
     rc, _, err = cli(base, capsys)
     assert rc == 0, err
-    before = _snapshot(tmp_path)
-    rc, stdout, err = cli(["run", "hover", "--duration", "0.3", "--out", str(out)], capsys)
-    assert_one_error_line(rc, stdout, err, f"--out {str(out)!r}: already holds a run "
-                          "(trajectory.csv, columns.json, metrics.json); give --force to "
-                          "overwrite it, or another --out")
-    assert _snapshot(tmp_path) == before  # byte for byte, not even touched
-    rc, _, err = cli(["run", "hover", "--duration", "0.3", "--format", "npz", "--out",
-                      str(out)], capsys)
-    assert rc == 2 and _snapshot(tmp_path) == before  # another format: a run all the same
-    # --force replaces it: the new flight's files, and no other
-    rc, _, err = cli(["run", "hover", "--duration", "0.3", "--force", "--out", str(out)],
-                     capsys)
+    # a second run into the folder it names replaces the first: the new flight's files only
+    rc, _, err = cli(["run", "hover", "--duration", "0.3", "--out", str(out)], capsys)
     assert rc == 0, err
     assert read_run(out).columns["t"][-1] == pytest.approx(0.3)
     assert sorted(p.name for p in out.iterdir()) == ["columns.json", "metrics.json",
                                                      "trajectory.csv"]
-    # --force with another format: the stale CSV is gone once the new files are in place
-    rc, _, err = cli(["run", "hover", "--duration", "0.2", "--force", "--format", "npz",
+    # another format: the stale CSV is gone once the new files are in place
+    rc, _, err = cli(["run", "hover", "--duration", "0.2", "--format", "npz",
                       "--out", str(out)], capsys)
     assert rc == 0, err
     assert sorted(p.name for p in out.iterdir()) == ["columns.json", "metrics.json",
                                                      "trajectory.npz"]
     run = read_run(out)
     assert run.fmt == "npz" and run.columns["t"][-1] == pytest.approx(0.2)
-    # a folder holding only metrics.json holds a run too; one holding other files does not
+    # bad input leaves the run there byte for byte
+    before = _snapshot(tmp_path)
+    rc, stdout, err = cli(["run", "hover", "--duration", "0.3", "--sample-rate", "300",
+                           "--out", str(out)], capsys)
+    assert_one_error_line(rc, stdout, err, "--sample-rate")
+    assert _snapshot(tmp_path) == before
+    # a folder holding other files keeps them
     other = tmp_path / "other"
     other.mkdir()
     (other / "notes.txt").write_text("mine\n")
@@ -330,8 +326,8 @@ def test_the_default_folder_is_not_overwritten_either(
     assert cli(argv, capsys)[0] == 0
     before = _snapshot(tmp_path)
     rc, stdout, err = cli(argv, capsys)
-    assert_one_error_line(rc, stdout, err, "--out 'out/hover_mba_duration0.1': already "
-                                           "holds a run", "--force")
+    assert_one_error_line(rc, stdout, err, "the default folder 'out/hover_mba_duration0.1' "
+                                           "already holds a run", "--force")
     assert _snapshot(tmp_path) == before
     # another shaper, another folder: both runs kept
     assert cli(argv + ["--shaper", "zvd"], capsys)[0] == 0
@@ -361,6 +357,16 @@ def test_bad_options_exit_2_with_nothing_written(
         rc, stdout, err = cli(argv, capsys)
         assert_one_error_line(rc, stdout, err, *needles)
         assert list(tmp_path.iterdir()) == []
+
+
+def test_a_rate_below_one_sample_per_flight_keeps_the_first_and_last(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    for rate in ("1e-300", "0.001"):  # a sample every 1e300 s, every 1000 s
+        out = tmp_path / rate
+        rc, _, err = cli(["run", "hover", "--duration", "0.5", "--sample-rate", rate,
+                          "--out", str(out)], capsys)
+        assert rc == 0, err
+        np.testing.assert_array_equal(read_run(out).columns["t"], [0.0, 0.5])
 
 
 def test_an_out_inside_a_file_is_refused_before_the_flight(

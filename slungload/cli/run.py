@@ -75,8 +75,9 @@ def register(sub: argparse._SubParsersAction) -> None:
             "after its option's name, a name after a hyphen; joined by '_', any "
             "character but letters, digits and ._-+ made '-': out/square_mba_zvd, "
             "out/circle_pid_cable-length1.2_duration20, "
-            "out/square_mba_model-lagrange. A folder that already holds a run is never "
-            "overwritten without --force. Built-in scenarios: "
+            "out/square_mba_model-lagrange. The default folder is never overwritten "
+            "without --force (a folder given by --out is: all files or none). Built-in "
+            "scenarios: "
             + ", ".join(builtin_scenarios())
             + ". Exit status: 0 on success, 1 if the flight stopped on an event (a slack "
               "cable with the taut cable model, divergence, singularity; the files are "
@@ -125,9 +126,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--out", default=None, metavar="DIR",
                    help="output folder (default out/NAME, named as above)")
     p.add_argument("--force", action="store_true",
-                   help="replace the run that DIR already holds (its trajectory file of "
-                        "any format, columns.json, metrics.json); without it such a folder "
-                        "is refused before the flight")
+                   help="replace the run that the default folder out/NAME already holds "
+                        "(its trajectory file of any format, columns.json, metrics.json); "
+                        "without it such a folder is refused before the flight. A folder "
+                        "given by --out is replaced anyway, as before")
     p.set_defaults(func=run)
 
 
@@ -165,7 +167,8 @@ def run(args: argparse.Namespace) -> int:
     every = sample_every(1.0 / sc.dt, args.sample_rate)
     fmt = require_format(args.format)  # pyarrow for parquet, before the flight
     out = Path(args.out) if args.out is not None else default_out(sc, args, gains)
-    _check_out(out, sc, args.duration, every, fmt, args.force,  # nothing written on bad input
+    # nothing is written on bad input; a folder named by --out is the user's to overwrite
+    _check_out(out, sc, args.duration, every, fmt, args.force or args.out is not None,
                model=args.model)
     res = run_scenario(sc, controller=args.controller, shaper=args.shaper, params=params,
                        controller_params=cparams, gains=gains, duration=args.duration,
@@ -326,18 +329,19 @@ def _safe(text: str) -> str:
 
 def _check_out(out: Path, sc: Scenario, duration: float | None, every: int = 1,
                fmt: str = "csv", force: bool = False, model: str | None = None) -> None:
-    """Refuse an output folder that cannot take the files, holds a run (unless ``force``),
-    or whose disk cannot hold the trajectory file."""
+    """Refuse an output folder that cannot take the files, holds a run (unless ``force``:
+    ``--force``, or a folder given by ``--out``), or whose disk cannot hold the trajectory
+    file."""
     shown = check.show(str(out), 240)
     base = next(p for p in (out, *out.parents) if os.path.lexists(p))
     if base != out and not base.is_dir():
         raise ScenarioError(f"--out {shown}: {check.show(str(base), 240)} is a file, not a "
                             "folder")
     check_folder(out, RUN_FILES)
-    held = held_run_files(out)
-    if held and not force:
-        raise ScenarioError(f"--out {shown}: already holds a run ({', '.join(held)}); give "
-                            "--force to overwrite it, or another --out")
+    held = held_run_files(out) if not force else []
+    if held:
+        raise ScenarioError(f"the default folder {shown} already holds a run "
+                            f"({', '.join(held)}); give --force to overwrite it, or --out DIR")
     dur = duration if duration is not None else sc.duration
     if dur is None:
         dur = sc.trajectory.duration

@@ -192,8 +192,9 @@ def _cell(row: dict, key: str, spec: str | None) -> str:
     return format(v, spec) if spec else str(v)
 
 
-def write_summary(rep: Report, seconds: float) -> Path:
-    """Write ``summary.md``: the metrics table and the paragraphs."""
+def write_summary(rep: Report, seconds: float, page: bool = False) -> Path:
+    """Write ``summary.md``: the metrics table and the paragraphs (and, if ``page``, a line
+    on report.html)."""
     lines = [
         "# Reproduction of Sadr, Moosavian and Zarafshan (2014)",
         "",
@@ -214,7 +215,7 @@ def write_summary(rep: Report, seconds: float) -> Path:
     lines.append("")
     for title, text in rep.paragraphs:
         lines += [f"## {title}", "", text, ""]
-    if (rep.out / "report.html").is_file():
+    if page:
         lines += ["`report.html` (open it in a browser; it works offline) shows every run in "
                   "3D, with their time plots, metrics and parameters, and the figures.", ""]
     lines += ["## Figures", ""]
@@ -255,8 +256,10 @@ def reproduce(out_dir: str | Path, *, log: Callable[[str], None] = print) -> Pat
         log(f"[{i}/{len(sections)}] {label}; {time.perf_counter() - t0:.0f} s so far, "
             f"{len(sections) - i} section{'s' if len(sections) - i != 1 else ''} after it")
         section(rep)
-    write_page(rep)
-    return write_summary(rep, time.perf_counter() - t0)
+    summary = write_summary(rep, time.perf_counter() - t0)  # first: nothing done is lost
+    if write_page(rep) is not None:
+        summary = write_summary(rep, time.perf_counter() - t0, page=True)
+    return summary
 
 
 #: The runs report.html shows at first: the square without and with ZVD (section 3.4).

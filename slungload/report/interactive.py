@@ -38,18 +38,21 @@ from typing import Any
 import numpy as np
 
 from slungload import validation as check
-from slungload.results import SimResult, csv_columns, replace_atomically
+from slungload.params import Params
+from slungload.results import SimResult, csv_columns, replace_atomically, sample_rows
 
 __all__ = ["ReportRun", "ReportPage", "report_run", "report_page", "report_html",
            "write_report", "check_page_path",
            "DISPLAY_RATE",
            "DECIMALS", "METRIC_ROWS", "VIEWS"]
 
-#: Samples per second of flight kept for the page (at most; the file's own rate if lower).
-DISPLAY_RATE = 50.0
+#: Samples per second of flight kept for the page (at most; the file's own rate if lower):
+#: that of a run's files by default, so the time plots show every sample the files hold.
+DISPLAY_RATE = 100.0
 
-#: Decimal places kept per quantity: 0.1 mm, 1e-5 rad, 1e-3 deg, 0.1 mN, 0.1 mN m, 0.1 ms.
-DECIMALS = {"t": 4, "m": 4, "rad": 5, "deg": 3, "N": 4, "Nm": 5}
+#: Decimal places kept per quantity: 0.1 ms, 0.1 mm, 1e-5 rad, 1e-3 deg, 0.1 mN,
+#: 0.01 mN m; whole numbers for flags (taut).
+DECIMALS = {"t": 4, "m": 4, "rad": 5, "deg": 3, "N": 4, "Nm": 5, "1": 0}
 
 #: The columns the page needs from a flight (as trajectory.csv names them), by unit.
 _NEEDED = {
@@ -58,7 +61,7 @@ _NEEDED = {
     "x_ref": "m", "y_ref": "m", "z_ref": "m",
     "phi": "rad", "theta": "rad", "psi": "rad",
     "swing_deg": "deg", "tension_N": "N",
-    "U1_N": "N", "U2_Nm": "Nm", "U3_Nm": "Nm", "U4_Nm": "Nm",
+    "U1_N": "N", "U2_Nm": "Nm", "U3_Nm": "Nm", "U4_Nm": "Nm", "taut": "1",
 }
 
 #: The metrics the table shows, in order, with their labels.
@@ -106,7 +109,7 @@ class ReportRun:
     group : str
         Which study it belongs to (a reproduction's case study); "" for none.
     arm_length : float
-        The quadrotor's arm (m), for the drawing.
+        The quadrotor's arm (m), for the drawing; default the paper's.
     """
 
     name: str
@@ -114,7 +117,7 @@ class ReportRun:
     metrics: dict = field(default_factory=dict)
     params: dict = field(default_factory=dict)
     group: str = ""
-    arm_length: float = 0.232
+    arm_length: float = field(default_factory=lambda: Params.sadr2014().arm_length)
 
 
 def report_run(source: SimResult | str | os.PathLike, name: str | None = None,
@@ -127,7 +130,9 @@ def report_run(source: SimResult | str | os.PathLike, name: str | None = None,
         A result in memory, or a folder ``slungload run`` wrote (any of its formats,
         :func:`slungload.run_files.read_run`).
     name : str, optional
-        Its label; default the scenario and controller (and shaper, if any).
+        Its label; default, for a result, its scenario and controller (and shaper, if
+        any), and for a folder its name (which ``slungload run`` makes from what was
+        flown).
     group : str
         Which study it belongs to.
     rate : float
@@ -162,7 +167,7 @@ def report_run(source: SimResult | str | os.PathLike, name: str | None = None,
         files = read_run(source)
         cols, metrics = files.columns, dict(files.metrics)
         params = dict(metrics.get("params") or {})
-        arm = _number(params.get("arm_length"), 0.232)
+        arm = _number(params.get("arm_length"), Params.sadr2014().arm_length)
         where = check.show(str(source), 200)
     missing = [c for c in _NEEDED if c not in cols]
     if missing:
@@ -172,7 +177,8 @@ def report_run(source: SimResult | str | os.PathLike, name: str | None = None,
     if t.size < 2:
         raise ValueError(f"{where}: fewer than two samples")
     keep = np.arange(t.size) if isinstance(source, SimResult) else _stride(t, rate)
-    label = name if name is not None else _default_name(metrics, source)
+    label = name if name is not None else (
+        _default_name(metrics) if isinstance(source, SimResult) else Path(source).name)
     return ReportRun(str(label), {c: np.asarray(cols[c], dtype=float)[keep] for c in _NEEDED},
                      metrics, params, str(group), arm)
 
@@ -185,35 +191,27 @@ def _number(x: Any, default: float) -> float:
     return v if math.isfinite(v) and v > 0 else default
 
 
-def _default_name(metrics: dict, source: Any) -> str:
+def _default_name(metrics: dict) -> str:
     parts = [metrics.get("scenario"), metrics.get("controller")]
     shaper = metrics.get("shaper")
     if isinstance(shaper, dict):  # a run's record of its shaper: its kind names it
         shaper = shaper.get("kind")
     if shaper and shaper != "none":
         parts.append(str(shaper))
-    named = " / ".join(str(p) for p in parts if p)
-    if named:
-        return named
-    return Path(source).name if isinstance(source, str | os.PathLike) else "run"
+    return " / ".join(str(p) for p in parts if p) or "run"
 
 
 # ------------------------------------------------------------------ data for the page
 def _stride(t: np.ndarray, rate: float) -> np.ndarray:
     """Indices of the samples kept at about ``rate`` per second (and the last)."""
-    step = float(np.median(np.diff(t))) if t.size > 1 else 1.0
+    step = float(np.median(np.diff(t))) if t.size > 1 else 0.0
     every = max(1, int(round(1.0 / (rate * step)))) if step > 0 else 1
-    if t.size == 0:
-        return np.arange(0)
-    idx = np.arange(0, t.size, every)
-    if idx[-1] != t.size - 1:
-        idx = np.append(idx, t.size - 1)
-    return idx
+    return sample_rows(t.size, every)
 
 
 def _rounded(v: np.ndarray, unit: str) -> list:
     """Rounded for the page; a non-finite value becomes null (JSON has no NaN)."""
-    r = np.round(np.asarray(v, dtype=float), DECIMALS[unit])
+    r = np.round(np.asarray(v, dtype=float), DECIMALS.get(unit, 0))
     return [float(x) if math.isfinite(x) else None for x in r]
 
 
@@ -223,10 +221,8 @@ def _run_data(run: ReportRun) -> dict:
     err = np.sqrt((c["x_ref"] - c["x"]) ** 2 + (c["y_ref"] - c["y"]) ** 2
                   + (c["z_ref"] - c["z"]) ** 2)
     data["error_m"] = _rounded(err, "m")
-    cable = np.sqrt((c["xL"] - c["x"]) ** 2 + (c["yL"] - c["y"]) ** 2
-                    + (c["zL"] - c["z"]) ** 2)
     return {"name": run.name, "group": run.group, "arm": run.arm_length,
-            "cable": float(np.nanmedian(cable)), "box": _scene_box(run), "series": data}
+            "box": _scene_box(run), "series": data}
 
 
 def _scene_box(run: ReportRun) -> dict:
@@ -352,6 +348,7 @@ def report_html(runs: Sequence[ReportRun], *, title: str = "slungload report",
     runs = list(runs)
     if not runs:
         raise ValueError("runs: the report needs at least one flight")
+    runs = _distinct_names(runs)
     view = check.lookup("view", view, {v: v for v in VIEWS})
     for r in runs:
         if not isinstance(r, ReportRun):
@@ -384,6 +381,21 @@ def report_html(runs: Sequence[ReportRun], *, title: str = "slungload report",
         data=_json_for_script(data),
         app_js=_asset("report.js").replace("</script", "<\\/script"),
     )
+
+
+def _distinct_names(runs: list) -> list:
+    """The runs, a label that two share numbered ``(2)``, ``(3)``... after the first."""
+    seen: dict[str, int] = {}
+    out = []
+    for r in runs:
+        if isinstance(r, ReportRun):
+            n = seen.get(r.name, 0)
+            seen[r.name] = n + 1
+            if n:
+                r = ReportRun(f"{r.name} ({n + 1})", r.columns, r.metrics, r.params, r.group,
+                              r.arm_length)
+        out.append(r)
+    return out
 
 
 def _initially_shown(runs: Sequence[ReportRun], most: int = 4) -> list[bool]:

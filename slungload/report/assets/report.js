@@ -52,17 +52,20 @@
             [-st, ct * sf, ct * cf]];
   }
 
-  function body(r, k) { // the arms and the four rotors' discs, as one line with gaps
-    var s = r.series, R = rotation(s.phi[k], s.theta[k], s.psi[k]);
+  function body(r, k) { // the arms, a nose past rotor 1 (+x) and the four rotors' discs
+    var s = r.series, X = [], Y = [], Z = [];
+    if (s.x[k] === null || s.phi[k] === null || s.theta[k] === null || s.psi[k] === null) {
+      return [[null], [null], [null]]; // a sample the flight could not give: nothing drawn
+    }
+    var R = rotation(s.phi[k], s.theta[k], s.psi[k]);
     var p = [s.x[k], s.y[k], s.z[k]], a = r.arm, rr = 0.4 * r.arm;
-    var X = [], Y = [], Z = [];
     function put(b) {
       if (b === null) { X.push(null); Y.push(null); Z.push(null); return; }
       X.push(p[0] + R[0][0] * b[0] + R[0][1] * b[1] + R[0][2] * b[2]);
       Y.push(p[1] + R[1][0] * b[0] + R[1][1] * b[1] + R[1][2] * b[2]);
       Z.push(p[2] + R[2][0] * b[0] + R[2][1] * b[1] + R[2][2] * b[2]);
     }
-    put([a, 0, 0]); put([-a, 0, 0]); put(null);
+    put([a + 1.6 * rr, 0, 0]); put([-a, 0, 0]); put(null);
     put([0, a, 0]); put([0, -a, 0]); put(null);
     var tips = [[a, 0], [0, a], [-a, 0], [0, -a]];
     tips.forEach(function (c) {
@@ -73,6 +76,10 @@
       put(null);
     });
     return [X, Y, Z];
+  }
+
+  function cableDash(r, k) { // a slack cable is drawn dashed
+    return r.series.taut[k] === 0 ? "dot" : "solid";
   }
 
   function moving(r, k) { // the traces that move, in the order of TRACES after the reference
@@ -96,7 +103,8 @@
       { mode: "lines", name: name + ": load's path", line: { color: r.color, width: 2 },
         opacity: 0.5 },
       { mode: "lines", name: name + ": quadrotor", line: { color: "#333", width: 5 } },
-      { mode: "lines", name: name + ": cable", line: { color: "#666", width: 2 } },
+      { mode: "lines", name: name + ": cable", line: { color: "#666", width: 2,
+        dash: cableDash(r, k) } },
       { mode: "markers", name: name + ": load", marker: { color: r.color, size: 6,
         line: { color: "#000", width: 1 } } },
     ];
@@ -110,19 +118,22 @@
   }
 
   function sceneLayout(runs) {
-    var box = sceneBox(runs), lo = box.min, hi = box.max, span = [0, 1, 2].map(function (i) {
-      return Math.max(hi[i] - lo[i], 1e-6);
-    });
-    var big = Math.max(span[0], span[1], span[2]);
+    var box = sceneBox(runs), lo = box.min.slice(), hi = box.max.slice();
+    var big = Math.max(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2], 1e-6);
+    for (var i = 0; i < 3; i++) { // no axis thinner than a quarter of the largest: padded,
+      var pad = Math.max(0.25 * big - (hi[i] - lo[i]), 0) / 2; // so the scale stays true
+      lo[i] -= pad; hi[i] += pad;
+    }
+    var span = [0, 1, 2].map(function (i) { return hi[i] - lo[i]; });
     function axis(i, label) {
       return { range: [lo[i], hi[i]], title: { text: label }, autorange: false };
     }
     return {
       margin: { l: 0, r: 0, t: 10, b: 0 }, showlegend: true,
-      legend: { x: 0, y: 1, font: { size: 10 } }, uirevision: "keep",
+      legend: { x: 0, y: 1, font: { size: 10 } },
       scene: { xaxis: axis(0, "x (m)"), yaxis: axis(1, "y (m)"), zaxis: axis(2, "z (m)"),
         aspectmode: "manual", aspectratio: { x: span[0] / big, y: span[1] / big,
-          z: Math.max(span[2] / big, 0.25) }, uirevision: "keep" },
+          z: span[2] / big }, camera: camera || undefined },
     };
   }
 
@@ -152,24 +163,33 @@
     return { min: lo, max: hi };
   }
 
+  var camera = null; // the 3D view's camera, kept when the scenes are rebuilt
+
   function buildScenes() {
     var holder = document.getElementById("scenes");
+    var lay = scenes.length ? scenes[0].div.layout : null;
+    if (lay && lay.scene && lay.scene.camera) camera = lay.scene.camera;
     scenes.forEach(function (sc) { Plotly.purge(sc.div); });
     holder.textContent = "";
     scenes = [];
     recolor();
     var vis = visibleRuns();
     var groups = view === "side" ? vis.map(function (i) { return [i]; }) : [vis];
-    groups.forEach(function (g, j) {
+    groups.forEach(function (g, j) { // every div in place first, so each is drawn at its size
       var div = document.createElement("div");
       div.className = "scene";
       div.id = "scene-" + j;
       holder.appendChild(div);
-      var traces = [];
-      g.forEach(function (ri) { traces = traces.concat(sceneTraces(ri)); });
-      Plotly.newPlot(div, traces, sceneLayout(g), CONFIG);
       scenes.push({ div: div, runs: g });
     });
+    scenes.forEach(function (sc) {
+      var traces = [];
+      sc.runs.forEach(function (ri) { traces = traces.concat(sceneTraces(ri)); });
+      Plotly.newPlot(sc.div, traces, sceneLayout(sc.runs), CONFIG);
+    });
+    var note = document.getElementById("shown");
+    note.textContent = RUNS.length > 1 ? vis.length + " of " + RUNS.length +
+      " runs shown; tick the boxes to choose" : "";
   }
 
   function buildPlots() { // one figure, a row per quantity, one time axis and one cursor
@@ -204,14 +224,15 @@
 
   function drawScenes() {
     scenes.forEach(function (sc) {
-      var x = [], y = [], z = [], idx = [];
+      var x = [], y = [], z = [], dash = [], idx = [];
       sc.runs.forEach(function (ri, j) {
-        var m = moving(RUNS[ri], index(RUNS[ri], state.t));
+        var r = RUNS[ri], k = index(r, state.t), m = moving(r, k);
         m.forEach(function (xyz, i) {
           x.push(xyz[0]); y.push(xyz[1]); z.push(xyz[2]); idx.push(j * TRACES + 1 + i);
+          dash.push(i === 3 ? cableDash(r, k) : "solid");
         });
       });
-      if (idx.length) Plotly.restyle(sc.div, { x: x, y: y, z: z }, idx);
+      if (idx.length) Plotly.restyle(sc.div, { x: x, y: y, z: z, "line.dash": dash }, idx);
     });
   }
 
