@@ -6,6 +6,7 @@ import argparse
 from pathlib import Path
 
 from slungload.cli.main import UsageError
+from slungload.cli.options import refuse_to_replace
 from slungload.report.animation import FORMATS, FPS, MAX_LENGTH, animate
 
 __all__ = ["register", "run_command"]
@@ -70,8 +71,7 @@ def run_command(args: argparse.Namespace) -> int:
     out = Path(args.out)
     if out.is_dir():
         raise UsageError(f"--out {out}: is a folder; give a file NAME.gif or NAME.mp4")
-    if out.exists() and not args.force:
-        raise UsageError(f"--out {out}: exists; --force replaces it")
+    refuse_to_replace(out, args.force)
     animate(args.run_dir, out, fps=args.fps, speed=args.speed, view=args.view, dpi=args.dpi,
             progress=not args.quiet)
     print(f"wrote {out}")

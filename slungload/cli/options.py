@@ -4,11 +4,12 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterable, Iterator
 from contextlib import contextmanager
+from pathlib import Path
 
 from slungload import validation as check
 from slungload.cli.main import UsageError
 
-__all__ = ["loose", "as_option"]
+__all__ = ["loose", "as_option", "refuse_to_replace"]
 
 
 def loose(choices: Iterable[str]) -> Callable[[str], str]:
@@ -63,3 +64,22 @@ def as_option(option: str, field: str) -> Iterator[None]:
         if not msg.startswith(f"{field} = "):
             raise
         raise UsageError(f"{option} = " + msg[len(field) + 3:]) from None
+
+
+def refuse_to_replace(out: Path, force: bool) -> None:
+    """Refuse an output file that exists, unless ``--force`` says to replace it.
+
+    Parameters
+    ----------
+    out : Path
+        The file ``--out`` names.
+    force : bool
+        ``--force`` was given.
+
+    Raises
+    ------
+    UsageError
+        If ``out`` exists and ``force`` is false.
+    """
+    if out.exists() and not force:
+        raise UsageError(f"--out {out}: exists; --force replaces it")

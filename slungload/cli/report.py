@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from slungload.cli.main import UsageError
+from slungload.cli.options import refuse_to_replace
 from slungload.report.interactive import VIEWS, check_page_path, report_run, write_report
 
 __all__ = ["register", "run_command"]
@@ -55,8 +55,7 @@ def run_command(args: argparse.Namespace) -> int:
         0.
     """
     out = check_page_path(args.out)
-    if out.exists() and not args.force:
-        raise UsageError(f"--out {out}: exists; --force replaces it")
+    refuse_to_replace(out, args.force)
     runs = [report_run(folder) for folder in args.run_dirs]  # every folder read before writing
     write_report(runs, out, title=args.title, view=args.view)
     print(f"wrote {out} ({len(runs)} run{'s' if len(runs) != 1 else ''})")
