@@ -47,7 +47,8 @@ def flights() -> tuple[sl.SimResult, sl.SimResult]:
 @pytest.fixture(scope="module")
 def page_file(flights, tmp_path_factory) -> Path:
     out = tmp_path_factory.mktemp("report") / "square.html"
-    return write_report([report_run(flights[0], "unshaped"), report_run(flights[1], HOSTILE)],
+    return write_report([report_run(flights[0], "unshaped", group="constructor"),
+                         report_run(flights[1], HOSTILE, group=HOSTILE)],
                         out, title=f"square {HOSTILE}")
 
 
@@ -198,5 +199,6 @@ def test_views_and_run_boxes(page) -> None:
 def test_hostile_text_shows_as_text(page) -> None:
     assert page.title() == f"square {HOSTILE}"
     assert HOSTILE in page.inner_text("#runs")
+    assert page.locator("#runs legend").all_inner_texts() == ["constructor", HOSTILE]
     assert page.locator("img[src=x]").count() == 0
     assert page.seen["dialogs"] == []

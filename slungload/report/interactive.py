@@ -178,7 +178,8 @@ def report_run(source: SimResult | str | os.PathLike, name: str | None = None,
         raise ValueError(f"{where}: fewer than two samples")
     keep = np.arange(t.size) if isinstance(source, SimResult) else _stride(t, rate)
     label = name if name is not None else (
-        _default_name(metrics) if isinstance(source, SimResult) else Path(source).name)
+        _default_name(metrics) if isinstance(source, SimResult)
+        else Path(source).resolve().name or str(source))
     return ReportRun(str(label), {c: np.asarray(cols[c], dtype=float)[keep] for c in _NEEDED},
                      metrics, params, str(group), arm)
 

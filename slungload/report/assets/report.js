@@ -292,10 +292,10 @@
   function buildRunBoxes() { // a check box per run, under its group's name
     var holder = document.getElementById("runs");
     if (RUNS.length < 2) { holder.style.display = "none"; return; }
-    var sets = {};
+    var sets = new Map(); // group name -> its fieldset (any name, "__proto__" included)
     RUNS.forEach(function (r, i) {
       var key = r.group || "";
-      if (!(key in sets)) {
+      if (!sets.has(key)) {
         var set = document.createElement("fieldset");
         if (key) {
           var legend = document.createElement("legend");
@@ -303,7 +303,7 @@
           set.appendChild(legend);
         }
         holder.appendChild(set);
-        sets[key] = set;
+        sets.set(key, set);
       }
       var label = document.createElement("label");
       var box = document.createElement("input");
@@ -316,7 +316,7 @@
       sw.className = "swatch";
       label.appendChild(box); label.appendChild(sw);
       label.appendChild(document.createTextNode(r.name));
-      sets[key].appendChild(label);
+      sets.get(key).appendChild(label);
     });
   }
 
