@@ -151,9 +151,10 @@ def test_the_scene_is_not_blank(page) -> None:
     background = np.all(img >= 250, axis=2)  # white
     assert img.shape[0] > 300 and img.shape[1] > 300
     assert 0.005 < 1.0 - background.mean() < 0.9  # something is drawn, not a solid block
-    body = np.all(np.abs(img - [51, 51, 51]) <= 30, axis=2)  # the quadrotors' #333 arms
-    blue = np.all(np.abs(img - [31, 119, 180]) <= 40, axis=2)  # the first run's colour
-    assert body.sum() > 100 and blue.sum() > 50
+    # each run in its colour (body, paths, load): the first's blue, the second's orange
+    blue = np.all(np.abs(img - [31, 119, 180]) <= 40, axis=2)
+    orange = np.all(np.abs(img - [255, 127, 14]) <= 40, axis=2)
+    assert blue.sum() > 200 and orange.sum() > 200
     page.evaluate("slungloadReport.seek(25)")
     later = _canvas(page)
     assert later.shape == img.shape

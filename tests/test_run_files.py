@@ -318,6 +318,18 @@ def test_a_folder_given_by_out_is_replaced_whole(
     assert (other / "notes.txt").read_text() == "mine\n"
 
 
+def test_a_scenario_files_default_folder_is_named_by_the_file(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str],
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.chdir(tmp_path)
+    text = (Path(sl.__file__).parent / "scenarios" / "hover.toml").read_text()
+    (tmp_path / "my_hover.toml").write_text(text)  # its [scenario] name is still "hover"
+    assert cli(["run", "my_hover.toml", "--duration", "0.1"], capsys)[0] == 0
+    assert cli(["run", "hover", "--duration", "0.1"], capsys)[0] == 0  # no clash
+    assert sorted(p.name for p in (tmp_path / "out").iterdir()) == [
+        "hover_mba_duration0.1", "my_hover_mba_duration0.1"]
+
+
 def test_the_default_folder_is_not_overwritten_either(
         tmp_path: Path, capsys: pytest.CaptureFixture[str],
         monkeypatch: pytest.MonkeyPatch) -> None:

@@ -68,7 +68,8 @@ def register(sub: argparse._SubParsersAction) -> None:
             "time in s, positions in m, angles in rad, swing in deg, tension in N, inputs "
             "in N and N m, rotor speeds in rad/s), DIR/columns.json (every column's name, "
             "unit and meaning, in order) and DIR/metrics.json (computed from the flight at "
-            "its full control rate). The default DIR is out/NAME: the scenario, the "
+            "its full control rate). The default DIR is out/NAME: the scenario (a TOML "
+            "file's name without .toml), the "
             "controller, the shaper (given or the scenario's) unless none, then each "
             "flight option given on the command line in alphabetical order (cable, "
             "cable-length, duration, gains, model, restitution, shaper-tuning), a number "
@@ -101,7 +102,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--model", choices=MODELS, default=None, type=loose(MODELS),
                    help="plant model (default newton_euler)")
     p.add_argument("--duration", type=float, default=None, metavar="S",
-                   help="simulated time in s (default: the scenario's)")
+                   help="simulated time in s (default: the scenario's); past the end of "
+                        "its path the reference holds the path's last point, at rest")
     p.add_argument("--cable-length", type=float, default=None, metavar="M",
                    help="override the cable length in m (a shaper is designed for it, unless "
                         "the scenario's [shaper] gives a frequency)")
@@ -219,9 +221,10 @@ def summary_line(metrics: dict, out: Path) -> str:
              f"phase{'s' if metrics['slack_phases'] != 1 else ''}"
              if metrics.get("slack_phases") else "")
     return (f"{metrics['scenario']} / {metrics['controller']}: {span}, "
-            f"RMS position error {_fmt(metrics['rms_position_error_m'], '.4g')} m, "
-            f"max swing {_fmt(metrics['max_swing_deg'])} deg, "
-            f"residual swing {_fmt(metrics['residual_swing_deg'])} deg{slack} -> {out}")
+            f"RMS position error {_fmt(metrics['rms_position_error_m'], '.4g', ' m')}, "
+            f"max swing {_fmt(metrics['max_swing_deg'], unit=' deg')}, "
+            f"residual swing {_fmt(metrics['residual_swing_deg'], unit=' deg')}{slack} "
+            f"-> {out}")
 
 
 def sample_every(control_rate: float, sample_rate: float | None = None) -> int:
@@ -266,7 +269,8 @@ def sample_every(control_rate: float, sample_rate: float | None = None) -> int:
 def default_out(sc: Scenario, args: argparse.Namespace, gains: str | None = None) -> Path:
     """The default output folder of a run: ``out/NAME``, named by what was flown.
 
-    NAME is the scenario's name, the controller, the shaper (given or the scenario's,
+    NAME is the scenario's name (a TOML file's: the file's name without ``.toml``), the
+    controller, the shaper (given or the scenario's,
     unless none; its options after its kind), then each flight option given on the
     command line, in alphabetical order: a number straight after its option's name
     (``cable-length1.2``), a name after a hyphen (``model-lagrange``); the parts joined
@@ -290,7 +294,9 @@ def default_out(sc: Scenario, args: argparse.Namespace, gains: str | None = None
         ``out/NAME``, e.g. ``out/square_mba_zvd``,
         ``out/circle_pid_cable-length1.2_duration20``.
     """
-    parts = [sc.name, args.controller or sc.controller]
+    given = Path(args.scenario)
+    first = given.stem if given.suffix.lower() == ".toml" and given.is_file() else sc.name
+    parts = [first, args.controller or sc.controller]
     shaper = args.shaper if args.shaper is not None else (sc.shaper or {}).get("kind")
     if isinstance(shaper, str) and check.name_key(shaper) != "none":
         parts.append(_shaper_part(shaper))
@@ -365,5 +371,5 @@ def _check_out(out: Path, sc: Scenario, duration: float | None, every: int = 1,
                             "--sample-rate")
 
 
-def _fmt(x: float | None, spec: str = ".3g") -> str:
-    return "n/a" if x is None else format(x, spec)
+def _fmt(x: float | None, spec: str = ".3g", unit: str = "") -> str:
+    return "n/a" if x is None else format(x, spec) + unit

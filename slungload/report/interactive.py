@@ -72,7 +72,8 @@ METRIC_ROWS = (
     ("rms_load_position_error_m", "RMS load position error (m)"),
     ("max_swing_deg", "largest swing (deg)"),
     ("rms_swing_deg", "RMS swing (deg)"),
-    ("residual_swing_deg", "residual swing (deg)"),
+    ("residual_swing_deg", "residual swing, once the reference rests (deg)"),
+    ("residual_swing_settled_deg", "residual swing, 5 s later (deg)"),
     ("swing_settle_time_s", "swing settles below 1 deg after (s)"),
     ("max_tilt_deg", "largest tilt (deg)"),
     ("min_tension_N", "least tension (N)"),
@@ -255,7 +256,7 @@ def _esc(x: Any) -> str:
 
 def _cell(v: Any) -> str:
     if v is None:
-        return ""
+        return "n/a"  # does not apply, or was not seen (metrics.json's null)
     if isinstance(v, bool):
         return "yes" if v else "no"
     if isinstance(v, int | float):
@@ -273,8 +274,11 @@ def _metrics_table(runs: Sequence[ReportRun]) -> str:
         rows.append("<tr><th>stopped on an event</th>" + "".join(
             f"<td>{_esc(e.get('name', e)) if isinstance(e, dict) else _cell(e)}</td>"
             for e in events) + "</tr>")
-    return (f"<table class='metrics'><thead><tr><th>metric</th>{head}</tr></thead>"
-            f"<tbody>{''.join(rows)}</tbody></table>")
+    return (f"<div class='wide'><table class='metrics'><thead><tr><th>metric</th>{head}"
+            f"</tr></thead><tbody>{''.join(rows)}</tbody></table></div>"
+            "<p class='meta'>n/a: does not apply or was not seen (a residual swing needs a "
+            "pendulum period of flight after the reference rests; a settle time needs the "
+            "swing seen below 1 deg for a period).</p>")
 
 
 def _params_block(run: ReportRun) -> str:

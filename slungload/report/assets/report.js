@@ -102,7 +102,7 @@
       { mode: "lines", name: name + ": quadrotor's path", line: { color: r.color, width: 3 } },
       { mode: "lines", name: name + ": load's path", line: { color: r.color, width: 2 },
         opacity: 0.5 },
-      { mode: "lines", name: name + ": quadrotor", line: { color: "#333", width: 5 } },
+      { mode: "lines", name: name + ": quadrotor", line: { color: r.color, width: 5 } },
       { mode: "lines", name: name + ": cable", line: { color: "#666", width: 2,
         dash: cableDash(r, k) } },
       { mode: "markers", name: name + ": load", marker: { color: r.color, size: 6,
@@ -110,7 +110,7 @@
     ];
     looks.forEach(function (look, i) {
       look.type = "scatter3d"; look.x = m[i][0]; look.y = m[i][1]; look.z = m[i][2];
-      look.showlegend = i === 0 || i === 4;
+      look.showlegend = i !== 3; // the cable needs no entry of its own
       traces.push(look);
     });
     traces[0].showlegend = true;
@@ -185,19 +185,25 @@
     scenes.forEach(function (sc) {
       var traces = [];
       sc.runs.forEach(function (ri) { traces = traces.concat(sceneTraces(ri)); });
-      Plotly.newPlot(sc.div, traces, sceneLayout(sc.runs), CONFIG);
+      var layout = sceneLayout(sc.runs);
+      if (view === "side") {
+        layout.title = { text: esc(RUNS[sc.runs[0]].name), font: { size: 13 }, y: 0.98 };
+        layout.margin.t = 30;
+      }
+      Plotly.newPlot(sc.div, traces, layout, CONFIG);
     });
     var note = document.getElementById("shown");
     note.textContent = RUNS.length > 1 ? vis.length + " of " + RUNS.length +
-      " runs shown; tick the boxes to choose" : "";
+      " runs shown" + (RUNS.length > 4 ? " (at first, at most four or one group's)" : "") +
+      "; tick the boxes to choose" : "";
   }
 
   function buildPlots() { // one figure, a row per quantity, one time axis and one cursor
     var vis = visibleRuns(), traces = [], n = PLOTS.length, gap = 0.04;
     var h = (1 - gap * (n - 1)) / n;
     var layout = {
-      margin: { l: 60, r: 10, t: 10, b: 45 }, showlegend: true, hovermode: "x",
-      legend: { orientation: "h", y: 1.0, yanchor: "bottom", font: { size: 11 } },
+      margin: { l: 60, r: 10, t: 40, b: 45 }, showlegend: true, hovermode: "x",
+      legend: { orientation: "h", x: 0, y: 1.0, yanchor: "bottom", font: { size: 11 } },
       xaxis: { title: { text: "t (s)" }, range: [T0, T1], anchor: "y" + n },
       shapes: [{ type: "line", xref: "x", yref: "paper", x0: state.t, x1: state.t, y0: 0,
         y1: 1, line: { color: "#c00", width: 1.5 } }],
@@ -207,8 +213,9 @@
       var ax = row === 0 ? "y" : "y" + (row + 1), top = 1 - row * (h + gap);
       layout[row === 0 ? "yaxis" : "yaxis" + (row + 1)] = {
         domain: [top - h, top], title: { text: p.y, font: { size: 11 } } };
-      layout.annotations.push({ text: p.title, xref: "paper", yref: "paper", x: 0.5,
-        y: top, yanchor: "bottom", showarrow: false, font: { size: 12 } });
+      layout.annotations.push({ text: p.title, xref: "paper", yref: "paper", x: 0.005,
+        xanchor: "left", y: top, yanchor: "top", showarrow: false, font: { size: 12 },
+        bgcolor: "rgba(255, 255, 255, 0.8)" });
       vis.forEach(function (ri) {
         var r = RUNS[ri];
         p.key.forEach(function (key, j) {
