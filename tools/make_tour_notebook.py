@@ -52,7 +52,7 @@ the cable's angles, zero when the load hangs straight down. The command is
 the body x, y and z axes (N m), as in the paper.
 
 The whole notebook runs in well under a minute once numba's compile cache is filled; the
-very first run on a machine compiles the simulator first (a minute or two)."""),
+very first run on a machine compiles the simulator first (a few minutes)."""),
     ("code", """\
 %matplotlib inline
 import matplotlib.pyplot as plt
