@@ -203,3 +203,21 @@ def test_hostile_text_shows_as_text(page) -> None:
     assert page.locator("#runs legend").all_inner_texts() == ["constructor", HOSTILE]
     assert page.locator("img[src=x]").count() == 0
     assert page.seen["dialogs"] == []
+
+
+def test_a_run_that_stopped_says_so(browser, tmp_path) -> None:
+    """A taut cable that goes slack stops the run (an event); past that time the clock
+    names it, while the other run goes on."""
+    stopped = sl.run_scenario("linear", controller="pid", gains="paper", cable="taut")
+    assert stopped.event is not None and stopped.event.name == "slack_cable"
+    calm = sl.run_scenario("hover", duration=3.0)
+    path = write_report({"taut": stopped, "calm": calm}, tmp_path / "stopped.html")
+    pg = browser.new_page()
+    pg.goto(path.as_uri())
+    pg.wait_for_function("window.slungloadReport && window.slungloadReport.ready")
+    pg.evaluate("slungloadReport.seek(0.1)")
+    assert pg.inner_text("#clock") == "t = 0.10 s"
+    pg.evaluate("slungloadReport.seek(2.0)")
+    assert pg.inner_text("#clock") == (f"t = 2.00 s; taut stopped at {stopped.event.time:.3f} s "
+                                      "(slack_cable)")
+    pg.close()

@@ -223,8 +223,11 @@ def _run_data(run: ReportRun) -> dict:
     err = np.sqrt((c["x_ref"] - c["x"]) ** 2 + (c["y_ref"] - c["y"]) ** 2
                   + (c["z_ref"] - c["z"]) ** 2)
     data["error_m"] = _rounded(err, "m")
+    ev = run.metrics.get("event")
+    stopped = ({"name": str(ev.get("name", "event")), "t": _number(ev.get("time_s"), 0.0)}
+               if isinstance(ev, dict) else None)
     return {"name": run.name, "group": run.group, "arm": run.arm_length,
-            "box": _scene_box(run), "series": data}
+            "box": _scene_box(run), "stopped": stopped, "series": data}
 
 
 def _scene_box(run: ReportRun) -> dict:

@@ -247,8 +247,15 @@
     Plotly.relayout("timeplot", { "shapes[0].x0": state.t, "shapes[0].x1": state.t });
   }
 
-  function drawClock() {
-    document.getElementById("clock").textContent = "t = " + state.t.toFixed(2) + " s";
+  function drawClock() { // the time, and the runs on view that stopped on an event before it
+    var ended = visibleRuns().filter(function (ri) {
+      return RUNS[ri].stopped && state.t >= RUNS[ri].stopped.t;
+    }).map(function (ri) {
+      var st = RUNS[ri].stopped;
+      return RUNS[ri].name + " stopped at " + st.t.toFixed(3) + " s (" + st.name + ")";
+    });
+    document.getElementById("clock").textContent = "t = " + state.t.toFixed(2) + " s" +
+      (ended.length ? "; " + ended.join("; ") : "");
     document.getElementById("time").value = String(state.t);
   }
 
