@@ -17,8 +17,15 @@ from pathlib import Path
 import numpy as np
 import pytest
 from PIL import Image
+from scipy import ndimage
 
-from slungload.report.animation import Flight, _rotor_centres, animate, frame_times
+from slungload.report.animation import (
+    Flight,
+    _rotor_centres,
+    animate,
+    frame_times,
+    inside_view,
+)
 
 
 def _frames(path: Path) -> list[np.ndarray]:
@@ -52,6 +59,15 @@ def test_frame_times() -> None:
         frame_times(0.0, 1000.0, fps=100.0, speed=1.0)
 
 
+def test_the_reference_is_drawn_only_inside_the_view() -> None:
+    path = np.column_stack([np.linspace(-5.0, 5.0, 11), np.zeros(11), np.full(11, 2.0)])
+    shown = inside_view(path, np.array([1.0, 0.0, 2.0]), 1.5)  # the cube x in [-0.5, 2.5]
+    kept = np.isfinite(shown).all(axis=1)
+    assert kept.tolist() == [False] * 5 + [True] * 3 + [False] * 3
+    assert np.array_equal(shown[kept], path[kept]) and np.isnan(shown[~kept]).all()
+    assert np.isfinite(path).all()  # the flight's own array is untouched
+
+
 def test_the_rotors_sit_at_the_arms_tips_turned_by_the_attitude() -> None:
     p = np.array([1.0, 2.0, 3.0])
     level = _rotor_centres(p, np.zeros(3), 0.25)
@@ -75,8 +91,9 @@ def test_a_gif_follows_the_vehicle(tmp_path: Path) -> None:
 
     def red(img: np.ndarray) -> np.ndarray:  # the load's marker, tab:red
         near = np.linalg.norm(img - [214.0, 39.0, 40.0], axis=2) < 40.0
-        ys, xs = np.nonzero(near)
-        return np.array([xs.mean(), ys.mean()])
+        blobs, n = ndimage.label(near)
+        centres = np.array(ndimage.center_of_mass(near, blobs, range(1, n + 1)))[:, ::-1]
+        return centres[np.argmax(np.hypot(*centres.T))]  # not the legend's, upper left
 
     # the load crossed 10 m, but the camera followed it: it stays within a few pixels
     assert np.linalg.norm(red(frames[0]) - red(frames[-1])) < 6.0

@@ -36,7 +36,8 @@ from slungload.results import replace_atomically
 from slungload.run_files import TRAJECTORY_FILES
 from slungload.run_files import read_run as read_run_files
 
-__all__ = ["Flight", "read_run", "flight_of", "animate", "frame_times", "FORMATS", "FPS",
+__all__ = ["Flight", "read_run", "flight_of", "animate", "frame_times", "inside_view",
+           "FORMATS", "FPS",
            "MAX_LENGTH", "MAX_FPS", "MAX_FRAMES", "TRAIL"]
 
 #: Default frames per second.
@@ -197,6 +198,28 @@ def _sample(fl: Flight, times: np.ndarray) -> dict[str, np.ndarray]:
 _TIPS = np.array([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [-1.0, 0.0, 0.0], [0.0, -1.0, 0.0]])
 
 
+def inside_view(points: np.ndarray, centre: np.ndarray, half: float) -> np.ndarray:
+    """Points of a path within the view's cube, the others NaN (the line breaks there).
+
+    Parameters
+    ----------
+    points : ndarray, shape (N, 3)
+        The path (m).
+    centre : ndarray, shape (3,)
+        The view's centre (m).
+    half : float
+        Half its side (m).
+
+    Returns
+    -------
+    ndarray, shape (N, 3)
+        A copy, NaN where a point lies outside the cube.
+    """
+    out = np.array(points, dtype=float)
+    out[~(np.abs(out - centre) <= half).all(axis=1)] = np.nan
+    return out
+
+
 def _rotor_centres(pos: np.ndarray, att: np.ndarray, arm: float) -> np.ndarray:
     """The four rotor centres (world frame, m): the arms' tips turned by the attitude."""
     R = rotation(float(att[0]), float(att[1]), float(att[2]))
@@ -266,8 +289,8 @@ def animate(run: Any, out: str | os.PathLike, *, fps: float = FPS, speed: float 
 
     fig = Figure(figsize=(8.0, 6.0), dpi=dpi)
     ax = fig.add_subplot(projection="3d")
-    ax.plot(fl.reference[:, 0], fl.reference[:, 1], fl.reference[:, 2], "--", color="k",
-            linewidth=1.0, label="reference")
+    (ref_line,) = ax.plot(fl.reference[:, 0], fl.reference[:, 1], fl.reference[:, 2], "--",
+                          color="k", linewidth=1.0, label="reference")
     (arm1,) = ax.plot([], [], [], color=_ARM_COLOR, linewidth=2.5)
     (arm2,) = ax.plot([], [], [], color=_ARM_COLOR, linewidth=2.5)
     (rotors,) = ax.plot([], [], [], "o", color="tab:blue", markersize=6, label="rotors")
@@ -301,9 +324,11 @@ def animate(run: Any, out: str | os.PathLike, *, fps: float = FPS, speed: float 
         ax.set_xlim(c[0] - h, c[0] + h)
         ax.set_ylim(c[1] - h, c[1] + h)
         ax.set_zlim(c[2] - h, c[2] + h)
+        ref = inside_view(fl.reference, c, h)  # matplotlib's 3D axes do not clip lines
+        ref_line.set_data_3d(ref[:, 0], ref[:, 1], ref[:, 2])
         label.set_text(f"{fl.name}   t = {tk:6.2f} s" + (f"   (x{speed:.3g})" if speed != 1.0
                                                          else ""))
-        return arm1, arm2, rotors, cable_line, load, trail_q, trail_l, label
+        return arm1, arm2, rotors, cable_line, load, trail_q, trail_l, ref_line, label
 
     anim = FuncAnimation(fig, draw, frames=len(times), blit=False)
     report = _progress(len(times), progress, stream)
