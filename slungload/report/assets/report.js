@@ -78,7 +78,7 @@
     return [X, Y, Z];
   }
 
-  function cableDash(r, k) { // a slack cable is drawn dashed
+  function cableDash(r, k) { // a slack cable is drawn dotted
     return r.series.taut[k] === 0 ? "dot" : "solid";
   }
 
