@@ -83,6 +83,21 @@ def test_the_page_is_self_contained_and_small(squares, tmp_path: Path) -> None:
     assert f"{squares[1].metrics()['max_swing_deg']:.4g}" in page
 
 
+def test_slack_phases_are_the_flights_own() -> None:
+    res = sl.run_scenario("linear", controller="pid", gains="paper")  # a hybrid cable
+    m = res.metrics()
+    assert m["slack_phases"] >= 1
+    run = report_run(res, rate=1000.0)  # every control instant
+    spans = _data(report_html([run]))["runs"][0]["slack"]
+    assert len(spans) == m["slack_phases"]
+    # on the control grid each phase is seen to within a period at either end
+    total = sum(b - a for a, b in spans)
+    assert total == pytest.approx(m["slack_time_s"], abs=2 * m["slack_phases"] * res.dt)
+    for a, b in spans:
+        k = (res.t >= a) & (res.t < b)
+        assert not res.taut[k].any() and res.taut[np.searchsorted(res.t, b)]
+
+
 def test_runs_that_share_a_name_are_numbered(squares) -> None:
     runs = [report_run(squares[0]), report_run(squares[0]), report_run(squares[1])]
     names = [r["name"] for r in _data(report_html(runs))["runs"]]

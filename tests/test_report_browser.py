@@ -211,12 +211,19 @@ def test_a_run_that_stopped_says_so(browser, tmp_path) -> None:
     stopped = sl.run_scenario("linear", controller="pid", gains="paper", cable="taut")
     assert stopped.event is not None and stopped.event.name == "slack_cable"
     calm = sl.run_scenario("hover", duration=3.0)
-    path = write_report({"taut": stopped, "calm": calm}, tmp_path / "stopped.html")
+    slack = sl.run_scenario("linear", controller="pid", gains="paper")  # the hybrid cable
+    phases = slack.metrics()["slack_phases"]
+    path = write_report({"taut": stopped, "calm": calm, "slack": slack},
+                        tmp_path / "stopped.html")
     pg = browser.new_page()
     pg.goto(path.as_uri())
     pg.wait_for_function("window.slungloadReport && window.slungloadReport.ready")
     pg.evaluate("slungloadReport.seek(0.1)")
     assert pg.inner_text("#clock") == "t = 0.10 s"
+    shapes = pg.evaluate("document.getElementById('timeplot').layout.shapes")
+    rects = [sh for sh in shapes if sh["type"] == "rect"]
+    assert shapes[0]["type"] == "line" and len(rects) == phases >= 1  # the slack phases
+    assert all(sh["fillcolor"] == rects[0]["fillcolor"] for sh in rects)  # the slack run's
     pg.evaluate("slungloadReport.seek(2.0)")
     assert pg.inner_text("#clock") == (f"t = 2.00 s; taut stopped at {stopped.event.time:.3f} s "
                                       "(slack_cable)")

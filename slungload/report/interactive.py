@@ -10,7 +10,7 @@ embedded, the data as JSON. It holds:
   time slider and a speed; several runs overlaid in one scene or side by side, and a
   check box per run;
 - time plots (swing angle, position error, tension, thrust, torques) whose cursor follows
-  the animation;
+  the animation, each run's slack phases shaded in its colour;
 - the metrics table, each run's parameters, and figures (the paper's, where a
   reproduction has them).
 
@@ -223,11 +223,22 @@ def _run_data(run: ReportRun) -> dict:
     err = np.sqrt((c["x_ref"] - c["x"]) ** 2 + (c["y_ref"] - c["y"]) ** 2
                   + (c["z_ref"] - c["z"]) ** 2)
     data["error_m"] = _rounded(err, "m")
+    slack = _slack_spans(c["t"], c["taut"])
     ev = run.metrics.get("event")
     stopped = ({"name": str(ev.get("name", "event")), "t": _number(ev.get("time_s"), 0.0)}
                if isinstance(ev, dict) else None)
     return {"name": run.name, "group": run.group, "arm": run.arm_length,
-            "box": _scene_box(run), "stopped": stopped, "series": data}
+            "box": _scene_box(run), "stopped": stopped, "slack": slack, "series": data}
+
+
+def _slack_spans(t: np.ndarray, taut: np.ndarray) -> list[list[float]]:
+    """The spans ``[t_from, t_to]`` (s) over which the cable was slack, seen on the samples:
+    from the first slack sample to the next taut one (or the last sample)."""
+    slack = np.asarray(taut) == 0
+    edges = np.diff(slack.astype(np.int8), prepend=0, append=0)
+    starts, ends = np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)
+    return [[float(t[a]), float(t[min(b, t.size - 1)])] for a, b in zip(starts, ends,
+                                                                          strict=True)]
 
 
 def _scene_box(run: ReportRun) -> dict:

@@ -226,6 +226,13 @@
         });
       });
     });
+    vis.forEach(function (ri) { // each run's slack phases, shaded in its colour
+      RUNS[ri].slack.forEach(function (span) {
+        layout.shapes.push({ type: "rect", xref: "x", yref: "paper", x0: span[0], x1: span[1],
+          y0: 0, y1: 1, fillcolor: RUNS[ri].color, opacity: 0.15, line: { width: 0 },
+          layer: "below" });
+      });
+    });
     Plotly.react("timeplot", traces, layout, CONFIG);
   }
 
