@@ -41,7 +41,7 @@ __all__ = ["SimResult", "Event", "event_from_code", "write_atomic", "write_files
            "replace_atomically",
            "EVENT_NONE",
            "CSV_COLUMNS", "csv_columns", "trajectory_columns", "TRAJECTORY_TAIL",
-           "sample_rows", "METRIC_KINDS", "SETTLED_SWING_DEG"]
+           "sample_rows", "slack_spans", "METRIC_KINDS", "SETTLED_SWING_DEG"]
 
 #: Rows of trajectory.csv formatted at a time (bounds the memory a long run's file needs).
 _CSV_CHUNK = 100_000
@@ -166,6 +166,28 @@ def sample_rows(n: int, every: int = 1) -> np.ndarray:
     if n and rows[-1] != n - 1:
         rows = np.append(rows, n - 1)
     return rows
+
+
+def slack_spans(t: np.ndarray, taut: np.ndarray) -> list[tuple[float, float]]:
+    """The (start, end) times (s) of the slack phases seen on a run's samples.
+
+    Parameters
+    ----------
+    t : ndarray, shape (N,)
+        The samples' times (s).
+    taut : ndarray, shape (N,)
+        Whether the cable was taut at each (bool, or 1 and 0 as a file holds it).
+
+    Returns
+    -------
+    list of (float, float)
+        One span per phase: from its first slack sample to the next taut one (or the last
+        sample, if it never went taut again).
+    """
+    slack = np.asarray(taut) == 0
+    edges = np.flatnonzero(np.diff(np.concatenate([[0], slack.astype(int), [0]])))
+    return [(float(t[a]), float(t[min(b, len(t) - 1)]))
+            for a, b in zip(edges[::2], edges[1::2], strict=True)]
 
 
 #: Column names of trajectory.csv for the taut-cable models.

@@ -39,7 +39,13 @@ import numpy as np
 
 from slungload import validation as check
 from slungload.params import Params
-from slungload.results import SimResult, csv_columns, replace_atomically, sample_rows
+from slungload.results import (
+    SimResult,
+    csv_columns,
+    replace_atomically,
+    sample_rows,
+    slack_spans,
+)
 
 __all__ = ["ReportRun", "ReportPage", "report_run", "report_page", "report_html",
            "write_report", "check_page_path",
@@ -223,22 +229,12 @@ def _run_data(run: ReportRun) -> dict:
     err = np.sqrt((c["x_ref"] - c["x"]) ** 2 + (c["y_ref"] - c["y"]) ** 2
                   + (c["z_ref"] - c["z"]) ** 2)
     data["error_m"] = _rounded(err, "m")
-    slack = _slack_spans(c["t"], c["taut"])
+    slack = slack_spans(c["t"], c["taut"])
     ev = run.metrics.get("event")
     stopped = ({"name": str(ev.get("name", "event")), "t": _number(ev.get("time_s"), 0.0)}
                if isinstance(ev, dict) else None)
     return {"name": run.name, "group": run.group, "arm": run.arm_length,
             "box": _scene_box(run), "stopped": stopped, "slack": slack, "series": data}
-
-
-def _slack_spans(t: np.ndarray, taut: np.ndarray) -> list[list[float]]:
-    """The spans ``[t_from, t_to]`` (s) over which the cable was slack, seen on the samples:
-    from the first slack sample to the next taut one (or the last sample)."""
-    slack = np.asarray(taut) == 0
-    edges = np.diff(slack.astype(np.int8), prepend=0, append=0)
-    starts, ends = np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)
-    return [[float(t[a]), float(t[min(b, t.size - 1)])] for a, b in zip(starts, ends,
-                                                                          strict=True)]
 
 
 def _scene_box(run: ReportRun) -> dict:

@@ -245,12 +245,9 @@ def slack_spans(res: Any) -> list[tuple[float, float]]:
     -------
     list of (float, float)
     """
-    if res.taut is None or res.taut.all():
+    if res.taut is None:
         return []
-    slack = ~res.taut
-    edges = np.flatnonzero(np.diff(np.concatenate([[0], slack.astype(int), [0]])))
-    return [(float(res.t[a]), float(res.t[min(b, res.t.size - 1)]))
-            for a, b in zip(edges[::2], edges[1::2], strict=True)]
+    return _results.slack_spans(res.t, res.taut)
 
 
 def tension(results: Any, *, title: str | None = None) -> Figure:
