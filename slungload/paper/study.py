@@ -76,7 +76,7 @@ class Report:
         m["info"] = {k: v for k, v in res.info.items() if k != "params"}
         self.files += write_run(res, folder, json.dumps(m, indent=2) + "\n", every=CSV_EVERY)
         self.flights.append(report_run(res, name=key, group=str(res.info.get("scenario") or key),
-                                       rate=REPORT_RATE))
+                                       rate=REPORT_RATE, metrics=m))
         row = {"run": key, **m}
         self.rows.append(row)
         return row

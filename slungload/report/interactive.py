@@ -30,7 +30,7 @@ import json
 import math
 import os
 from collections.abc import Iterable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from importlib import resources
 from pathlib import Path
 from typing import Any
@@ -128,7 +128,8 @@ class ReportRun:
 
 
 def report_run(source: SimResult | str | os.PathLike, name: str | None = None,
-               group: str = "", rate: float = DISPLAY_RATE) -> ReportRun:
+               group: str = "", rate: float = DISPLAY_RATE,
+               metrics: dict | None = None) -> ReportRun:
     """A flight for the report, from a result or from a run's folder, resampled for it.
 
     Parameters
@@ -146,6 +147,9 @@ def report_run(source: SimResult | str | os.PathLike, name: str | None = None,
         Samples kept per second of flight (Hz, > 0): every k-th sample, k the nearest
         whole number to the samples' rate over ``rate``, and the last. The metrics are the
         whole flight's.
+    metrics : dict, optional
+        A result's metrics, if they were computed already (default
+        :meth:`SimResult.metrics`); a folder's are its metrics.json.
 
     Returns
     -------
@@ -161,7 +165,7 @@ def report_run(source: SimResult | str | os.PathLike, name: str | None = None,
     if isinstance(source, SimResult):
         table = source.table(_stride(source.t, rate))
         cols = dict(zip(csv_columns(source.layout), table.T, strict=True))
-        metrics = source.metrics()
+        metrics = dict(source.metrics() if metrics is None else metrics)
         info = source.info
         metrics.setdefault("scenario", info.get("scenario"))
         metrics.setdefault("shaper", info.get("shaper"))
@@ -363,12 +367,12 @@ def report_html(runs: Sequence[ReportRun], *, title: str = "slungload report",
     runs = list(runs)
     if not runs:
         raise ValueError("runs: the report needs at least one flight")
-    runs = _distinct_names(runs)
     view = check.lookup("view", view, {v: v for v in VIEWS})
     for r in runs:
         if not isinstance(r, ReportRun):
             raise ValueError(f"runs: expected ReportRun (report_run(...)), got "
                              f"{type(r).__name__}")
+    runs = _distinct_names(runs)
     if shown is None:
         on = _initially_shown(runs)
     else:
@@ -398,18 +402,14 @@ def report_html(runs: Sequence[ReportRun], *, title: str = "slungload report",
     )
 
 
-def _distinct_names(runs: list) -> list:
+def _distinct_names(runs: list[ReportRun]) -> list[ReportRun]:
     """The runs, a label that two share numbered ``(2)``, ``(3)``... after the first."""
     seen: dict[str, int] = {}
     out = []
     for r in runs:
-        if isinstance(r, ReportRun):
-            n = seen.get(r.name, 0)
-            seen[r.name] = n + 1
-            if n:
-                r = ReportRun(f"{r.name} ({n + 1})", r.columns, r.metrics, r.params, r.group,
-                              r.arm_length)
-        out.append(r)
+        n = seen.get(r.name, 0)
+        seen[r.name] = n + 1
+        out.append(replace(r, name=f"{r.name} ({n + 1})") if n else r)
     return out
 
 
