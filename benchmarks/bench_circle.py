@@ -109,7 +109,7 @@ def _in_process() -> None:
 
     def loop() -> None:
         comp.state[:] = state0
-        n_rec, ev, _ = run_compiled(mcode, x0, plant.p, sc.dt, n, sc.substeps, code,
+        n_rec, ev, _ = run_compiled(mcode, x0, plant.p, sc.dt, n, 0, n, sc.substeps, code,
                                     comp.gains, comp.state, comp.model_params, ref_packed, d,
                                     lim, lim, CABLE_MODELS["hybrid"], 0.0, np.zeros((1, 3)),
                                     NO_WINCH, hybrid_arrays(), 1, outs, loop_arrays(16))

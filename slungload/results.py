@@ -14,35 +14,37 @@ import tempfile
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import IO, Any
 
 import numpy as np
 
 from slungload import validation as check
 from slungload.events import EVENT_NONE, Event, event_from_code
 from slungload.frames import cable_direction_dot
+from slungload.metrics import SETTLED_SWING_DEG, MetricsAccumulator
 from slungload.models.state import (
     ALPHA,
     ALPHA_DOT,
     BETA,
     BETA_DOT,
-    PHI,
     TAUT_CABLE,
-    THETA,
     VX,
     VZ,
     StateLayout,
 )
 from slungload.params import Params
-from slungload.rotors import mixer_matrix
+from slungload.rotors import rotor_speeds_of_rows
 from slungload.trajectories.base import R_ACC, R_POS, R_VEL, R_YAW
 
 __all__ = ["SimResult", "Event", "event_from_code", "write_atomic", "write_files", "check_folder",
            "replace_atomically",
            "EVENT_NONE",
            "CSV_COLUMNS", "csv_columns", "trajectory_columns", "TRAJECTORY_TAIL",
-           "sample_rows", "slack_spans", "METRIC_KINDS", "SETTLED_SWING_DEG"]
+           "sample_rows", "slack_spans", "csv_header", "write_csv_rows", "CSV_NUMBER",
+           "METRIC_KINDS", "SETTLED_SWING_DEG"]
 
+#: How trajectory.csv prints a number.
+CSV_NUMBER = "%.10g"
 #: Rows of trajectory.csv formatted at a time (bounds the memory a long run's file needs).
 _CSV_CHUNK = 100_000
 
@@ -145,6 +147,35 @@ def csv_columns(layout: StateLayout = TAUT_CABLE) -> tuple[str, ...]:
     return tuple(name for name, _, _ in trajectory_columns(layout))
 
 
+def csv_header(layout: StateLayout = TAUT_CABLE) -> str:
+    """The header line of trajectory.csv: the column names, comma-separated.
+
+    Parameters
+    ----------
+    layout : StateLayout
+        The model's state layout.
+
+    Returns
+    -------
+    str
+        The line, ending in a newline.
+    """
+    return ",".join(csv_columns(layout)) + "\n"
+
+
+def write_csv_rows(fh: IO[str], rows: np.ndarray) -> None:
+    """Write rows of the trajectory's table to trajectory.csv, as ``%.10g`` numbers.
+
+    Parameters
+    ----------
+    fh : text file
+        The file, open for writing.
+    rows : ndarray, shape (N, len(columns))
+        Rows of :meth:`SimResult.table`, in its units.
+    """
+    np.savetxt(fh, rows, delimiter=",", fmt=CSV_NUMBER)
+
+
 def sample_rows(n: int, every: int = 1) -> np.ndarray:
     """Which of ``n`` samples a file keeps: every ``every``-th from the first, and the last.
 
@@ -207,9 +238,6 @@ METRIC_KINDS = {
     "rms_load_position_error_m": "float", "swing_settle_time_s": "float",
     "rms_thrust_change_N": "float", "rms_torque_Nm": "float",
 }
-
-#: The swing (deg) below which the load counts as settled (``swing_settle_time_s``).
-SETTLED_SWING_DEG = 1.0
 
 #: The plotting function :meth:`SimResult.plot` calls: :func:`slungload.report.plots.plot`,
 #: which puts itself here when its module is imported (this layer sits below the report
@@ -563,72 +591,7 @@ class SimResult:
             plant's hover thrust ``(m + m_L) g``, N) and ``rms_torque_Nm`` (RMS of the
             delivered body torque's magnitude, N m).
         """
-        reach_tolerance = check.positive("reach_tolerance", reach_tolerance, "m")
-        settle_time = check.nonnegative("settle_time", settle_time, "s")
-        err = np.linalg.norm(self.position_error, axis=1)
-        sw = self.swing_deg
-        phi, theta = self.state[:, PHI], self.state[:, THETA]
-        tilt = np.degrees(np.arccos(np.clip(np.cos(phi) * np.cos(theta), -1.0, 1.0)))
-        rest = self.t >= self.rest_time - 1e-12
-        settled = self.t >= self.rest_time + settle_time - 1e-12
-        for window, start in ((rest, self.rest_time), (settled, self.rest_time + settle_time)):
-            if self.t.size and self.t[-1] - start < self.swing_period - 1e-12:
-                window[:] = False  # too short (or never) to show the swing left over
-        above = np.nonzero(err >= reach_tolerance)[0]
-        if above.size == 0:
-            reach = 0.0
-        elif above[-1] + 1 < err.size:
-            reach = float(self.t[above[-1] + 1])
-        else:
-            reach = None
-        n = err.size
-        return {
-            "rms_position_error_m": _f(np.sqrt(np.mean(err**2))) if n else None,
-            "max_position_error_m": _f(err.max()) if n else None,
-            "final_position_error_m": _f(err[-1]) if n else None,
-            "max_swing_deg": _f(sw.max()) if n else None,
-            "residual_swing_deg": _f(sw[rest].max()) if rest.any() else None,
-            "residual_swing_settled_deg": _f(sw[settled].max()) if settled.any() else None,
-            "rms_swing_deg": _f(np.sqrt(np.mean(sw**2))) if n else None,
-            "reach_time_s": reach,
-            "reach_tolerance_m": reach_tolerance,
-            "max_tilt_deg": _f(tilt.max()) if n else None,
-            "min_tension_N": _f(self.tension.min()) if n else None,
-            "slack_time_s": self.slack_time,
-            "slack_phases": self.slack_phases,
-            "cable": self.cable,
-            "duration_s": _f(self.t[-1]) if n else 0.0,
-            "rest_time_s": _f(self.rest_time) if math.isfinite(self.rest_time) else None,
-            "completed": self.completed,
-            "event": None if self.event is None else self.event.to_dict(),
-            "model": self.model,
-            "controller": self.controller,
-            "rms_load_position_error_m": self._rms_load_error() if n else None,
-            "swing_settle_time_s": self._settle_time(sw) if n else None,
-            "rms_thrust_change_N": _f(np.sqrt(np.mean(
-                (self.U[:, 0] - self.params.hover_thrust) ** 2))) if n else None,
-            "rms_torque_Nm": _f(np.sqrt(np.mean(np.sum(self.U[:, 1:] ** 2, axis=1))))
-            if n else None,
-        }
-
-    def _rms_load_error(self) -> float | None:
-        below = self.ref_pos.copy()
-        below[:, 2] -= self.params.cable_length
-        return _f(np.sqrt(np.mean(np.sum((self.load_position - below) ** 2, axis=1))))
-
-    def _settle_time(self, swing_deg: np.ndarray) -> float | None:
-        start = max(self.rest_time, self.disturbed_until)
-        if not math.isfinite(start) or self.t[-1] < start - 1e-12:
-            return None
-        if not self.completed:
-            return None  # stopped by an event: what came after is unknown
-        after = self.t >= start - 1e-12
-        above = np.nonzero(after & (swing_deg >= SETTLED_SWING_DEG))[0]
-        settled = start if above.size == 0 else (
-            self.t[above[-1] + 1] if above[-1] + 1 < self.t.size else math.inf)
-        if self.t[-1] - settled < self.swing_period - 1e-12:
-            return None  # not seen calm for a whole pendulum period (a swing passes 0 too)
-        return _f(max(0.0, settled - start))
+        return MetricsAccumulator(reach_tolerance, settle_time).add(self).result()
 
     # ------------------------------------------------------------------ files
     def table(self, rows: np.ndarray | slice | None = None) -> np.ndarray:
@@ -665,7 +628,7 @@ class SimResult:
         cmd = self.U_cmd[k]
         for i, name in enumerate(("U1_cmd_N", "U2_cmd_Nm", "U3_cmd_Nm", "U4_cmd_Nm")):
             tail[name] = cmd[:, i]
-        w = _rotor_speeds(U, self.params)
+        w = rotor_speeds_of_rows(U, self.params)
         for i in range(4):
             tail[f"w{i + 1}_rad_s"] = w[:, i]
         tail.update(vxL=load[:, 3], vyL=load[:, 4], vzL=load[:, 5])
@@ -723,11 +686,10 @@ class SimResult:
             raise ValueError(f"path {check.show(str(path), 240)}: its folder does not exist")
         def write(tmp: Path) -> None:
             with open(tmp, "w", encoding="utf-8", newline="\n") as fh:
-                fh.write(",".join(csv_columns(self.layout)) + "\n")
+                fh.write(csv_header(self.layout))
                 rows = sample_rows(self.t.size, every)
                 for start in range(0, rows.size, _CSV_CHUNK):  # memory stays flat
-                    np.savetxt(fh, self.table(rows[start:start + _CSV_CHUNK]),
-                               delimiter=",", fmt="%.10g")
+                    write_csv_rows(fh, self.table(rows[start:start + _CSV_CHUNK]))
         replace_atomically(path, write)
 
     def metrics_json(self, **kwargs: float) -> str:
@@ -755,18 +717,6 @@ class SimResult:
         """
         write_files(out_dir, {"trajectory.csv": self.to_csv,
                               "metrics.json": lambda p: write_atomic(p, self.metrics_json())})
-
-
-def _rotor_speeds(U: np.ndarray, params: Params) -> np.ndarray:
-    """Rotor speeds (N, 4) (rad/s) of commands U (N, 4): the mixer of eq. 7 inverted.
-
-    What :func:`slungload.rotors.rotor_speeds_from_inputs` gives row by row (squared
-    speeds clipped to the rotor limits), for many rows at once.
-    """
-    U = np.asarray(U, dtype=float).reshape(-1, 4)
-    squares = np.linalg.solve(mixer_matrix(params), U.T).T
-    squares = np.clip(squares, params.rotor_speed_min ** 2, params.rotor_speed_max ** 2)
-    return np.sqrt(squares)
 
 
 def _swing(alpha: np.ndarray, beta: np.ndarray) -> np.ndarray:

@@ -18,6 +18,7 @@ from slungload.validation import as_vector
 __all__ = [
     "inputs_from_rotor_speeds",
     "rotor_speeds_from_inputs",
+    "rotor_speeds_of_rows",
     "saturate_inputs",
     "mixer_matrix",
     "max_thrust",
@@ -126,6 +127,31 @@ def rotor_speeds_from_inputs(U: np.ndarray, params: Params, *, clip: bool = True
             f"({s[i]:.4g} rad^2/s^2); rotors only push"
         )
     return np.sqrt(s)
+
+
+def rotor_speeds_of_rows(U: np.ndarray, params: Params) -> np.ndarray:
+    """Rotor speeds of many commands at once: :func:`rotor_speeds_from_inputs` row by row.
+
+    The same closed-form inverse mixer (the compiled kernel's own formula, run by numpy
+    on whole columns), the squared speeds clipped to the rotor limits; each row's speeds
+    depend on that row alone, however many rows are given.
+
+    Parameters
+    ----------
+    U : array_like, shape (N, 4)
+        Thrusts (N) and body torques (N m), one command a row.
+    params : Params
+        The plant (its rotor constants and limits).
+
+    Returns
+    -------
+    ndarray, shape (N, 4)
+        Rotor speeds (rad/s), non-negative.
+    """
+    U = np.asarray(U, dtype=float).reshape(-1, 4)
+    p = _as_params_array(params)
+    s = np.column_stack(_squares_from_inputs.py_func(U[:, 0], U[:, 1], U[:, 2], U[:, 3], p))
+    return np.sqrt(np.clip(s, p[I_WMIN] ** 2, p[I_WMAX] ** 2))
 
 
 def saturate_inputs(U: np.ndarray, params: Params) -> np.ndarray:

@@ -15,14 +15,20 @@ A folder that ``slungload run`` writes holds:
 
 :func:`write_run` writes them all or none (:func:`slungload.results.write_files`), and
 only then removes a trajectory file of another format left from an earlier run, so that
-the folder never keeps two. :func:`read_run` reads any of the three formats back.
+the folder never keeps two. A long run's folder is written while it is flown, window
+after window, in flat memory (:class:`RunWriter`, :class:`TrajectoryStream`: the same
+files, the same rows, whatever the windows). :func:`read_run` reads any of the three
+formats back.
 """
 
 from __future__ import annotations
 
 import json
 import os
+import shutil
+import tempfile
 import warnings
+import zipfile
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -31,18 +37,22 @@ from typing import Any
 import numpy as np
 
 from slungload import validation as check
+from slungload.models.state import StateLayout
 from slungload.results import (
     SimResult,
+    check_folder,
+    csv_header,
     replace_atomically,
-    sample_rows,
     trajectory_columns,
     write_atomic,
+    write_csv_rows,
     write_files,
 )
 
 __all__ = ["FORMATS", "TRAJECTORY_FILES", "COLUMNS_FILE", "METRICS_FILE", "RUN_FILES",
            "BYTES_PER_VALUE", "RunFiles", "trajectory_file", "require_format",
-           "columns_json", "write_trajectory", "write_run", "held_run_files", "read_run"]
+           "columns_json", "write_trajectory", "write_run", "held_run_files", "read_run",
+           "TrajectoryStream", "RunWriter", "ROW_GROUP"]
 
 #: The trajectory file's formats, in the order ``--format`` lists them.
 FORMATS = ("csv", "parquet", "npz")
@@ -57,6 +67,12 @@ RUN_FILES = (*TRAJECTORY_FILES.values(), COLUMNS_FILE, METRICS_FILE)
 #: with a sign, an exponent and a separator; a float64 before compression.
 BYTES_PER_VALUE = {"csv": 18, "parquet": 8, "npz": 8}
 _EXTRA = "sweep"  # the extra that brings pyarrow
+#: Rows of a Parquet row group, at most (a run of 81 s at 100 Hz is one group). Small, so
+#: that a long run's groups stay flat in memory: ``run circle --duration 5000 --format
+#: parquet`` peaked at 303 MB resident for 60 s and 318 MB for 5000 s (pyarrow's own
+#: libraries take about 90 MB of it); with groups of 65,536 rows at 384 MB.
+ROW_GROUP = 8_192
+_CHUNK = 100_000  # rows of the table made at a time
 
 
 @dataclass(frozen=True)
@@ -134,22 +150,173 @@ def require_format(fmt: str) -> str:
     return fmt
 
 
-def columns_json(res: SimResult) -> str:
+def columns_json(res: SimResult | StateLayout) -> str:
     """The text of columns.json for a flight: every column of its trajectory file, in order.
 
     Parameters
     ----------
-    res : SimResult
-        The flight (its state layout names the state's columns).
+    res : SimResult or StateLayout
+        The flight, or its model's state layout (which names the state's columns).
 
     Returns
     -------
     str
         A JSON list of ``{"name", "unit", "description"}``, indented, ending in a newline.
     """
-    cols = [{"name": n, "unit": u, "description": d} for n, u, d in
-            trajectory_columns(res.layout)]
+    layout = res if isinstance(res, StateLayout) else res.layout
+    cols = [{"name": n, "unit": u, "description": d} for n, u, d in trajectory_columns(layout)]
     return json.dumps(cols, indent=2) + "\n"
+
+
+class TrajectoryStream:
+    """A trajectory file written piece after piece of a run, in any of the formats.
+
+    The pieces are consecutive samples of one run (:meth:`slungload.sim.flight.Flight.
+    windows`, or a whole run as one piece). Of them it keeps every ``every``-th sample of
+    the run, counted from its first, and the run's last (:func:`slungload.results.
+    sample_rows`, whatever the pieces): a piece's last sample is held back until the next
+    piece shows it was not the run's last. Memory stays that of a piece: CSV rows are
+    appended, Parquet rows go out in row groups of :data:`ROW_GROUP` rows, NPZ columns are
+    appended to one temporary file each beside ``path`` and zipped (deflated, as
+    ``numpy.savez_compressed`` does) by :meth:`close`.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file, written in place (give a temporary path; :func:`write_trajectory` and
+        :class:`RunWriter` do); its folder must exist.
+    layout : StateLayout
+        The model's state layout (the state's columns).
+    fmt : str
+        ``"csv"``, ``"parquet"`` or ``"npz"``.
+    every : int
+        Keep every ``every``-th sample (>= 1) and the last.
+
+    Raises
+    ------
+    ValueError
+        An unknown format or ``every`` not an integer >= 1.
+    slungload.validation.MissingExtra
+        For Parquet without pyarrow.
+    """
+
+    def __init__(self, path: str | os.PathLike, layout: StateLayout, fmt: str = "csv",
+                 every: int = 1) -> None:
+        self.fmt = require_format(fmt)
+        self.every = check.integer("every", every, 1)
+        self.path = Path(path)
+        self.columns = trajectory_columns(layout)
+        self.samples = 0  # of the run, seen so far
+        self.rows = 0  # written
+        self._held: np.ndarray | None = None
+        self._buffer: list[np.ndarray] = []
+        self._buffered = 0
+        self._parts: list[Path] = []
+        self._fh: Any = None
+        if self.fmt == "csv":
+            self._fh = open(self.path, "w", encoding="utf-8", newline="\n")  # noqa: SIM115
+            self._fh.write(csv_header(layout))
+        elif self.fmt == "parquet":
+            pa = check.require("pyarrow", _EXTRA, "--format parquet")
+            pq = check.require("pyarrow.parquet", _EXTRA, "--format parquet")
+            self._schema = pa.schema([pa.field(name, pa.float64(), nullable=False,
+                                               metadata={"unit": unit, "description": what})
+                                      for name, unit, what in self.columns])
+            # floats split by byte before zstd: a third smaller than a dictionary of them
+            self._fh = pq.ParquetWriter(self.path, self._schema, compression="zstd",
+                                        use_dictionary=False, use_byte_stream_split=True)
+        else:
+            for i in range(len(self.columns)):
+                part = self.path.with_name(f"{self.path.name}.{i}.part")
+                self._parts.append(part)
+                part.write_bytes(b"")
+
+    def add(self, piece: SimResult) -> None:
+        """Append the samples of the next piece of the run that are kept.
+
+        Parameters
+        ----------
+        piece : SimResult
+            The samples that follow those already added.
+        """
+        m = piece.t.size
+        if m == 0:
+            return
+        first = (-self.samples) % self.every  # the piece's first sample that is kept
+        keep = np.arange(min(first, m), m, min(self.every, m), dtype=np.int64)
+        self._held = None  # this piece shows that a held sample was not the run's last
+        for start in range(0, keep.size, _CHUNK):  # the memory of a chunk of rows
+            self._write(piece.table(keep[start:start + _CHUNK]))
+        if not keep.size or keep[-1] != m - 1:
+            self._held = piece.table(np.array([m - 1]))
+        self.samples += m
+
+    def close(self) -> None:
+        """Write the run's last sample if it is held, and finish the file."""
+        if self._held is not None:
+            self._write(self._held)
+            self._held = None
+        if self.fmt == "parquet":
+            self._flush()
+        elif self.fmt == "npz":
+            self._zip()
+        if self._fh is not None:
+            self._fh.close()
+            self._fh = None
+
+    def discard(self) -> None:
+        """Stop, and remove what was written (the file and any temporary parts)."""
+        if self._fh is not None:
+            try:
+                self._fh.close()
+            finally:
+                self._fh = None
+        for f in (self.path, *self._parts):
+            if f.exists():
+                f.unlink()
+
+    def _write(self, rows: np.ndarray) -> None:
+        self.rows += rows.shape[0]
+        if self.fmt == "csv":
+            write_csv_rows(self._fh, rows)
+        elif self.fmt == "parquet":
+            self._buffer.append(rows)
+            self._buffered += rows.shape[0]
+            if self._buffered >= ROW_GROUP:
+                data = np.concatenate(self._buffer)
+                whole = data.shape[0] - data.shape[0] % ROW_GROUP
+                for start in range(0, whole, ROW_GROUP):  # groups of ROW_GROUP rows
+                    self._buffer = [data[start:start + ROW_GROUP]]
+                    self._flush()
+                self._buffer = [data[whole:].copy()]  # the rest waits for the next rows
+                self._buffered = data.shape[0] - whole
+        else:
+            for i, part in enumerate(self._parts):
+                with open(part, "ab") as fh:
+                    fh.write(np.ascontiguousarray(rows[:, i], dtype="<f8").tobytes())
+
+    def _flush(self) -> None:
+        data = np.concatenate(self._buffer) if self._buffer else np.empty((0, 0))
+        self._buffer, self._buffered = [], 0
+        if not data.shape[0]:
+            return
+        pa = check.require("pyarrow", _EXTRA, "--format parquet")
+        self._fh.write_table(pa.Table.from_arrays(
+            [pa.array(data[:, i], type=pa.float64()) for i in range(len(self.columns))],
+            schema=self._schema))
+
+    def _zip(self) -> None:
+        header = {"descr": np.lib.format.dtype_to_descr(np.dtype("<f8")),
+                  "fortran_order": False, "shape": (self.rows,)}
+        with zipfile.ZipFile(self.path, "w", compression=zipfile.ZIP_DEFLATED,
+                             allowZip64=True) as zf:
+            for (name, _, _), part in zip(self.columns, self._parts, strict=True):
+                with zf.open(f"{name}.npy", "w", force_zip64=True) as out, \
+                        open(part, "rb") as src:
+                    np.lib.format.write_array_header_1_0(out, header)
+                    shutil.copyfileobj(src, out, 1 << 20)
+                part.unlink()
+        self._parts = []
 
 
 def write_trajectory(res: SimResult, path: str | os.PathLike, fmt: str = "csv",
@@ -163,7 +330,8 @@ def write_trajectory(res: SimResult, path: str | os.PathLike, fmt: str = "csv",
     path : str or os.PathLike
         The file; its folder must exist. Replaced if it exists.
     fmt : str
-        ``"csv"`` (:meth:`SimResult.to_csv`), ``"parquet"`` or ``"npz"``.
+        ``"csv"``, ``"parquet"`` or ``"npz"`` (:class:`TrajectoryStream`, the flight as
+        one piece).
     every : int
         Keep every ``every``-th sample, and always the last one
         (:func:`slungload.results.sample_rows`); 10 keeps 100 Hz of a 1 kHz flight.
@@ -178,47 +346,151 @@ def write_trajectory(res: SimResult, path: str | os.PathLike, fmt: str = "csv",
     fmt = require_format(fmt)
     every = check.integer("every", every, 1)
     path = Path(path)
-    if fmt == "csv":
-        res.to_csv(path, every=every)
-        return
     if not path.parent.is_dir():
         raise ValueError(f"path {check.show(str(path), 240)}: its folder does not exist")
-    cols = trajectory_columns(res.layout)
-    data = res.table(sample_rows(res.t.size, every))
-    replace_atomically(path, lambda tmp: _WRITERS[fmt](tmp, cols, data))
+
+    def write(tmp: Path) -> None:
+        stream = TrajectoryStream(tmp, res.layout, fmt, every)
+        try:
+            stream.add(res)
+            stream.close()
+        except BaseException:
+            stream.discard()
+            raise
+
+    replace_atomically(path, write)
 
 
-def _write_npz(tmp: Path, cols: tuple, data: np.ndarray) -> None:
-    with open(tmp, "wb") as fh:  # a file object: numpy adds no ".npz" to the name
-        np.savez_compressed(fh, **{name: np.ascontiguousarray(data[:, i], dtype=np.float64)
-                                   for i, (name, _, _) in enumerate(cols)})
+class RunWriter:
+    """A run's folder written while the run is flown, all its files or none.
 
+    The trajectory is streamed (:class:`TrajectoryStream`) into a hidden temporary file in
+    the folder; :meth:`finish` then puts it in place together with columns.json and
+    metrics.json (:func:`slungload.results.write_files`) and removes a trajectory file of
+    another format that an earlier run left there. Used as a context manager, anything
+    that goes wrong before :meth:`finish` (an error, Ctrl-C) removes the temporary file,
+    and the folder if it made it: the folder is never left half-written.
 
-def _write_parquet(tmp: Path, cols: tuple, data: np.ndarray) -> None:
-    pa = check.require("pyarrow", _EXTRA, "--format parquet")
-    pq = check.require("pyarrow.parquet", _EXTRA, "--format parquet")
-    schema = pa.schema([pa.field(name, pa.float64(), nullable=False,
-                                 metadata={"unit": unit, "description": what})
-                        for name, unit, what in cols])
-    table = pa.Table.from_arrays([pa.array(data[:, i], type=pa.float64())
-                                  for i in range(len(cols))], schema=schema)
-    # floats split by byte before zstd: a third smaller than a dictionary of them
-    pq.write_table(table, tmp, compression="zstd", use_dictionary=False,
-                   use_byte_stream_split=True)
+    Parameters
+    ----------
+    out_dir : str or os.PathLike
+        The folder; created with its parents if missing.
+    layout : StateLayout
+        The model's state layout.
+    fmt : str
+        The trajectory file's format (:data:`FORMATS`).
+    every : int
+        Keep every ``every``-th sample and the last.
 
+    Raises
+    ------
+    ValueError
+        If the folder cannot hold the files, or cannot be created.
+    slungload.validation.MissingExtra
+        For Parquet without pyarrow.
 
-_WRITERS: dict[str, Callable[[Path, tuple, np.ndarray], None]] = {
-    "npz": _write_npz, "parquet": _write_parquet}
+    Examples
+    --------
+    >>> import tempfile, slungload as sl
+    >>> from slungload.sim import prepare_flight
+    >>> flight = prepare_flight(controller="mba", duration=2.0)
+    >>> with tempfile.TemporaryDirectory() as tmp, RunWriter(tmp, flight.model.layout,
+    ...                                                      every=10) as w:
+    ...     for piece in flight.windows(500):
+    ...         w.add(piece)
+    ...     names = [p.name for p in w.finish("{}\\n")]
+    >>> names
+    ['trajectory.csv', 'columns.json', 'metrics.json']
+    """
+
+    def __init__(self, out_dir: str | os.PathLike, layout: StateLayout, fmt: str = "csv",
+                 every: int = 1) -> None:
+        self.fmt = require_format(fmt)
+        self.name = TRAJECTORY_FILES[self.fmt]
+        self.out = check_folder(out_dir, RUN_FILES)
+        self.layout = layout
+        self._created = [p for p in (self.out, *self.out.parents) if not p.exists()]
+        try:
+            self.out.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            raise ValueError(f"output folder {check.show(str(self.out), 240)}: cannot create "
+                             f"it ({exc.strerror})") from None
+        self._stream: TrajectoryStream | None = None
+        fd, tmp = tempfile.mkstemp(dir=self.out, prefix=".tmp-", suffix=f"-{self.name}")
+        os.close(fd)
+        self._tmp = Path(tmp)
+        try:
+            self._stream = TrajectoryStream(self._tmp, layout, self.fmt, every)
+        except BaseException:
+            self.abort()
+            raise
+        self._done = False
+
+    def add(self, piece: SimResult) -> None:
+        """Append the next piece of the run (:meth:`TrajectoryStream.add`).
+
+        Parameters
+        ----------
+        piece : SimResult
+            The samples that follow those already added.
+        """
+        self._stream.add(piece)
+
+    def finish(self, metrics_text: str) -> list[Path]:
+        """Put the files in place: the trajectory, columns.json and metrics.json.
+
+        Parameters
+        ----------
+        metrics_text : str
+            metrics.json's text.
+
+        Returns
+        -------
+        list of Path
+            The files written: the trajectory file, columns.json, metrics.json.
+        """
+        self._stream.close()
+        cols = columns_json(self.layout)
+        written = write_files(self.out, {
+            self.name: lambda path: os.replace(self._tmp, path),
+            COLUMNS_FILE: lambda path: write_atomic(path, cols),
+            METRICS_FILE: lambda path: write_atomic(path, metrics_text),
+        })
+        self._done = True
+        for other in TRAJECTORY_FILES.values():
+            stale = self.out / other
+            if other != self.name and stale.is_file():
+                stale.unlink()
+        return written
+
+    def abort(self) -> None:
+        """Remove what was written, and the folder (and parents) if this writer made it."""
+        if self._stream is not None:
+            self._stream.discard()
+        if self._tmp.exists():
+            self._tmp.unlink()
+        for p in self._created:  # innermost first
+            try:
+                p.rmdir()
+            except OSError:
+                break
+
+    def __enter__(self) -> RunWriter:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        if not self._done:
+            self.abort()
 
 
 def write_run(res: SimResult, out_dir: str | os.PathLike, metrics_text: str,
               fmt: str = "csv", every: int = 1) -> list[Path]:
     """Write a run's folder: its trajectory file, columns.json and metrics.json.
 
-    All three or none (:func:`slungload.results.write_files`: temporary files first, then
-    renamed); then a trajectory file of another format that an earlier run left there is
-    removed, so that the folder holds one trajectory. Whether an earlier run may be
-    replaced at all is the caller's decision (``slungload run --force``).
+    All three or none (:class:`RunWriter`, the flight as one piece); then a trajectory
+    file of another format that an earlier run left there is removed, so that the folder
+    holds one trajectory. Whether an earlier run may be replaced at all is the caller's
+    decision (``slungload run --force``).
 
     Parameters
     ----------
@@ -238,19 +510,9 @@ def write_run(res: SimResult, out_dir: str | os.PathLike, metrics_text: str,
     list of Path
         The files written: the trajectory file, columns.json, metrics.json.
     """
-    fmt = require_format(fmt)
-    name = TRAJECTORY_FILES[fmt]
-    cols = columns_json(res)
-    written = write_files(out_dir, {
-        name: lambda path: write_trajectory(res, path, fmt, every),
-        COLUMNS_FILE: lambda path: write_atomic(path, cols),
-        METRICS_FILE: lambda path: write_atomic(path, metrics_text),
-    })
-    for other in TRAJECTORY_FILES.values():
-        stale = Path(out_dir) / other
-        if other != name and stale.is_file():
-            stale.unlink()
-    return written
+    with RunWriter(out_dir, res.layout, fmt, every) as writer:
+        writer.add(res)
+        return writer.finish(metrics_text)
 
 
 def held_run_files(folder: str | os.PathLike) -> list[str]:

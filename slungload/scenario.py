@@ -51,6 +51,7 @@ section and the key.
 
 from __future__ import annotations
 
+import inspect
 import math
 import tomllib
 from dataclasses import dataclass, field
@@ -71,7 +72,7 @@ from slungload.models.state import ALPHA, BETA
 from slungload.models.winch_servo import Winch
 from slungload.params import ParamError, Params
 from slungload.results import SimResult
-from slungload.sim import initial_state, simulate
+from slungload.sim import Flight, initial_state, prepare_flight
 from slungload.sim.hybrid import CABLE_MODELS
 from slungload.sim.limits import INITIAL_ANGLE_MAX, MAX_CONTROL_RATE, MIN_CONTROL_RATE
 from slungload.trajectories import Trajectory, make_trajectory
@@ -81,6 +82,7 @@ __all__ = [
     "ScenarioError",
     "load_scenario",
     "run_scenario",
+    "scenario_flight",
     "build_disturbances",
     "scenario_text",
     "builtin_scenarios",
@@ -402,6 +404,116 @@ def _make_gains(kind: str, gains: str | dict | Gains, src: str | None = None) ->
         raise _err(src, f"[controller] gains: {exc}") from None
 
 
+def _scenario_flight(scenario: str | Path | Scenario, controller: str | Controller | None,
+                     shaper: Any, *, params: Params | None, controller_params: Params | None,
+                     gains: str | dict | Gains | None, duration: float | None,
+                     model: str | None, shaper_tuning: str,
+                     disturbances: list[Disturbance] | None, cable: str | None,
+                     restitution: float | None,
+                     winch: Winch | None) -> tuple[Flight, dict, bool]:
+    """:func:`scenario_flight` on :func:`run_scenario`'s arguments, and whether the
+    duration flown is the trajectory's own."""
+    sc = scenario if isinstance(scenario, Scenario) else load_scenario(scenario)
+    p = sc.params if params is None else params
+    pc = sc.controller_params if controller_params is None else controller_params
+    for name, value in (("params", p), ("controller_params", pc)):
+        if not isinstance(value, Params):
+            raise ScenarioError(f"{name}: expected a slungload.Params, got "
+                                f"{type(value).__name__}")
+    if not MIN_CONTROL_RATE <= 1.0 / sc.dt <= MAX_CONTROL_RATE:
+        raise ScenarioError(f"control_rate = {1.0 / sc.dt:g} Hz: must be in "
+                            f"[{MIN_CONTROL_RATE:g}, {MAX_CONTROL_RATE:g}] Hz "
+                            "(slungload.sim.limits says why)")
+    mname = check.lookup("model", sc.model if model is None else model, MODELS,
+                         error=ScenarioError)
+    plant = models.model_class(mname)(p)
+
+    gains_used: Any = None
+    if isinstance(controller, Controller):
+        ctrl = controller
+    elif controller is None or isinstance(controller, str):
+        ckind = sc.controller if controller is None else check.lookup(
+            "controller", controller, CONTROLLERS, error=ScenarioError)
+        if gains is not None:
+            g = gains
+        else:  # the scenario's gains belong to the scenario's controller
+            g = sc.gains if ckind == sc.controller else "tuned"
+        gobj = _make_gains(ckind, g)
+        gains_used = gobj.as_dict()
+        ctrl = controllers.controller_class(ckind)(pc, gobj, dt=sc.dt)
+    elif callable(controller) or check.is_sequence(controller):
+        ctrl = controllers.as_controller(controller)
+    else:
+        raise ScenarioError(f"controller = {check.show(controller)}: allowed are a name ("
+                            + ", ".join(CONTROLLERS) + "), a Controller, a function "
+                            "f(t, state, ref) -> U or a constant command [U1..U4]")
+    if gains_used is None:
+        for name, value in (("gains", gains), ("controller_params", controller_params)):
+            if value is not None:
+                raise ScenarioError(f"{name}: only for a controller given by name; a "
+                                    "Controller instance or a function carries its own")
+
+    shaper_tuning = check.lookup("shaper_tuning", shaper_tuning, SHAPER_TUNINGS,
+                                 error=ScenarioError)
+    mode = None
+    if shaper_tuning == "closed-loop":
+        from slungload.analysis import swing_mode
+
+        mode = swing_mode(pc, ctrl, dt=sc.dt, model=mname)  # designed for the belief
+    traj, shaper_obj = _shaped(sc, pc, shaper, mode)
+    if duration is not None:
+        dur = check.positive("duration", duration, "s", error=ScenarioError)
+    else:
+        dur = sc.duration if sc.duration is not None else traj.duration
+    if not math.isfinite(dur):
+        raise ScenarioError(f"scenario {check.show(sc.name)}: give a duration (the trajectory "
+                            "has none)")
+    start = traj.evaluate(0.0)
+    pos0 = np.asarray(sc.initial.get("position", start.pos[0]), dtype=float)
+    x0 = initial_state(p, pos0, float(sc.initial.get("yaw", start.yaw[0])))
+    x0[ALPHA] = float(sc.initial.get("alpha", 0.0))
+    x0[BETA] = float(sc.initial.get("beta", 0.0))
+    swing = math.acos(min(1.0, math.cos(x0[ALPHA]) * math.cos(x0[BETA])))
+    if swing >= INITIAL_ANGLE_MAX:
+        raise ScenarioError(
+            f"initial alpha, beta = {x0[ALPHA]:g}, {x0[BETA]:g} rad: the swing arccos(cos alpha "
+            f"cos beta) = {math.degrees(swing):.4g} deg must be < "
+            f"{math.degrees(INITIAL_ANGLE_MAX):g} deg (the load below the quadrotor)")
+    try:
+        dist = sc.disturbances if disturbances is None else disturbances
+        flight = prepare_flight(plant, ctrl, traj, dur, x0=x0, dt=sc.dt, substeps=sc.substeps,
+                                disturbances=dist or None,
+                                cable=sc.cable if cable is None else cable,
+                                restitution=sc.restitution if restitution is None
+                                else restitution,
+                                winch=sc.winch if winch is None else winch)
+    except ValueError as exc:
+        raise _own_duration(exc, duration is None and sc.duration is None) from None
+    info = {
+        "scenario": sc.name,
+        "source": sc.source,
+        "shaper": None if shaper_obj is None else shaper_obj.to_dict(),
+        "shaper_tuning": None if shaper_obj is None else shaper_tuning,
+        "identified_swing_mode": None if mode is None else
+        {"frequency_rad_s": mode[0], "damping": mode[1]},
+        "gains": gains_used,
+        "params": p.as_dict(),
+        "controller_params": pc.as_dict(),
+        "trajectory": sc.trajectory_spec,
+        "environment": sc.environment_spec if disturbances is None else
+        [type(x).__name__ for x in disturbances],
+    }
+    return flight, info, duration is None and sc.duration is None
+
+
+def _own_duration(exc: ValueError, own: bool) -> ValueError:
+    """A duration error said of the trajectory's own duration when it is the one flown."""
+    if own and str(exc).startswith("duration ="):
+        return ScenarioError(f"the trajectory's own {exc}; give [scenario] duration or "
+                             "--duration")
+    return exc
+
+
 def run_scenario(
     scenario: str | Path | Scenario,
     controller: str | Controller | None = None,
@@ -472,99 +584,50 @@ def run_scenario(
     SimResult
         With ``info`` holding the scenario name, the shaper and the gains used.
     """
-    sc = scenario if isinstance(scenario, Scenario) else load_scenario(scenario)
-    p = sc.params if params is None else params
-    pc = sc.controller_params if controller_params is None else controller_params
-    for name, value in (("params", p), ("controller_params", pc)):
-        if not isinstance(value, Params):
-            raise ScenarioError(f"{name}: expected a slungload.Params, got "
-                                f"{type(value).__name__}")
-    if not MIN_CONTROL_RATE <= 1.0 / sc.dt <= MAX_CONTROL_RATE:
-        raise ScenarioError(f"control_rate = {1.0 / sc.dt:g} Hz: must be in "
-                            f"[{MIN_CONTROL_RATE:g}, {MAX_CONTROL_RATE:g}] Hz "
-                            "(slungload.sim.limits says why)")
-    mname = check.lookup("model", sc.model if model is None else model, MODELS,
-                         error=ScenarioError)
-    plant = models.model_class(mname)(p)
-
-    gains_used: Any = None
-    if isinstance(controller, Controller):
-        ctrl = controller
-    elif controller is None or isinstance(controller, str):
-        ckind = sc.controller if controller is None else check.lookup(
-            "controller", controller, CONTROLLERS, error=ScenarioError)
-        if gains is not None:
-            g = gains
-        else:  # the scenario's gains belong to the scenario's controller
-            g = sc.gains if ckind == sc.controller else "tuned"
-        gobj = _make_gains(ckind, g)
-        gains_used = gobj.as_dict()
-        ctrl = controllers.controller_class(ckind)(pc, gobj, dt=sc.dt)
-    elif callable(controller) or check.is_sequence(controller):
-        ctrl = controllers.as_controller(controller)
-    else:
-        raise ScenarioError(f"controller = {check.show(controller)}: allowed are a name ("
-                            + ", ".join(CONTROLLERS) + "), a Controller, a function "
-                            "f(t, state, ref) -> U or a constant command [U1..U4]")
-    if gains_used is None:
-        for name, value in (("gains", gains), ("controller_params", controller_params)):
-            if value is not None:
-                raise ScenarioError(f"{name}: only for a controller given by name; a "
-                                    "Controller instance or a function carries its own")
-
-    shaper_tuning = check.lookup("shaper_tuning", shaper_tuning, SHAPER_TUNINGS,
-                                 error=ScenarioError)
-    mode = None
-    if shaper_tuning == "closed-loop":
-        from slungload.analysis import swing_mode
-
-        mode = swing_mode(pc, ctrl, dt=sc.dt, model=mname)  # designed for the belief
-    traj, shaper_obj = _shaped(sc, pc, shaper, mode)
-    if duration is not None:
-        dur = check.positive("duration", duration, "s", error=ScenarioError)
-    else:
-        dur = sc.duration if sc.duration is not None else traj.duration
-    if not math.isfinite(dur):
-        raise ScenarioError(f"scenario {check.show(sc.name)}: give a duration (the trajectory "
-                            "has none)")
-    start = traj.evaluate(0.0)
-    pos0 = np.asarray(sc.initial.get("position", start.pos[0]), dtype=float)
-    x0 = initial_state(p, pos0, float(sc.initial.get("yaw", start.yaw[0])))
-    x0[ALPHA] = float(sc.initial.get("alpha", 0.0))
-    x0[BETA] = float(sc.initial.get("beta", 0.0))
-    swing = math.acos(min(1.0, math.cos(x0[ALPHA]) * math.cos(x0[BETA])))
-    if swing >= INITIAL_ANGLE_MAX:
-        raise ScenarioError(
-            f"initial alpha, beta = {x0[ALPHA]:g}, {x0[BETA]:g} rad: the swing arccos(cos alpha "
-            f"cos beta) = {math.degrees(swing):.4g} deg must be < "
-            f"{math.degrees(INITIAL_ANGLE_MAX):g} deg (the load below the quadrotor)")
+    flight, info, own = _scenario_flight(
+        scenario, controller, shaper, params=params, controller_params=controller_params,
+        gains=gains, duration=duration, model=model, shaper_tuning=shaper_tuning,
+        disturbances=disturbances, cable=cable, restitution=restitution, winch=winch)
     try:
-        dist = sc.disturbances if disturbances is None else disturbances
-        res = simulate(plant, ctrl, traj, dur, x0=x0, dt=sc.dt, substeps=sc.substeps,
-                       disturbances=dist or None,
-                       cable=sc.cable if cable is None else cable,
-                       restitution=sc.restitution if restitution is None else restitution,
-                       winch=sc.winch if winch is None else winch)
+        res = flight.run()
     except ValueError as exc:
-        if duration is None and sc.duration is None and str(exc).startswith("duration ="):
-            raise ScenarioError(f"the trajectory's own {exc}; give [scenario] duration or "
-                                "--duration") from None
-        raise
-    res.info.update({
-        "scenario": sc.name,
-        "source": sc.source,
-        "shaper": None if shaper_obj is None else shaper_obj.to_dict(),
-        "shaper_tuning": None if shaper_obj is None else shaper_tuning,
-        "identified_swing_mode": None if mode is None else
-        {"frequency_rad_s": mode[0], "damping": mode[1]},
-        "gains": gains_used,
-        "params": p.as_dict(),
-        "controller_params": pc.as_dict(),
-        "trajectory": sc.trajectory_spec,
-        "environment": sc.environment_spec if disturbances is None else
-        [type(x).__name__ for x in disturbances],
-    })
+        raise _own_duration(exc, own) from None
+    res.info.update(info)
     return res
+
+
+def scenario_flight(*args: Any, **kwargs: Any) -> tuple[Flight, dict]:
+    """A scenario's run, checked and ready to fly window after window in flat memory.
+
+    It takes what :func:`run_scenario` takes, in the same places; ``run_scenario(...)``
+    is the flight flown whole, with the info put into its result.
+
+    Parameters
+    ----------
+    *args, **kwargs
+        :func:`run_scenario`'s parameters.
+
+    Returns
+    -------
+    flight : Flight
+        The run, not flown yet (:class:`slungload.sim.flight.Flight`: ``run()`` or
+        ``windows()``).
+    info : dict
+        What :attr:`SimResult.info` of :func:`run_scenario` holds: the scenario's name
+        and source, the shaper, its tuning, the gains, the plant's and the controller's
+        parameters, the trajectory and the environment.
+
+    Raises
+    ------
+    ScenarioError, ValueError
+        On bad input, naming it.
+    """
+    bound = inspect.signature(run_scenario).bind(*args, **kwargs)
+    bound.apply_defaults()
+    named = dict(bound.arguments)
+    flight, info, _ = _scenario_flight(named.pop("scenario"), named.pop("controller"),
+                                       named.pop("shaper"), **named)
+    return flight, info
 
 
 def _shaped(sc: Scenario, p: Params, shaper: Any,

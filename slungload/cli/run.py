@@ -14,17 +14,19 @@ from pathlib import Path
 
 from slungload import validation as check
 from slungload.cli.options import as_option, loose
+from slungload.cli.progress import FlightProgress
 from slungload.control.registry import controller_class
+from slungload.metrics import MetricsAccumulator
 from slungload.models.state import TAUT_CABLE, WINCH_CABLE
 from slungload.results import check_folder, csv_columns
 from slungload.run_files import (
     BYTES_PER_VALUE,
     FORMATS,
     RUN_FILES,
+    RunWriter,
     held_run_files,
     require_format,
     trajectory_file,
-    write_run,
 )
 from slungload.scenario import (
     CONTROLLERS,
@@ -34,7 +36,7 @@ from slungload.scenario import (
     ScenarioError,
     builtin_scenarios,
     load_scenario,
-    run_scenario,
+    scenario_flight,
 )
 from slungload.shaping.registry import KINDS
 from slungload.sim.hybrid import CABLE_MODELS
@@ -48,6 +50,16 @@ DEFAULT_SAMPLE_RATE = 100.0
 _WHOLE = 1e-9
 #: Longest default folder name (characters); a longer one ends in a hash of the whole.
 _MAX_NAME = 120
+#: Control periods of a run flown in one window (60 s at 1 kHz: every built-in scenario),
+#: its metrics bit for bit those of ``run_scenario(...).metrics()``; a longer run is flown
+#: window after window of :data:`WINDOW` periods in flat memory, its RMS metrics then
+#: summed window by window (:mod:`slungload.metrics`: the same to about 1e-16).
+#: Measured peak resident memory of ``run circle --duration 5000`` on a 2-core Xeon:
+#: 209 MB with windows of 5,000 periods, 221 MB with 20,000, 287 MB with 100,000; a short
+#: run alone takes about 180 MB (numpy, numba and the compiled loop).
+WHOLE = 60_000
+#: Control periods per window of a longer run (20 s at 1 kHz).
+WINDOW = 20_000
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -68,7 +80,9 @@ def register(sub: argparse._SubParsersAction) -> None:
             "time in s, positions in m, angles in rad, swing in deg, tension in N, inputs "
             "in N and N m, rotor speeds in rad/s), DIR/columns.json (every column's name, "
             "unit and meaning, in order) and DIR/metrics.json (computed from the flight at "
-            "its full control rate). The default DIR is out/NAME: the scenario (a TOML "
+            "its full control rate). A flight longer than 60 s is flown and written window "
+            "after window, in flat memory, and one that takes more than 2 s shows its "
+            "progress on stderr. The default DIR is out/NAME: the scenario (a TOML "
             "file's name without .toml), the "
             "controller, the shaper (given or the scenario's) unless none, then each "
             "flight option given on the command line in alphabetical order (cable, "
@@ -127,6 +141,9 @@ def register(sub: argparse._SubParsersAction) -> None:
                         "(numpy, one array per column)")
     p.add_argument("--out", default=None, metavar="DIR",
                    help="output folder (default out/NAME, named as above)")
+    p.add_argument("--quiet", action="store_true",
+                   help="no progress (shown on stderr for a flight that takes more than "
+                        "2 s: a bar on a terminal, a line every 10 s otherwise)")
     p.add_argument("--force", action="store_true",
                    help="replace the run that the default folder out/NAME already holds "
                         "(its trajectory file of any format, columns.json, metrics.json); "
@@ -172,28 +189,31 @@ def run(args: argparse.Namespace) -> int:
     # nothing is written on bad input; a folder named by --out is the user's to overwrite
     _check_out(out, sc, args.duration, every, fmt, args.force or args.out is not None,
                model=args.model)
-    res = run_scenario(sc, controller=args.controller, shaper=args.shaper, params=params,
-                       controller_params=cparams, gains=gains, duration=args.duration,
-                       model=args.model, shaper_tuning=args.shaper_tuning or "pendulum",
-                       cable=args.cable, restitution=args.restitution)
-    metrics = res.metrics()
-    metrics["scenario"] = res.info.get("scenario")
-    metrics["shaper"] = res.info.get("shaper")
-    metrics["gains"] = res.info.get("gains")
-    metrics["shaper_tuning"] = res.info.get("shaper_tuning")
-    metrics["identified_swing_mode"] = res.info.get("identified_swing_mode")
-    metrics["params"] = res.info.get("params")  # everything needed to fly it again
-    metrics["controller_params"] = res.info.get("controller_params")
-    metrics["trajectory"] = res.info.get("trajectory")
-    metrics["environment"] = res.info.get("environment")
-    metrics["files"] = {"trajectory": trajectory_file(fmt), "format": fmt,
-                        "sample_rate_Hz": float(f"{1.0 / sc.dt / every:.12g}"), "every": every,
-                        "columns": "columns.json"}
-    text = json.dumps(metrics, indent=2) + "\n"
-    write_run(res, out, text, fmt=fmt, every=every)
+    flight, info = scenario_flight(
+        sc, controller=args.controller, shaper=args.shaper, params=params,
+        controller_params=cparams, gains=gains, duration=args.duration, model=args.model,
+        shaper_tuning=args.shaper_tuning or "pendulum", cable=args.cable,
+        restitution=args.restitution)
+    # flown window after window: the files and the metrics grow with it, memory stays flat
+    acc = MetricsAccumulator()
+    progress = FlightProgress(flight.duration, enabled=not args.quiet)
+    with RunWriter(out, flight.model.layout, fmt, every) as writer:
+        for piece in flight.windows(flight.n_steps + 1 if flight.n_steps < WHOLE else WINDOW):
+            acc.add(piece)
+            writer.add(piece)
+            progress.update(piece.t[-1] if piece.t.size else 0.0)
+        progress.close()
+        metrics = acc.result()
+        for key in ("scenario", "shaper", "gains", "shaper_tuning", "identified_swing_mode",
+                    "params", "controller_params", "trajectory", "environment"):
+            metrics[key] = info[key]  # params: everything needed to fly it again
+        metrics["files"] = {"trajectory": trajectory_file(fmt), "format": fmt,
+                            "sample_rate_Hz": float(f"{1.0 / sc.dt / every:.12g}"),
+                            "every": every, "columns": "columns.json"}
+        writer.finish(json.dumps(metrics, indent=2) + "\n")
     print(summary_line(metrics, out))
-    if res.event is not None:
-        print(f"slungload: event: {res.event.message}", file=sys.stderr)
+    if piece.event is not None:
+        print(f"slungload: event: {piece.event.message}", file=sys.stderr)
         return 1
     return 0
 

@@ -25,10 +25,19 @@ environment element (a disturbance) must do:
 
 1. Subclass :class:`Disturbance` and implement :meth:`Disturbance.sample`: given the
    control instants ``t`` (s, shape (N,)), return an array (N, ``N_D``) that is *added* to
-   the row (zeros where it has no effect). It is evaluated once per run, on the whole
-   grid, before the compiled loop starts (vectorised, no Python per step).
+   the row (zeros where it has no effect). It is evaluated before the compiled loop
+   starts (vectorised, no Python per step): once on the whole grid for a run flown
+   whole, once per window for a long run flown window after window
+   (:class:`slungload.sim.flight.Flight`). A window is the instants ``k_first .. k_last
+   + 1`` of the grid (``t[0]`` need not be 0; the last is the next window's first, and
+   its row is not used but in the run's last window); the rows of the other instants
+   must be the ones the whole grid gets, which an element whose rows are a function of
+   the instants alone does by itself.
 2. Be deterministic for a given seed (a random element takes ``seed`` and draws from its
-   own ``numpy.random.Generator``), so that a run can be repeated and a sweep resumed.
+   own ``numpy.random.Generator``), so that a run can be repeated and a sweep resumed. An
+   element with a memory (a random process, a filter) overrides
+   :meth:`Disturbance.stream` so that its windows continue one realisation
+   (:class:`slungload.environment.turbulence.DrydenStream`).
 3. Hold each row over one control period, as the command is held: the simulator
    samples at ``t_k = k dt`` and integrates over ``[t_k, t_k + dt)`` with ``d_k``
    (:func:`row_at`; an array of one row is held over the whole run).
@@ -48,6 +57,8 @@ registry by name.
 """
 
 from __future__ import annotations
+
+from collections.abc import Callable
 
 import numpy as np
 from numba import njit
@@ -93,6 +104,25 @@ class Disturbance:
             World-frame wind velocity (m/s) and forces (N), laid out as the module says.
         """
         raise NotImplementedError
+
+    def stream(self, dt: float) -> Callable[[np.ndarray], np.ndarray]:
+        """Its rows for a run flown window after window (see the module, item 1).
+
+        Parameters
+        ----------
+        dt : float
+            The control period (s).
+
+        Returns
+        -------
+        callable
+            ``rows(t)``, called on the run's windows in order (each ``t`` beginning at
+            the previous one's last instant), giving each what the whole grid's
+            :meth:`sample` gives at its instants. The default is :meth:`sample` itself,
+            right for an element whose rows are a function of the instants alone; an
+            element with a memory overrides it.
+        """
+        return self.sample
 
 
 def control_period(t: np.ndarray, what: str) -> float:

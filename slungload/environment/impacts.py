@@ -8,6 +8,9 @@ pulse is a force held over the control periods that start in ``[at, at + duratio
 
 from __future__ import annotations
 
+import functools
+from collections.abc import Callable
+
 import numpy as np
 
 from slungload import validation as check
@@ -64,9 +67,28 @@ class Impulse(Disturbance):
             The force (N) in the target's columns of one row, zeros elsewhere.
         """
         t = np.asarray(t, dtype=float)
-        dt = control_period(t, "an impact")
+        return self._rows(t, control_period(t, "an impact"))
+
+    def stream(self, dt: float) -> Callable[[np.ndarray], np.ndarray]:
+        """Its rows on the windows of a run (:meth:`Disturbance.stream`), divided by the
+        run's own control period: a window's ``t[1] - t[0]`` can differ from it in the
+        last bits.
+
+        Parameters
+        ----------
+        dt : float
+            The control period (s).
+
+        Returns
+        -------
+        callable
+            ``rows(t)`` for a window's instants ``t`` (s).
+        """
+        return functools.partial(self._rows, dt=dt)
+
+    def _rows(self, t: np.ndarray, dt: float) -> np.ndarray:
         rows = np.zeros((t.size, N_D))
-        k = int(np.floor(self.at / dt + 1e-9))
+        k = int(np.floor(self.at / dt + 1e-9)) - int(round(t[0] / dt))  # a window's row
         if 0 <= k < t.size - 1:  # the last instant starts no period
             c = TARGETS[self.target]
             rows[k, c:c + 3] = self.impulse / dt

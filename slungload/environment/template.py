@@ -42,7 +42,7 @@ class ConstantLoadForce(Disturbance):
         Parameters
         ----------
         t : ndarray, shape (N,)
-            Control instants (s).
+            Control instants (s): the run's, or a window of them (``t[0]`` past 0).
 
         Returns
         -------

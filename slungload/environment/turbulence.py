@@ -31,7 +31,10 @@ covariance is the integral of the noise over one period (Van Loan's method), and
 from the filter's stationary distribution. The samples therefore have the continuous
 process's variance and autocovariance at the control instants exactly, from the first
 instant, at any control rate; the recursion runs compiled. One ``seed`` gives one
-realisation, bit for bit.
+realisation, bit for bit: each component draws from its own generator, spawned from the
+seed (``numpy.random.SeedSequence(seed).spawn(3)``), so that a long run can be sampled
+window after window (:class:`DrydenStream`) and get the same realisation as when it is
+sampled whole.
 
 A flight calls no BLAS: OpenBLAS starts its threads for a call and leaves them spinning
 for a while after it, on another core. Measured on a 2-core machine, with the
@@ -54,7 +57,7 @@ from scipy.linalg import expm, solve_continuous_lyapunov
 from slungload import validation as check
 from slungload.environment.base import D_WIND, N_D, Disturbance, control_period
 
-__all__ = ["Dryden", "INTENSITIES", "low_altitude", "dryden_psd"]
+__all__ = ["Dryden", "DrydenStream", "INTENSITIES", "low_altitude", "dryden_psd"]
 
 KNOT = 1852.0 / 3600.0  # m/s
 FOOT = 0.3048  # m
@@ -181,28 +184,36 @@ def _sqrt(cov: np.ndarray) -> np.ndarray:
 
 
 @njit(cache=True, error_model="numpy")
-def _recurse(phi: np.ndarray, s0: np.ndarray, z0: np.ndarray, sq: np.ndarray,
-             z: np.ndarray, c: np.ndarray) -> np.ndarray:
-    """Outputs ``y_k = C x_k`` of ``x_{k+1} = Phi x_k + S z_k`` from ``x_0 = S0 z0``.
-
-    ``z0`` and the rows of ``z`` are standard normal draws; ``S0`` and ``S`` factor the
-    stationary and the per-period covariances.
-    """
-    n_samples, n = z.shape[0] + 1, z0.shape[0]
+def _start(s0: np.ndarray, z0: np.ndarray) -> np.ndarray:
+    """The first state ``x_0 = S0 z0``: ``z0`` standard normal draws, ``S0`` factoring the
+    stationary covariance (in compiled loops: no BLAS call)."""
+    n = z0.shape[0]
     x = np.empty(n)
     for i in range(n):
         s = 0.0
         for j in range(n):
             s += s0[i, j] * z0[j]
         x[i] = s
+    return x
+
+
+@njit(cache=True, error_model="numpy")
+def _advance(phi: np.ndarray, sq: np.ndarray, x: np.ndarray, z: np.ndarray, c: np.ndarray,
+             y: np.ndarray) -> None:
+    """Outputs ``y_k = C x_k`` of ``x_{k+1} = Phi x_k + S z_k``, the state advanced in place.
+
+    ``y[0]`` is the output of the state ``x`` given; each row of ``z`` (standard normal
+    draws, ``S`` factoring the per-period covariance) then advances it one period, so
+    ``z`` has ``y.size - 1`` rows and ``x`` ends at the last output's state.
+    """
+    n = x.shape[0]
     xn = np.empty(n)
-    y = np.empty(n_samples)
-    for k in range(n_samples):
+    for k in range(y.shape[0]):
         s = 0.0
         for i in range(n):
             s += c[i] * x[i]
         y[k] = s
-        if k + 1 < n_samples:
+        if k + 1 < y.shape[0]:
             for i in range(n):
                 s = 0.0
                 for j in range(n):
@@ -211,7 +222,100 @@ def _recurse(phi: np.ndarray, s0: np.ndarray, z0: np.ndarray, sq: np.ndarray,
                     s += phi[i, j] * x[j]
                 xn[i] = s
             x[:] = xn
-    return y
+
+
+class DrydenStream:
+    """One realisation of a :class:`Dryden` turbulence, sampled window after window.
+
+    Each component draws from its own generator (``SeedSequence(seed).spawn(3)``), so a
+    component's draws do not depend on how many instants the others took, and the
+    realisation does not depend on the windows: called on consecutive windows of the
+    control grid, it gives the rows that one call on the whole grid gives, bit for bit.
+
+    Parameters
+    ----------
+    turbulence : Dryden
+        What is sampled.
+    dt : float
+        The control period (s), > 0.
+    """
+
+    def __init__(self, turbulence: Dryden, dt: float) -> None:
+        self.turbulence = turbulence
+        self.dt = dt
+        self._rngs = [np.random.default_rng(s)
+                      for s in np.random.SeedSequence(turbulence.seed).spawn(3)]
+        self._states: list[np.ndarray | None] = [None, None, None]
+        self._last: int | None = None  # the last instant given
+
+    def components(self, t: np.ndarray) -> np.ndarray:
+        """``(u, v, w)`` at the instants of the next window, in the turbulence's own axes.
+
+        Parameters
+        ----------
+        t : ndarray, shape (N,)
+            Control instants ``k dt`` (s), evenly spaced, increasing. The first call
+            starts the realisation at ``t[0]`` (from the filters' stationary
+            distribution); each later call must begin at the instant after the last one
+            given, or at that instant itself (it is given again, the same).
+
+        Returns
+        -------
+        ndarray, shape (N, 3)
+            ``u`` along the heading, ``v`` across it, ``w`` up (m/s).
+
+        Raises
+        ------
+        ValueError
+            If the window does not follow on from the last one.
+        """
+        t = np.asarray(t, dtype=float)
+        tb = self.turbulence
+        k0 = int(round(t[0] / self.dt))
+        if self._last is not None and k0 not in (self._last, self._last + 1):
+            raise ValueError(f"Dryden turbulence: a window starting at t = {t[0]:g} s does "
+                             "not follow on from the last one, which ended at t = "
+                             f"{self._last * self.dt:g} s")
+        out = np.zeros((t.size, 3))
+        for i in range(3):
+            if tb.sigma[i] == 0.0:
+                continue
+            phi, inc_factor, stationary, c = _sampled_filter(
+                float(tb.sigma[i]), float(tb.scale_length[i]), tb.airspeed, i == 0, self.dt)
+            rng, x = self._rngs[i], self._states[i]
+            lead = 0  # outputs computed before the window's first: one, from the last state
+            if x is None:  # the first instant: the stationary distribution
+                x = self._states[i] = _start(stationary, rng.standard_normal(phi.shape[0]))
+            elif k0 == self._last + 1:
+                lead = 1
+            y = np.empty(t.size + lead)
+            _advance(phi, inc_factor, x, rng.standard_normal((y.size - 1, phi.shape[0])), c, y)
+            out[:, i] = y[lead:]
+        self._last = k0 + t.size - 1
+        return out
+
+    def __call__(self, t: np.ndarray) -> np.ndarray:
+        """The turbulent wind at the next window's instants, world frame.
+
+        Parameters
+        ----------
+        t : ndarray, shape (N,)
+            Control instants (s), as for :meth:`components`.
+
+        Returns
+        -------
+        ndarray, shape (N, N_D)
+            The air velocity (m/s) in the wind columns, zeros elsewhere.
+        """
+        uvw = self.components(t)
+        h = np.radians(self.turbulence.heading)
+        axes = np.array([[np.cos(h), np.sin(h), 0.0], [-np.sin(h), np.cos(h), 0.0],
+                         [0.0, 0.0, 1.0]])
+        rows = np.zeros((uvw.shape[0], N_D))
+        for j in range(3):  # world axis j (column by column: see the module)
+            rows[:, D_WIND + j] = (uvw[:, 0] * axes[0, j] + uvw[:, 1] * axes[1, j]
+                                   + uvw[:, 2] * axes[2, j])
+        return rows
 
 
 class Dryden(Disturbance):
@@ -274,7 +378,8 @@ class Dryden(Disturbance):
         Parameters
         ----------
         t : ndarray, shape (N,)
-            Control instants (s), evenly spaced (at least two).
+            Control instants (s), evenly spaced (at least two); the realisation starts
+            at ``t[0]``.
 
         Returns
         -------
@@ -282,18 +387,7 @@ class Dryden(Disturbance):
             ``u`` along the heading, ``v`` across it, ``w`` up (m/s).
         """
         t = np.asarray(t, dtype=float)
-        dt = control_period(t, "Dryden turbulence")
-        rng = np.random.default_rng(self.seed)
-        out = np.zeros((t.size, 3))
-        for i in range(3):
-            if self.sigma[i] == 0.0:
-                continue
-            phi, inc_factor, stationary, c = _sampled_filter(
-                float(self.sigma[i]), float(self.scale_length[i]), self.airspeed, i == 0, dt)
-            z0 = rng.standard_normal(phi.shape[0])
-            z = rng.standard_normal((t.size - 1, phi.shape[0]))
-            out[:, i] = _recurse(phi, stationary, z0, inc_factor, z, c)
-        return out
+        return DrydenStream(self, control_period(t, "Dryden turbulence")).components(t)
 
     def sample(self, t: np.ndarray) -> np.ndarray:
         """The turbulent wind at every control instant, world frame.
@@ -301,19 +395,29 @@ class Dryden(Disturbance):
         Parameters
         ----------
         t : ndarray, shape (N,)
-            Control instants (s), evenly spaced (at least two).
+            Control instants (s), evenly spaced (at least two); the realisation starts
+            at ``t[0]``.
 
         Returns
         -------
         ndarray, shape (N, N_D)
             The air velocity (m/s) in the wind columns, zeros elsewhere.
         """
-        uvw = self.components(t)
-        h = np.radians(self.heading)
-        axes = np.array([[np.cos(h), np.sin(h), 0.0], [-np.sin(h), np.cos(h), 0.0],
-                         [0.0, 0.0, 1.0]])
-        rows = np.zeros((uvw.shape[0], N_D))
-        for j in range(3):  # world axis j (column by column: see the module)
-            rows[:, D_WIND + j] = (uvw[:, 0] * axes[0, j] + uvw[:, 1] * axes[1, j]
-                                   + uvw[:, 2] * axes[2, j])
-        return rows
+        t = np.asarray(t, dtype=float)
+        return DrydenStream(self, control_period(t, "Dryden turbulence"))(t)
+
+    def stream(self, dt: float) -> DrydenStream:
+        """The realisation, sampled window after window (:class:`DrydenStream`).
+
+        Parameters
+        ----------
+        dt : float
+            The control period (s).
+
+        Returns
+        -------
+        DrydenStream
+            Called on consecutive windows of the control grid, it gives what
+            :meth:`sample` gives on the whole grid.
+        """
+        return DrydenStream(self, dt)

@@ -5,6 +5,14 @@ get the command and call :func:`finish_period` (rotor limits, tension check, rec
 integration over the period, the check of the state it reaches). They differ only in
 where the command comes from.
 
+Both fly a **window** of the run, the instants ``k_first .. k_last``: the whole run is the
+window ``0 .. n_steps``; a long run is flown window after window
+(:class:`slungload.sim.flight.Flight`), each window given the reference and input rows of
+its own instants (row ``k - k_first``) and a record of its own size, the state, the
+controller's memory and the hybrid record carried from one window to the next in the
+arrays the caller holds. The arithmetic is the same whatever the windows: a run flown in
+windows is the run flown whole, float for float.
+
 The state they carry is ``c``, of :data:`slungload.models.slack.N_FREE` entries: the
 model's state in its first ``N_STATE``, and with a hybrid cable gone slack the load's
 position and velocity after it (the controller and the record read the first
@@ -143,7 +151,8 @@ def fill_chart_loads(states: np.ndarray, modes: np.ndarray, r: float, winch: boo
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def finish_period(model: int, k: int, n_steps: int, every: int, dt: float, nsub: int,
+def finish_period(model: int, k: int, k0: int, n_steps: int, every: int, dt: float,
+                  nsub: int,
                   y: np.ndarray, c: np.ndarray, Uc: np.ndarray, d: tuple, p: np.ndarray,
                   Ua: np.ndarray, work: tuple, lim_theta: float, lim_alpha: float,
                   cable: int, e: float, wref: np.ndarray, wset: np.ndarray, hyb: tuple,
@@ -160,8 +169,9 @@ def finish_period(model: int, k: int, n_steps: int, every: int, dt: float, nsub:
     ----------
     model : int
         The model's code in the dispatch.
-    k, n_steps, every : int
-        This control instant, the last one, and the recording stride.
+    k, k0, n_steps, every : int
+        This control instant, the window's first (``wref``'s row 0), the run's last, and
+        the recording stride.
     dt : float
         Control period (s).
     nsub : int
@@ -186,8 +196,9 @@ def finish_period(model: int, k: int, n_steps: int, every: int, dt: float, nsub:
         The cable model's code (:data:`slungload.sim.hybrid.CABLE_MODELS`).
     e : float
         The hybrid cable's restitution, in [0, 1].
-    wref : ndarray, shape (n_steps + 1, 3) or (1, 3)
-        The winch's reference rows (:meth:`slungload.models.winch_servo.Winch.sample`).
+    wref : ndarray, shape (K, 3) or (1, 3)
+        The winch's reference rows of the window's instants from ``k0`` on
+        (:meth:`slungload.models.winch_servo.Winch.sample`), or one row.
     wset : ndarray, shape (5,)
         The winch's settings (:meth:`slungload.models.winch_servo.Winch.settings`).
     hyb : tuple
@@ -207,7 +218,8 @@ def finish_period(model: int, k: int, n_steps: int, every: int, dt: float, nsub:
     if wset[W_MODE] != W_NONE:  # the winch's servo: its pull, held over the period
         saturate_into(Uc, p, Ua)
         p[I_WINCH_FORCE] = winch_force(t, y, (Ua[0], Ua[1], Ua[2], Ua[3]), d, p,
-                                       wref[min(k, wref.shape[0] - 1)], wset, work[0])
+                                       wref[min(k - k0, wref.shape[0] - 1)], wset,
+                                       work[0])
     mode = hyb[0][H_MODE]
     T = 0.0
     ev = EVENT_NONE
@@ -249,11 +261,12 @@ def finish_period(model: int, k: int, n_steps: int, every: int, dt: float, nsub:
 
 @njit(cache=True, error_model="numpy")
 def run_compiled(model: int, y0: np.ndarray, p: np.ndarray, dt: float, n_steps: int,
-                 nsub: int, kind: int, gains: np.ndarray, cstate: np.ndarray,
-                 pm: np.ndarray, ref: np.ndarray, d: np.ndarray, lim_theta: float,
-                 lim_alpha: float, cable: int, e: float, wref: np.ndarray, wset: np.ndarray,
-                 hyb: tuple, every: int, outs: tuple, scratch: tuple) -> tuple:
-    """The whole closed loop in compiled code, with a compiled controller.
+                 k_first: int, k_last: int, nsub: int, kind: int, gains: np.ndarray,
+                 cstate: np.ndarray, pm: np.ndarray, ref: np.ndarray, d: np.ndarray,
+                 lim_theta: float, lim_alpha: float, cable: int, e: float, wref: np.ndarray,
+                 wset: np.ndarray, hyb: tuple, every: int, outs: tuple, scratch: tuple) -> tuple:
+    """The closed loop over a window of the run in compiled code, with a compiled
+    controller.
 
     Every array it is given is used :func:`~slungload.sim.borrow.borrowed`, without
     reference counting, which the caller's holding them for the call makes safe.
@@ -263,23 +276,27 @@ def run_compiled(model: int, y0: np.ndarray, p: np.ndarray, dt: float, n_steps: 
     model : int
         The model's code in the dispatch.
     y0 : ndarray, shape (n,)
-        Initial state (the cable taut; n = N_STATE for a hybrid cable).
+        Initial state (the cable taut; n = N_STATE for a hybrid cable), put into the
+        carried state when ``k_first`` is 0; a later window goes on from the state the
+        last one left in ``scratch``.
     p : ndarray
         The plant's parameter array.
     dt : float
         Control period (s).
     n_steps : int
-        Number of control periods; instants 0..n_steps are visited.
+        Number of control periods of the run; instants 0..n_steps are visited.
+    k_first, k_last : int
+        The window's first and last instants (0 and n_steps for the whole run).
     nsub : int
         RK4 steps per period.
     kind : int
         The controller's code in the dispatch.
     gains, cstate, pm : ndarray
         The controller's gains, memory (mutated) and model parameters.
-    ref : ndarray, shape (n_steps + 1, 12)
-        The packed reference on the control grid.
-    d : ndarray, shape (n_steps + 1, N_D) or (1, N_D)
-        The external-input rows on the control grid, or one row held over the run.
+    ref : ndarray, shape (k_last - k_first + 1, 12)
+        The packed reference at the window's instants.
+    d : ndarray, shape (K, N_D), K > k_last - k_first, or (1, N_D)
+        The external-input rows at the window's instants, or one row held over the run.
     lim_theta, lim_alpha : float
         Singularity thresholds of :func:`slungload.sim.kernels.check_state`.
     cable : int
@@ -293,45 +310,48 @@ def run_compiled(model: int, y0: np.ndarray, p: np.ndarray, dt: float, n_steps: 
     every : int
         Record every ``every``-th instant (and the last).
     outs : tuple of 7 ndarray
-        The record (see the module), filled.
+        The window's record (see the module), filled from its row 0.
     scratch : tuple of 10 ndarray
-        The loop's own arrays (:func:`loop_arrays`).
+        The loop's own arrays (:func:`loop_arrays`), carried from window to window.
 
     Returns
     -------
     tuple (int, int, int)
-        Number of samples recorded, the event code (0 for none) and the step at which the
-        run ended (``n_steps`` if it completed).
+        Number of samples recorded in the window, the event code (0 for none) and the
+        instant at which the run ended (``k_last`` if the window was flown through).
     """
     p, gains, cstate, pm, ref, d = (borrowed(p), borrowed(gains), borrowed(cstate),
                                     borrowed(pm), borrowed(ref), borrowed(d))
     wref, wset, hyb, outs = borrowed(wref), borrowed(wset), borrowed(hyb), borrowed(outs)
     n = y0.shape[0]
     c = borrowed(scratch[0])
-    c[:n] = y0
     y = c[:n]
     work = borrowed((scratch[1], scratch[2], scratch[3], scratch[4], scratch[5], scratch[6]))
     Uc, Ua, yc = borrowed(scratch[7]), borrowed(scratch[8]), borrowed(scratch[9])
     j = 0
-    ev = check_state(y, lim_theta, lim_alpha)
-    if ev != EVENT_NONE:
-        return j, ev, 0
-    for k in range(n_steps + 1):
+    if k_first == 0:
+        c[:n] = y0
+        ev = check_state(y, lim_theta, lim_alpha)
+        if ev != EVENT_NONE:
+            return j, ev, 0
+    for k in range(k_first, k_last + 1):
         controller_view(y, yc, wset[W_MODE] != W_NONE)
-        controller_update(kind, k * dt, yc, ref[k], gains, cstate, pm, dt, Uc)
-        ev, j, k_ev = finish_period(model, k, n_steps, every, dt, nsub, y, c, Uc, row_at(d, k),
-                                    p, Ua, work, lim_theta, lim_alpha, cable, e, wref, wset,
-                                    hyb, j, outs)
+        controller_update(kind, k * dt, yc, ref[k - k_first], gains, cstate, pm, dt, Uc)
+        ev, j, k_ev = finish_period(model, k, k_first, n_steps, every, dt, nsub, y, c, Uc,
+                                    row_at(d, k - k_first), p, Ua, work, lim_theta,
+                                    lim_alpha, cable, e, wref, wset, hyb, j, outs)
         if ev != EVENT_NONE:
             return j, ev, k_ev
-    return j, EVENT_NONE, n_steps
+    return j, EVENT_NONE, k_last
 
 
 def run_python(command: Callable[[int, float, np.ndarray], np.ndarray], model: int,
-               y0: np.ndarray, p: np.ndarray, dt: float, n_steps: int, nsub: int,
-               d: np.ndarray, lim: float, cable: int, e: float, wref: np.ndarray,
-               wset: np.ndarray, hyb: tuple, every: int, outs: tuple) -> tuple:
-    """The closed loop with the command from Python, the rest compiled.
+               y0: np.ndarray, p: np.ndarray, dt: float, n_steps: int, k_first: int,
+               k_last: int, nsub: int, d: np.ndarray, lim: float, cable: int, e: float,
+               wref: np.ndarray, wset: np.ndarray, hyb: tuple, every: int, outs: tuple,
+               scratch: tuple) -> tuple:
+    """The closed loop over a window of the run with the command from Python, the rest
+    compiled.
 
     Parameters
     ----------
@@ -339,12 +359,12 @@ def run_python(command: Callable[[int, float, np.ndarray], np.ndarray], model: i
         ``command(k, t, y) -> Uc``: the command (N, N m) at instant k, time t (s), state y
         (the 8-DOF state, :func:`controller_view`, a copy); a non-finite command stops the run
         (``non_finite_state``).
-    model, y0, p, dt, n_steps, nsub, d
+    model, y0, p, dt, n_steps, k_first, k_last, nsub, d
         As for :func:`run_compiled` (``dt`` in s).
     lim : float
         Singularity threshold for both the pitch and the cable angle: ``lim_theta`` and
         ``lim_alpha`` of :func:`slungload.sim.kernels.check_state` (unitless).
-    cable, e, wref, wset, hyb, every, outs
+    cable, e, wref, wset, hyb, every, outs, scratch
         As for :func:`run_compiled`.
 
     Returns
@@ -353,23 +373,25 @@ def run_python(command: Callable[[int, float, np.ndarray], np.ndarray], model: i
         As for :func:`run_compiled`.
     """
     n = y0.shape[0]
-    c = np.zeros(n + N_FREE - N_STATE)  # room for a slack load's position and velocity
-    c[:n] = y0
+    c = scratch[0]  # room for a slack load's position and velocity after the state
     y = c[:n]
-    work = work_arrays(c.shape[0])
-    Ua = np.empty(4)
+    work = scratch[1:7]
+    Ua = scratch[8]
     j = 0
-    ev = check_state(y, lim, lim)
-    if ev != EVENT_NONE:
-        return j, ev, 0
-    for k in range(n_steps + 1):
+    if k_first == 0:
+        c[:n] = y0
+        ev = check_state(y, lim, lim)
+        if ev != EVENT_NONE:
+            return j, ev, 0
+    for k in range(k_first, k_last + 1):
         yc = np.empty(N_STATE)
         controller_view(y, yc, wset[W_MODE] != W_NONE)
         Uc = np.ascontiguousarray(command(k, k * dt, yc), dtype=float)
         if not np.all(np.isfinite(Uc)):
             return j, EV_NONFINITE, k
-        ev, j, k_ev = finish_period(model, k, n_steps, every, dt, nsub, y, c, Uc, row_at(d, k),
-                                    p, Ua, work, lim, lim, cable, e, wref, wset, hyb, j, outs)
+        ev, j, k_ev = finish_period(model, k, k_first, n_steps, every, dt, nsub, y, c, Uc,
+                                    row_at(d, k - k_first), p, Ua, work, lim, lim, cable, e,
+                                    wref, wset, hyb, j, outs)
         if ev != EVENT_NONE:
             return j, ev, k_ev
-    return j, EVENT_NONE, n_steps
+    return j, EVENT_NONE, k_last

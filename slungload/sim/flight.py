@@ -1,0 +1,281 @@
+"""A prepared run, flown whole or window after window.
+
+:func:`slungload.sim.simulate.prepare_flight` checks a run's inputs and gives a
+:class:`Flight`; :func:`~slungload.simulate` flies it whole (:meth:`Flight.run`, one
+window of all the instants ``0 .. n_steps``). A long run is flown window after window
+(:meth:`Flight.windows`): each window's reference, input rows and winch rows are
+sampled for its own instants only, and its samples come back as a
+:class:`~slungload.SimResult` of their own, so that memory stays flat however long the
+run; the state, the controller's memory and the cable's record are carried from one
+window to the next (:mod:`slungload.sim.loop`). The windows' samples, put end to end, are
+the whole run's float for float (a test holds them to it); the metrics of a run flown in
+windows are accumulated window by window (:class:`slungload.metrics.MetricsAccumulator`).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass
+
+import numpy as np
+
+from slungload import validation as check
+from slungload.control.base import Controller, ReferenceSample
+from slungload.environment.base import N_D, Disturbance, zero_rows
+from slungload.events import EVENT_NONE, event_from_code
+from slungload.models.base import Model
+from slungload.models.winch_servo import Winch
+from slungload.results import SimResult
+from slungload.sim.hybrid import H_PHASES, H_SLACK_TIME, H_SWITCHES, MODE_SLACK, SWITCH_LOG
+from slungload.sim.limits import MAX_POSITION, check_memory
+from slungload.sim.loop import fill_chart_loads, loop_arrays, run_compiled, run_python
+from slungload.trajectories import Trajectory
+
+__all__ = ["Flight", "WINDOW"]
+
+#: Control periods per window of :meth:`Flight.windows` by default (10 s at 1 kHz).
+WINDOW = 10_000
+
+
+def _bytes_needed(n_steps: int, n_out: int, n_state: int) -> float:
+    """Bytes the run allocates: the time grid and packed reference at every control
+    instant, and the recorded samples (state, two commands, tension, index, the load's
+    position and velocity, cable mode) and the hybrid cable's switch log."""
+    return 8.0 * ((n_steps + 1) * 13 + n_out * (n_state + 16.125) + 1.125 * SWITCH_LOG)
+
+
+@dataclass
+class Flight:
+    """A run whose inputs are checked, ready to fly (made by
+    :func:`~slungload.sim.simulate.prepare_flight`; the fields are its pieces, SI units).
+
+    Parameters
+    ----------
+    model : Model
+        The plant.
+    controller : Controller
+        The controller, reset for this run.
+    form : tuple (int, CompiledController) or None
+        Its compiled form, or None to call it from Python.
+    reference : Trajectory
+        The desired path.
+    dt : float
+        Control period (s).
+    n_steps : int
+        Control periods; instants ``0 .. n_steps``.
+    substeps : int
+        RK4 steps per period.
+    every : int
+        Record every ``every``-th instant (and the last).
+    lim : float
+        Singularity threshold (:func:`slungload.sim.kernels.check_state`).
+    cable : str
+        The cable model's name.
+    cable_code : int
+        Its code.
+    restitution : float
+        The hybrid cable's restitution.
+    y0 : ndarray
+        Initial state.
+    p : ndarray
+        The plant's parameter array (a winch writes its pull into it).
+    winch : Winch or None
+        The winch of a 9-DOF run.
+    wset : ndarray, shape (5,)
+        The winch's settings.
+    disturbances : list of Disturbance
+        What pushes from outside.
+    model_code : int
+        The model's code in the dispatch.
+    hyb : tuple
+        The hybrid cable's record, carried.
+    """
+
+    model: Model
+    controller: Controller
+    form: tuple | None
+    reference: Trajectory
+    dt: float
+    n_steps: int
+    substeps: int
+    every: int
+    lim: float
+    cable: str
+    cable_code: int
+    restitution: float
+    y0: np.ndarray
+    p: np.ndarray
+    winch: Winch | None
+    wset: np.ndarray
+    disturbances: list[Disturbance]
+    model_code: int
+    hyb: tuple
+
+    def __post_init__(self) -> None:
+        self._scratch = loop_arrays(self.model.layout.size)
+        self._streams = [x.stream(self.dt) for x in self.disturbances]
+        self._next = 0  # the first instant not flown yet
+        self._over = False
+
+    @property
+    def duration(self) -> float:
+        """The run's simulated time ``n_steps dt`` (s)."""
+        return self.n_steps * self.dt
+
+    def run(self) -> SimResult:
+        """Fly the whole run in one window.
+
+        Returns
+        -------
+        SimResult
+            Its samples up to the end or the first event.
+
+        Raises
+        ------
+        ValueError
+            If its arrays would not fit in the memory available (then fly it in
+            :meth:`windows`).
+        """
+        n_out = self.n_steps // self.every + 2
+        rows_bytes = 16.0 * (self.n_steps + 1) * N_D if self.disturbances else 0.0
+        check_memory(f"duration = {self.duration:g} s",
+                     _bytes_needed(self.n_steps, n_out, self.model.layout.size) + rows_bytes,
+                     "shorten the duration, lengthen dt, keep fewer samples (record_every) "
+                     "or fly it window after window (slungload.sim.prepare_flight)")
+        return next(self.windows(self.n_steps + 1))
+
+    def windows(self, size: int = WINDOW) -> Iterator[SimResult]:
+        """Fly the run window after window.
+
+        Parameters
+        ----------
+        size : int
+            Control instants per window (>= 1); the last window takes what is left, and
+            at least two instants.
+
+        Yields
+        ------
+        SimResult
+            Each window's samples (those of its instants that ``every`` keeps, and the
+            run's last), with the cable's counts so far; the last one yielded ends the
+            run, at its end or at its first event (its ``event``).
+
+        Raises
+        ------
+        RuntimeError
+            If the flight was already flown (a Flight is flown once).
+        """
+        size = check.integer("size", size, 1)
+        if self._next:
+            raise RuntimeError("this flight was already flown: prepare another")
+        while not self._over:
+            k_first = self._next
+            k_last = min(k_first + size - 1, self.n_steps)
+            if self.n_steps - k_last == 1:
+                k_last = self.n_steps  # no window of one instant at the end
+            yield self._fly(k_first, k_last)
+
+    def _fly(self, k_first: int, k_last: int) -> SimResult:
+        """The instants k_first .. k_last, as a result of their own."""
+        dt, n_state = self.dt, self.model.layout.size
+        t = np.arange(k_first, k_last + 1) * dt
+        ref = self.reference.evaluate(t)
+        ref_packed = np.ascontiguousarray(ref.packed())
+        far = np.flatnonzero(~(np.abs(ref.pos) <= MAX_POSITION).all(axis=1))
+        if far.size:
+            raise ValueError(f"reference: the position {check.show(ref.pos[far[0]])} m at "
+                             f"t = {t[far[0]]:g} s is beyond {MAX_POSITION:g} m from the "
+                             "origin on an axis (the model is a flat, local world)")
+        d = self._rows(k_first, k_last)
+        wref = (np.ascontiguousarray(self.winch.sample(t)) if self.winch is not None
+                else np.zeros((1, 3)))
+        n_out = (k_last - k_first) // self.every + 2
+        outs = (np.empty(n_out, dtype=np.int64), np.empty((n_out, n_state)),
+                np.empty((n_out, 4)), np.empty((n_out, 4)), np.empty(n_out),
+                np.empty((n_out, 6)), np.empty(n_out, dtype=np.int8))
+        if self.form is not None:
+            code, comp = self.form
+            n_rec, ev, k_end = run_compiled(
+                self.model_code, self.y0, self.p, dt, self.n_steps, k_first, k_last,
+                self.substeps, code, comp.gains, comp.state, comp.model_params, ref_packed,
+                d, self.lim, self.lim, self.cable_code, self.restitution, wref, self.wset,
+                self.hyb, self.every, outs, self._scratch)
+        else:
+            n_rec, ev, k_end = run_python(
+                self._command(ref_packed, k_first), self.model_code, self.y0, self.p, dt,
+                self.n_steps, k_first, k_last, self.substeps, d, self.lim, self.cable_code,
+                self.restitution, wref, self.wset, self.hyb, self.every, outs,
+                self._scratch)
+        self._next = k_last + 1
+        self._over = ev != EVENT_NONE or k_last == self.n_steps
+        return self._result(t, ref_packed, k_first, outs, n_rec, ev, k_end)
+
+    def _rows(self, k_first: int, k_last: int) -> np.ndarray:
+        """The external-input rows of the window: the disturbances' sum on its instants and
+        the next window's first, or one row of zeros held for a calm run."""
+        if not self._streams:
+            return zero_rows(1)
+        t = np.arange(k_first, min(k_last + 1, self.n_steps) + 1) * self.dt
+        rows = zero_rows(t.size)
+        for x, rows_at in zip(self.disturbances, self._streams, strict=True):
+            add = np.asarray(rows_at(t), dtype=float)
+            if add.shape != rows.shape or not np.all(np.isfinite(add)):
+                raise ValueError(f"disturbance {x.name!r}: sample() must give finite rows "
+                                 f"of shape {rows.shape}, got {add.shape}")
+            rows += add
+        return rows
+
+    def _command(self, ref_packed: np.ndarray,
+                 k_first: int) -> Callable[[int, float, np.ndarray], np.ndarray]:
+        """The Python controller's command at instant k of the window."""
+        ctrl = self.controller
+
+        def command(k: int, tk: float, y: np.ndarray) -> np.ndarray:
+            out = ctrl.update(tk, y, ReferenceSample(tk, ref_packed[k - k_first]))
+            real = (out.dtype.kind in "iuf" if isinstance(out, np.ndarray)
+                    else check.is_sequence(out) and all(check.is_number(u) for u in out))
+            Uc = np.asarray(out, dtype=float) if real else None
+            if Uc is None or Uc.shape != (4,):
+                raise ValueError(
+                    f"controller {ctrl.name!r}: update() at t = {tk:g} s returned "
+                    f"{check.show(out)}; it must return 4 real numbers [U1..U4] (N, N m)"
+                )
+            return Uc
+
+        return command
+
+    def _result(self, t: np.ndarray, ref_packed: np.ndarray, k_first: int, outs: tuple,
+                n_rec: int, ev: int, k_end: int) -> SimResult:
+        out_k, out_y, out_Uc, out_Ua, out_T, out_L, out_mode = outs
+        mdl = self.model
+        fill_chart_loads(out_y[:n_rec], out_mode[:n_rec], mdl.params.cable_length,
+                         self.winch is not None, out_L[:n_rec])
+        event = None if ev == EVENT_NONE else event_from_code(int(ev), float(k_end * self.dt))
+        idx = out_k[:n_rec] - k_first
+        head, switch_t, switch_taut = self.hyb
+        n_switch = min(int(head[H_SWITCHES]), SWITCH_LOG)
+        return SimResult(
+            t=t[idx] if self.every > 1 else t[:n_rec],
+            state=out_y[:n_rec],
+            U_cmd=out_Uc[:n_rec],
+            U=out_Ua[:n_rec],
+            tension=out_T[:n_rec],
+            reference=ref_packed[idx] if self.every > 1 else ref_packed[:n_rec],
+            params=mdl.params,
+            model=mdl.name,
+            controller=self.controller.name,
+            dt=self.dt,
+            rest_time=float(self.reference.rest_time),
+            disturbed_until=max((float(x.transient_until) for x in self.disturbances),
+                                default=0.0),
+            event=event,
+            layout=mdl.layout,
+            load=out_L[:n_rec],
+            taut=out_mode[:n_rec] != MODE_SLACK,
+            cable=self.cable,
+            switch_t=switch_t[:n_switch].copy(),
+            switch_taut=switch_taut[:n_switch].astype(bool),
+            slack_time=float(head[H_SLACK_TIME]),
+            slack_phases=int(head[H_PHASES]),
+            switches=int(head[H_SWITCHES]),
+        )
