@@ -26,7 +26,6 @@ from slungload.report.interactive import (
     report_run,
     write_report,
 )
-from slungload.validation import MissingExtra
 
 HOSTILE = "<img src=x onerror=alert(1)></script><script>alert(2)</script>&amp;"
 
@@ -132,17 +131,23 @@ def test_reproductions_page_embeds_its_figures(squares, tmp_path: Path) -> None:
     assert np.allclose(step, 1 / 25)  # a reproduction's page at 25 Hz
 
 
-def test_without_plotly_one_line_says_which_extra(squares, tmp_path: Path,
-                                                  monkeypatch) -> None:
+def test_the_page_needs_no_plotly_package_and_embeds_the_shipped_bundle(
+        squares, tmp_path: Path, monkeypatch) -> None:
+    """plotly.js's gl3d bundle ships with the package, checked against its record (the npm
+    registry's tarball, sha256); the page embeds it whole, with plotly's Python package
+    not importable."""
+    tools = Path(__file__).resolve().parents[1] / "tools"
+    monkeypatch.syspath_prepend(str(tools))
+    import vendor_plotly
+
+    assert vendor_plotly.check() == 0
+    record = json.loads(vendor_plotly.RECORD.read_text(encoding="utf-8"))
+    bundle = vendor_plotly.BUNDLE.read_text(encoding="utf-8")
+    assert f"plotly.js (gl3d - minified) v{record['version']}" in bundle[:200]
     monkeypatch.setitem(sys.modules, "plotly", None)  # an import of it now fails
     monkeypatch.setitem(sys.modules, "plotly.offline", None)
-    with pytest.raises(MissingExtra, match=r'pip install "slungload\[report\]"'):
-        write_report([report_run(squares[0])], tmp_path / "r.html")
-    assert list(tmp_path.iterdir()) == []
-    said: list[str] = []
-    rep = Report(out=tmp_path, log=said.append)
-    rep.save_run("square_mba_none", squares[0])
-    assert write_page(rep) is None and "report.html not written" in said[0]
+    page = write_report([report_run(squares[0])], tmp_path / "r.html").read_text("utf-8")
+    assert bundle.replace("</script", "<\\/script") in page
     assert not (tmp_path / "report.html").exists()
 
 

@@ -26,8 +26,7 @@ def register(sub: argparse._SubParsersAction) -> None:
             "are embedded) with a 3D animation of each run (the quadrotor turned by its "
             "attitude, the cable, the load, the reference and trails; play, pause, a time "
             "slider, a speed), the runs overlaid or side by side, time plots whose cursor "
-            "follows the animation, the metrics table and the runs' parameters. Needs "
-            'slungload[report] (pip install "slungload[report]").'
+            "follows the animation, the metrics table and the runs' parameters."
         ),
     )
     p.add_argument("run_dirs", nargs="+", metavar="RUN_DIR",

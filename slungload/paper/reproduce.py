@@ -26,7 +26,6 @@ from slungload.paper.beyond import section_beyond
 from slungload.paper.study import CONTROLLERS, CSV_EVERY, PRESETS, Report, fmt
 from slungload.report.interactive import write_report
 from slungload.results import SimResult, write_atomic
-from slungload.validation import MissingExtra
 
 __all__ = ["reproduce", "Report", "CSV_EVERY"]
 
@@ -256,18 +255,17 @@ def reproduce(out_dir: str | Path, *, log: Callable[[str], None] = print) -> Pat
         log(f"[{i}/{len(sections)}] {label}; {time.perf_counter() - t0:.0f} s so far, "
             f"{len(sections) - i} section{'s' if len(sections) - i != 1 else ''} after it")
         section(rep)
-    summary = write_summary(rep, time.perf_counter() - t0)  # first: nothing done is lost
-    if write_page(rep) is not None:
-        summary = write_summary(rep, time.perf_counter() - t0, page=True)
-    return summary
+    write_summary(rep, time.perf_counter() - t0)  # first: nothing done is lost
+    write_page(rep)
+    return write_summary(rep, time.perf_counter() - t0, page=True)
 
 
 #: The runs report.html shows at first: the square without and with ZVD (section 3.4).
 FIRST_SHOWN = ("square_mba_none", "square_mba_zvd")
 
 
-def write_page(rep: Report) -> Path | None:
-    """Write ``report.html``: every saved run, and the figures; None without plotly.
+def write_page(rep: Report) -> Path:
+    """Write ``report.html``: every saved run, and the figures.
 
     Parameters
     ----------
@@ -276,23 +274,18 @@ def write_page(rep: Report) -> Path | None:
 
     Returns
     -------
-    Path or None
-        The page, or None if plotly (the ``report`` extra) is missing: a line says so and
-        the rest of the reproduction stands.
+    Path
+        The page.
     """
     path = rep.out / "report.html"
     names = {f.name for f in rep.flights}
     figures = [(p.stem.replace("_", " "), p) for p in rep.files
                if p.suffix == ".png" and p.is_file()]
-    try:
-        write_report(rep.flights, path, title="Reproduction of Sadr, Moosavian and "
-                     "Zarafshan (2014)", description="Every run of slungload reproduce: "
-                     "choose runs with the check boxes; the square without and with ZVD "
-                     "are shown first.", figures=figures,
-                     shown=[n for n in FIRST_SHOWN if n in names] or None)
-    except MissingExtra as exc:
-        rep.log(f"report.html not written: {exc}")
-        return None
+    write_report(rep.flights, path, title="Reproduction of Sadr, Moosavian and "
+                 "Zarafshan (2014)", description="Every run of slungload reproduce: "
+                 "choose runs with the check boxes; the square without and with ZVD "
+                 "are shown first.", figures=figures,
+                 shown=[n for n in FIRST_SHOWN if n in names] or None)
     rep.files.append(path)
     rep.log(f"wrote {path}")
     return path

@@ -1,9 +1,9 @@
 """The interactive report: one self-contained HTML file to watch and compare flights.
 
 ``slungload report RUN_DIR ... --out report.html`` and ``slungload reproduce`` write it with
-:func:`write_report`. The page needs no network: plotly.js (the ``report`` extra,
-``pip install "slungload[report]"``) and the page's own script (``assets/report.js``) are
-embedded, the data as JSON. It holds:
+:func:`write_report`. The page needs no network: plotly.js (its ``gl3d`` partial bundle,
+which ships in ``assets/``: :data:`PLOTLY_BUNDLE`) and the page's own script
+(``assets/report.js``) are embedded, the data as JSON. It holds:
 
 - a 3D view of each flight: the quadrotor's body (its four arms and rotors turned by its
   attitude), the cable, the load, the reference path and both trails, with play, pause, a
@@ -25,6 +25,7 @@ to what a view can show (:data:`DECIMALS`); the files of a run keep the full pre
 from __future__ import annotations
 
 import base64
+import functools
 import html
 import json
 import math
@@ -325,9 +326,14 @@ def _asset(name: str) -> str:
     return resources.files("slungload.report").joinpath("assets", name).read_text("utf-8")
 
 
+#: The plotly.js the page embeds: its gl3d partial bundle (the core, ``scatter`` and the 3D
+#: traces; MIT), shipped in ``assets/`` (``tools/vendor_plotly.py`` fetches and checks it).
+PLOTLY_BUNDLE = "plotly-gl3d.min.js"
+
+
+@functools.cache
 def _plotly_js() -> str:
-    offline = check.require("plotly.offline", "report", "the interactive report")
-    return offline.get_plotlyjs().replace("</script", "<\\/script")
+    return _asset(PLOTLY_BUNDLE).replace("</script", "<\\/script")
 
 
 # ------------------------------------------------------------------ the page
@@ -361,8 +367,6 @@ def report_html(runs: Sequence[ReportRun], *, title: str = "slungload report",
     ------
     ValueError
         For no runs or an unknown view.
-    slungload.validation.MissingExtra
-        Without plotly (the ``report`` extra).
     """
     runs = list(runs)
     if not runs:
@@ -521,8 +525,6 @@ def report_page(runs: Any, *, height: int = 900, **options: Any) -> ReportPage:
     ------
     ValueError
         For a bad run or option.
-    slungload.validation.MissingExtra
-        Without plotly (the ``report`` extra).
     """
     height = check.integer("height", height, 200)
     return ReportPage(report_html(_as_runs(runs), **options), height)
@@ -552,8 +554,6 @@ def write_report(runs: Sequence[ReportRun | SimResult | str | os.PathLike],
     ------
     ValueError
         For a bad run, option or path (one line naming it).
-    slungload.validation.MissingExtra
-        Without plotly (the ``report`` extra).
     """
     out = check_page_path(out)
     return ReportPage(report_html(_as_runs(runs), **options)).save(out)
