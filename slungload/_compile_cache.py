@@ -24,7 +24,7 @@ import shutil
 import time
 from pathlib import Path
 
-__all__ = ["configure", "compiled_sources", "KEEP"]
+__all__ = ["configure", "compiled_sources", "compiled_before", "KEEP"]
 
 #: Cache folders kept besides the current one's predecessors: the newest this many.
 KEEP = 4
@@ -139,3 +139,19 @@ def configure() -> Path:
         pass
     _prune(parent, folder)
     return folder
+
+
+def compiled_before() -> bool:
+    """Whether the simulator's loop is in the cache folder already (a run starts at once).
+
+    Returns
+    -------
+    bool
+        True if the folder :func:`configure` chose holds numba's index of the compiled
+        closed loop (``loop.run_compiled``); False before the first flight of these
+        sources, which then compiles first (a minute or more).
+    """
+    folder = os.environ.get("SLUNGLOAD_CACHE_FOLDER")
+    if not folder:
+        return False
+    return any(Path(folder).glob("*/loop.run_compiled-*.nbi"))

@@ -91,6 +91,7 @@ class MetricsAccumulator:
         self._reach = _LastCrossing()
         self._unsettled = _LastCrossing()
         self._last: Any = None
+        self._t_end: float | None = None  # the last sample's time (s)
 
     def add(self, piece: Any) -> MetricsAccumulator:
         """Take the next piece of the run.
@@ -116,6 +117,7 @@ class MetricsAccumulator:
         if not t.size:
             return self
         self.n += t.size
+        self._t_end = float(t[-1])
         below = piece.ref_pos.copy()
         below[:, 2] -= piece.params.cable_length
         U = piece.U
@@ -160,7 +162,7 @@ class MetricsAccumulator:
         if last is None:
             raise ValueError("metrics: no samples were given (add() a piece of the run first)")
         n, sums, mx = self.n, self._sums, self._max
-        t_end = float(last.t[-1]) if last.t.size else None
+        t_end = self._t_end  # a last piece may hold no sample (an event at its start)
         windows = {}
         for name, start in (("rest", last.rest_time),
                             ("settled", last.rest_time + self.settle_time)):

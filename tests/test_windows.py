@@ -285,6 +285,7 @@ def test_progress_lines_count_simulated_seconds():
         bar.update(flown)
     bar.close()
     lines = out.getvalue().splitlines()
+    assert len(lines) == 3  # the end is not said twice
     assert lines[0].startswith("run: 25/100 s simulated (25 %), ")
     assert lines[-1].startswith("run: 100/100 s simulated (100 %), ") and "0 s left" in lines[-1]
     quiet = io.StringIO()
@@ -332,3 +333,104 @@ def test_a_long_run_keeps_memory_flat(tmp_path):
     assert peaks["1000"] - peaks["100"] < 40.0, peaks
     rows = read_run(tmp_path / "1000").columns["t"].size
     assert rows == 100_001  # 100 Hz, and the last sample
+
+
+def test_a_first_flight_says_it_compiles_first(tmp_path, capsys, monkeypatch):
+    sl.simulate(None, "mba", None, 0.1)  # the loop is compiled, so cached, by now
+    from slungload._compile_cache import compiled_before
+
+    assert compiled_before()
+    empty = tmp_path / "cache"
+    empty.mkdir()
+    monkeypatch.setenv("SLUNGLOAD_CACHE_FOLDER", str(empty))
+    assert not compiled_before()  # what a fresh install sees
+    notice = "compiling the simulator for this version of the code"
+    assert main(["run", "hover", "--duration", "1", "--out", str(tmp_path / "a")]) == 0
+    assert notice in capsys.readouterr().err
+    assert main(["run", "hover", "--duration", "1", "--out", str(tmp_path / "b"),
+                 "--quiet"]) == 0
+    assert notice not in capsys.readouterr().err
+    monkeypatch.undo()
+    assert main(["run", "hover", "--duration", "1", "--out", str(tmp_path / "c")]) == 0
+    assert notice not in capsys.readouterr().err
+
+
+def test_metrics_of_windows_whose_last_holds_no_sample():
+    """The taut cable goes slack at a window's first instant, before it is recorded: the
+    last window holds no sample, and the metrics are still the whole run's."""
+    kw = dict(controller="pid", gains="paper", cable="taut", duration=3.0)
+    whole = sl.run_scenario("linear", **kw)
+    assert whole.event is not None and whole.event.name == "slack_cable"
+    k_event = round(whole.event.time / 1e-3)
+    flight, _ = scenario_flight("linear", **kw)
+    pieces = list(flight.windows(k_event))
+    assert pieces[-1].t.size == 0 and pieces[-1].event is not None
+    m, expected = MetricsAccumulator(), whole.metrics()
+    for piece in pieces:
+        m.add(piece)
+    got = m.result()
+    for key, value in expected.items():
+        assert got[key] == (pytest.approx(value, rel=1e-12) if key in RMS else value), key
+
+
+def test_cli_run_ending_on_an_event_at_a_windows_start_exits_1(tmp_path, capsys,
+                                                                monkeypatch):
+    whole = sl.run_scenario("linear", controller="pid", gains="paper", cable="taut")
+    k_event = round(whole.event.time / 1e-3)
+    monkeypatch.setattr(cli_run, "WHOLE", 100)
+    monkeypatch.setattr(cli_run, "WINDOW", k_event)
+    out = tmp_path / "run"
+    assert main(["run", "linear", "--controller", "pid", "--gains", "paper", "--cable",
+                 "taut", "--out", str(out), "--quiet"]) == 1
+    said = capsys.readouterr()
+    assert "(slack_cable), last sample at 0.731 s" in said.out
+    assert "event: stopped at t = 0.732 s" in said.err
+    got = json.loads((out / "metrics.json").read_text())
+    assert got["event"]["name"] == "slack_cable"
+    assert got["duration_s"] == whole.metrics()["duration_s"]
+
+
+class _Escape(sl.trajectories.Hover):
+    """Hovers at the origin, then leaves the flat world at 2.5 s."""
+
+    def _evaluate(self, t):
+        ref = super()._evaluate(t)
+        ref.pos[t > 2.5, 0] = 2e6  # m
+        return ref
+
+
+def test_a_reference_leaving_the_world_late_is_refused_before_the_first_window():
+    flight = prepare_flight(controller="mba", reference=_Escape(position=(0.0, 0.0, 2.0)),
+                            duration=4.0)
+    windows = flight.windows(1000)
+    with pytest.raises(ValueError, match=r"reference: the position .* at t = 2.501 s"):
+        next(windows)
+
+
+_TERM = """
+import sys
+from slungload.cli.main import main
+sys.exit(main(["run", "hover", "--duration", "20000", "--out", sys.argv[1], "--quiet",
+               "--format", sys.argv[2]]))
+"""
+
+
+@pytest.mark.parametrize("fmt", ["csv", "npz"])
+def test_a_terminated_run_leaves_nothing_half_written(tmp_path, fmt):
+    """SIGTERM (kill) in the middle of a long flight: exit 143, and the folder the run
+    made is gone with its temporary files."""
+    import signal
+    import time
+
+    out = tmp_path / "new" / "run"
+    proc = subprocess.Popen([sys.executable, "-c", _TERM, str(out), fmt],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 120.0
+    while not (out.is_dir() and any(out.iterdir())) and time.monotonic() < deadline:
+        time.sleep(0.05)  # the run is writing its temporary file
+    assert out.is_dir() and proc.poll() is None
+    time.sleep(0.5)
+    proc.send_signal(signal.SIGTERM)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 143, err
+    assert not (tmp_path / "new").exists()

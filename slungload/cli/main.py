@@ -14,7 +14,9 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import signal
 import sys
+import threading
 
 from slungload.validation import MissingExtra
 
@@ -84,8 +86,13 @@ def main(argv: list[str] | None = None) -> int:
     """
     parser = build_parser()
     args = parser.parse_args(argv)
+    previous = None
+    if threading.current_thread() is threading.main_thread():
+        previous = signal.signal(signal.SIGTERM, _terminated)  # unwind, as Ctrl-C does
     try:
         return int(args.func(args) or 0)
+    except Terminated:
+        return 128 + signal.SIGTERM
     except (ValueError, OSError, MissingExtra) as exc:
         msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
         if len(msg) > MAX_MESSAGE:  # a safety net: the checks cut what they echo already
@@ -94,6 +101,18 @@ def main(argv: list[str] | None = None) -> int:
         return EXIT_BAD_INPUT
     except KeyboardInterrupt:
         return 130
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
+
+
+class Terminated(SystemExit):
+    """SIGTERM arrived: raised where the command was, so that what it was writing is
+    removed on the way out (a ``kill`` leaves no half-written file, as Ctrl-C does not)."""
+
+
+def _terminated(signum: int, frame: object) -> None:
+    raise Terminated(128 + signum)
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -6,6 +6,8 @@ simulated seconds; anywhere else (a log, a pipe) one line every :data:`INTERVAL`
 and one at the end::
 
     run: 1200/5000 s simulated (24 %), 310x real time, 12 s left
+
+(the rate counts the wall time since the flight began, a first compilation included).
 """
 
 from __future__ import annotations
@@ -56,6 +58,7 @@ class FlightProgress:
         self._enabled = enabled
         self._t0 = time.monotonic()
         self._last = -float("inf")
+        self._said: float | None = None  # how far the last line said
         self._bar: Any = None
         self._tty = enabled and getattr(self._stream, "isatty", lambda: False)()
 
@@ -88,18 +91,19 @@ class FlightProgress:
 
     def _line(self, now: float) -> None:
         self._last = now
+        self._said = self.flown
         self.lines += 1
         wall = max(now - self._t0, 1e-9)
         rate = self.flown / wall
         left = f"{(self.duration - self.flown) / rate:.0f} s left" if rate > 0 else "- s left"
         pct = 100.0 * self.flown / self.duration
         print(f"{self.label}: {self.flown:.0f}/{self.duration:.0f} s simulated ({pct:.0f} %), "
-              f"{rate:.0f}x real time, {left}", file=self._stream, flush=True)
+              f"{rate:.3g}x real time, {left}", file=self._stream, flush=True)
 
     def close(self) -> None:
         """End the bar, or write the last line if any was written."""
         if self._bar is not None:
             self._bar.close()
             self._bar = None
-        elif self.lines:
+        elif self.lines and self._said != self.flown:  # the end, unless just said
             self._line(time.monotonic())

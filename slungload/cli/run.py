@@ -13,6 +13,7 @@ import sys
 from pathlib import Path
 
 from slungload import validation as check
+from slungload._compile_cache import compiled_before
 from slungload.cli.options import as_option, loose
 from slungload.cli.progress import FlightProgress
 from slungload.control.registry import controller_class
@@ -80,10 +81,10 @@ def register(sub: argparse._SubParsersAction) -> None:
             "time in s, positions in m, angles in rad, swing in deg, tension in N, inputs "
             "in N and N m, rotor speeds in rad/s), DIR/columns.json (every column's name, "
             "unit and meaning, in order) and DIR/metrics.json (computed from the flight at "
-            "its full control rate). A flight longer than 60 s is flown and written window "
-            "after window, in flat memory, and one that takes more than 2 s shows its "
-            "progress on stderr. The default DIR is out/NAME: the scenario (a TOML "
-            "file's name without .toml), the "
+            "its full control rate). A flight of more than 60,000 control periods (60 s "
+            "at 1 kHz) is flown and written window after window, in flat memory, showing "
+            "its progress on stderr once it has taken 2 s. The default DIR is out/NAME: "
+            "the scenario (a TOML file's name without .toml), the "
             "controller, the shaper (given or the scenario's) unless none, then each "
             "flight option given on the command line in alphabetical order (cable, "
             "cable-length, duration, gains, model, restitution, shaper-tuning), a number "
@@ -142,8 +143,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--out", default=None, metavar="DIR",
                    help="output folder (default out/NAME, named as above)")
     p.add_argument("--quiet", action="store_true",
-                   help="no progress (shown on stderr for a flight that takes more than "
-                        "2 s: a bar on a terminal, a line every 10 s otherwise)")
+                   help="no progress and no notice of a first compilation (shown on "
+                        "stderr for a flight flown in windows once it has taken 2 s: a bar "
+                        "on a terminal, a line every 10 s otherwise)")
     p.add_argument("--force", action="store_true",
                    help="replace the run that the default folder out/NAME already holds "
                         "(its trajectory file of any format, columns.json, metrics.json); "
@@ -194,14 +196,18 @@ def run(args: argparse.Namespace) -> int:
         controller_params=cparams, gains=gains, duration=args.duration, model=args.model,
         shaper_tuning=args.shaper_tuning or "pendulum", cable=args.cable,
         restitution=args.restitution)
+    if not args.quiet and not compiled_before():
+        print("slungload: compiling the simulator for this version of the code (once; a "
+              "few minutes on a small machine), then flying", file=sys.stderr, flush=True)
     # flown window after window: the files and the metrics grow with it, memory stays flat
     acc = MetricsAccumulator()
     progress = FlightProgress(flight.duration, enabled=not args.quiet)
     with RunWriter(out, flight.model.layout, fmt, every) as writer:
-        for piece in flight.windows(flight.n_steps + 1 if flight.n_steps < WHOLE else WINDOW):
+        for piece in flight.windows(flight.n_steps + 1 if flight.n_steps <= WHOLE else WINDOW):
             acc.add(piece)
             writer.add(piece)
-            progress.update(piece.t[-1] if piece.t.size else 0.0)
+            if piece.t.size:
+                progress.update(piece.t[-1])
         progress.close()
         metrics = acc.result()
         for key in ("scenario", "shaper", "gains", "shaper_tuning", "identified_swing_mode",

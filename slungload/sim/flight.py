@@ -44,6 +44,15 @@ def _bytes_needed(n_steps: int, n_out: int, n_state: int) -> float:
     return 8.0 * ((n_steps + 1) * 13 + n_out * (n_state + 16.125) + 1.125 * SWITCH_LOG)
 
 
+def _check_positions(t: np.ndarray, pos: np.ndarray) -> None:
+    """Refuse a reference that leaves the flat, local world the model is."""
+    far = np.flatnonzero(~(np.abs(pos) <= MAX_POSITION).all(axis=1))
+    if far.size:
+        raise ValueError(f"reference: the position {check.show(pos[far[0]])} m at t = "
+                         f"{t[far[0]]:g} s is beyond {MAX_POSITION:g} m from the origin on "
+                         "an axis (the model is a flat, local world)")
+
+
 @dataclass
 class Flight:
     """A run whose inputs are checked, ready to fly (made by
@@ -162,12 +171,21 @@ class Flight:
 
         Raises
         ------
+        ValueError
+            Before the first window, for a reference that leaves the flat world
+            (:data:`~slungload.sim.limits.MAX_POSITION`) anywhere in the run; during
+            the flight, for a disturbance whose rows of a window are not finite (what
+            was flown before is yielded already).
         RuntimeError
             If the flight was already flown (a Flight is flown once).
         """
         size = check.integer("size", size, 1)
         if self._next:
             raise RuntimeError("this flight was already flown: prepare another")
+        if size <= self.n_steps:  # the whole reference checked before the first window
+            for k in range(0, self.n_steps + 1, size):
+                t = np.arange(k, min(k + size, self.n_steps + 1)) * self.dt
+                _check_positions(t, self.reference.evaluate(t).pos)
         while not self._over:
             k_first = self._next
             k_last = min(k_first + size - 1, self.n_steps)
@@ -181,11 +199,7 @@ class Flight:
         t = np.arange(k_first, k_last + 1) * dt
         ref = self.reference.evaluate(t)
         ref_packed = np.ascontiguousarray(ref.packed())
-        far = np.flatnonzero(~(np.abs(ref.pos) <= MAX_POSITION).all(axis=1))
-        if far.size:
-            raise ValueError(f"reference: the position {check.show(ref.pos[far[0]])} m at "
-                             f"t = {t[far[0]]:g} s is beyond {MAX_POSITION:g} m from the "
-                             "origin on an axis (the model is a flat, local world)")
+        _check_positions(t, ref.pos)
         d = self._rows(k_first, k_last)
         wref = (np.ascontiguousarray(self.winch.sample(t)) if self.winch is not None
                 else np.zeros((1, 3)))
