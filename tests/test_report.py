@@ -199,6 +199,21 @@ def test_report_command_writes_the_runs(run_dirs, tmp_path: Path, capsys) -> Non
     assert rc == 0 and _data(out.read_text(encoding="utf-8"))["view"] == "side"
 
 
+def test_report_command_thins_a_long_flight_with_rate(run_dirs, tmp_path: Path,
+                                                      capsys) -> None:
+    out = tmp_path / "r.html"
+    rc, so, err = cli(["report", str(run_dirs[0]), "--out", str(out), "--rate", "10"], capsys)
+    assert rc == 0, err
+    t = np.asarray(_data(out.read_text(encoding="utf-8"))["runs"][0]["series"]["t"])
+    np.testing.assert_allclose(t, np.arange(81) * 0.1, atol=1e-9)  # every tenth, the last
+    for bad, needle in (("0", "must be > 0 (Hz)"), ("-5", "must be > 0 (Hz)"),
+                        ("nan", "must be a finite number (Hz)")):
+        rc, so, err = cli(["report", str(run_dirs[0]), "--out", str(tmp_path / "b.html"),
+                           "--rate", bad], capsys)
+        assert_one_error_line(rc, so, err, "--rate", needle)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["r.html"]
+
+
 @pytest.mark.parametrize("case", ["missing_run", "file_as_run", "folder_out", "txt_out",
                                   "no_parent"])
 def test_report_command_refuses_bad_input(case, run_dirs, tmp_path: Path, capsys) -> None:

@@ -434,3 +434,12 @@ def test_a_terminated_run_leaves_nothing_half_written(tmp_path, fmt):
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 143, err
     assert not (tmp_path / "new").exists()
+
+
+def test_the_summary_line_names_the_shaper(tmp_path, capsys):
+    assert main(["run", "square", "--duration", "2", "--shaper", "zvd", "--out",
+                 str(tmp_path / "z"), "--quiet"]) == 0
+    assert capsys.readouterr().out.startswith("square / mba / zvd: 2.000 s simulated")
+    assert main(["run", "square", "--duration", "2", "--out", str(tmp_path / "n"),
+                 "--quiet"]) == 0
+    assert capsys.readouterr().out.startswith("square / mba: 2.000 s simulated")

@@ -4,8 +4,15 @@ from __future__ import annotations
 
 import argparse
 
+from slungload import validation as check
 from slungload.cli.options import refuse_to_replace
-from slungload.report.interactive import VIEWS, check_page_path, report_run, write_report
+from slungload.report.interactive import (
+    DISPLAY_RATE,
+    VIEWS,
+    check_page_path,
+    report_run,
+    write_report,
+)
 
 __all__ = ["register", "run_command"]
 
@@ -34,6 +41,12 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--out", required=True, metavar="FILE", help="the page: NAME.html")
     p.add_argument("--force", action="store_true", help="replace FILE if it exists")
     p.add_argument("--title", default="slungload report", help="the page's title")
+    p.add_argument("--rate", type=float, default=DISPLAY_RATE, metavar="HZ",
+                   help=f"samples per second on the page (default {DISPLAY_RATE:g} Hz, or "
+                        "the files' own rate if lower): every k-th sample of the files, k "
+                        "the nearest whole number, and the last. At 100 Hz a run takes "
+                        "about 0.8 MB of the page per minute of flight: lower it for long "
+                        "flights")
     p.add_argument("--view", choices=VIEWS, default="overlay",
                    help="several runs overlaid in one 3D scene (default) or side by side; "
                         "the page can switch")
@@ -55,7 +68,9 @@ def run_command(args: argparse.Namespace) -> int:
     """
     out = check_page_path(args.out)
     refuse_to_replace(out, args.force)
-    runs = [report_run(folder) for folder in args.run_dirs]  # every folder read before writing
+    rate = check.positive("--rate", args.rate, "Hz")
+    runs = [report_run(folder, rate=rate)  # every folder read before writing
+            for folder in args.run_dirs]
     write_report(runs, out, title=args.title, view=args.view)
     print(f"wrote {out} ({len(runs)} run{'s' if len(runs) != 1 else ''})")
     return 0

@@ -237,7 +237,8 @@ def summary_line(metrics: dict, out: Path) -> str:
     Returns
     -------
     str
-        ``SCENARIO / CONTROLLER: ... -> OUT``.
+        ``SCENARIO / CONTROLLER: ... -> OUT``, ``SCENARIO / CONTROLLER / SHAPER: ...`` for
+        a shaped run.
     """
     ev = metrics["event"]
     span = (f"{metrics['duration_s']:.3f} s simulated" if ev is None else
@@ -246,7 +247,9 @@ def summary_line(metrics: dict, out: Path) -> str:
     slack = (f", cable slack {metrics['slack_time_s']:.3g} s in {metrics['slack_phases']} "
              f"phase{'s' if metrics['slack_phases'] != 1 else ''}"
              if metrics.get("slack_phases") else "")
-    return (f"{metrics['scenario']} / {metrics['controller']}: {span}, "
+    shaper = metrics.get("shaper")
+    kind = f" / {shaper['kind']}" if isinstance(shaper, dict) and shaper.get("kind") else ""
+    return (f"{metrics['scenario']} / {metrics['controller']}{kind}: {span}, "
             f"RMS position error {_fmt(metrics['rms_position_error_m'], '.4g', ' m')}, "
             f"max swing {_fmt(metrics['max_swing_deg'], unit=' deg')}, "
             f"residual swing {_fmt(metrics['residual_swing_deg'], unit=' deg')}{slack} "
