@@ -108,7 +108,8 @@ def main(argv: list[str] | None = None) -> int:
 
 class Terminated(SystemExit):
     """SIGTERM arrived: raised where the command was, so that what it was writing is
-    removed on the way out (a ``kill`` leaves no half-written file, as Ctrl-C does not)."""
+    removed on the way out; a ``kill``, like Ctrl-C, leaves no half-written file (exit
+    status 143)."""
 
 
 def _terminated(signum: int, frame: object) -> None:
