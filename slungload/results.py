@@ -37,16 +37,19 @@ from slungload.rotors import rotor_speeds_of_rows
 from slungload.trajectories.base import R_ACC, R_POS, R_VEL, R_YAW
 
 __all__ = ["SimResult", "Event", "event_from_code", "write_atomic", "write_files", "check_folder",
+           "make_folder", "remove_made_folders",
            "replace_atomically",
            "EVENT_NONE",
            "CSV_COLUMNS", "csv_columns", "trajectory_columns", "TRAJECTORY_TAIL",
            "sample_rows", "slack_spans", "csv_header", "write_csv_rows", "CSV_NUMBER",
+           "TABLE_CHUNK",
            "METRIC_KINDS", "SETTLED_SWING_DEG"]
 
 #: How trajectory.csv prints a number.
 CSV_NUMBER = "%.10g"
-#: Rows of trajectory.csv formatted at a time (bounds the memory a long run's file needs).
-_CSV_CHUNK = 100_000
+#: Rows of the trajectory's table made and written at a time (bounds the memory a long
+#: run's file needs).
+TABLE_CHUNK = 100_000
 
 #: The columns of a run's trajectory file after the state's, in order, as
 #: ``(name, unit, description)``: the one list of them (:func:`trajectory_columns`,
@@ -351,12 +354,7 @@ def write_files(out_dir: str | os.PathLike,
         folder; the message names it. (A writer's own error propagates.)
     """
     out = check_folder(out_dir, writers)
-    created = [p for p in (out, *out.parents) if not p.exists()]
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise ValueError(f"output folder {check.show(str(out), 240)}: cannot create it "
-                         f"({exc.strerror})") from None
+    created = make_folder(out)
     temps: dict[str, Path] = {}
     try:
         for name, write in writers.items():
@@ -371,13 +369,53 @@ def write_files(out_dir: str | os.PathLike,
         for tmp in temps.values():
             if tmp.exists():
                 tmp.unlink()
-        for p in created:  # innermost first
-            try:
-                p.rmdir()
-            except OSError:
-                break
+        remove_made_folders(created)
         raise
     return [out / name for name in writers]
+
+
+def make_folder(out: Path) -> list[Path]:
+    """Create a folder with its parents, saying which of them it made.
+
+    Parameters
+    ----------
+    out : Path
+        The folder.
+
+    Returns
+    -------
+    list of Path
+        The folders that did not exist and were made, innermost first (for
+        :func:`remove_made_folders`).
+
+    Raises
+    ------
+    ValueError
+        If it cannot be created; the message names it.
+    """
+    created = [p for p in (out, *out.parents) if not p.exists()]
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise ValueError(f"output folder {check.show(str(out), 240)}: cannot create it "
+                         f"({exc.strerror})") from None
+    return created
+
+
+def remove_made_folders(created: list[Path]) -> None:
+    """Remove the folders :func:`make_folder` made, innermost first, as far as they are
+    empty.
+
+    Parameters
+    ----------
+    created : list of Path
+        What :func:`make_folder` returned.
+    """
+    for p in created:
+        try:
+            p.rmdir()
+        except OSError:
+            break
 
 
 def _umask() -> int:
@@ -688,8 +726,8 @@ class SimResult:
             with open(tmp, "w", encoding="utf-8", newline="\n") as fh:
                 fh.write(csv_header(self.layout))
                 rows = sample_rows(self.t.size, every)
-                for start in range(0, rows.size, _CSV_CHUNK):  # memory stays flat
-                    write_csv_rows(fh, self.table(rows[start:start + _CSV_CHUNK]))
+                for start in range(0, rows.size, TABLE_CHUNK):  # memory stays flat
+                    write_csv_rows(fh, self.table(rows[start:start + TABLE_CHUNK]))
         replace_atomically(path, write)
 
     def metrics_json(self, **kwargs: float) -> str:

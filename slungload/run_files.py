@@ -39,12 +39,14 @@ import numpy as np
 from slungload import validation as check
 from slungload.models.state import StateLayout
 from slungload.results import (
+    TABLE_CHUNK,
     SimResult,
     check_folder,
     csv_header,
+    make_folder,
+    remove_made_folders,
     replace_atomically,
     trajectory_columns,
-    write_atomic,
     write_csv_rows,
     write_files,
 )
@@ -72,7 +74,6 @@ _EXTRA = "sweep"  # the extra that brings pyarrow
 #: parquet`` peaked at 303 MB resident for 60 s and 318 MB for 5000 s (pyarrow's own
 #: libraries take about 90 MB of it); with groups of 65,536 rows at 384 MB.
 ROW_GROUP = 8_192
-_CHUNK = 100_000  # rows of the table made at a time
 
 
 @dataclass(frozen=True)
@@ -245,8 +246,8 @@ class TrajectoryStream:
         first = (-self.samples) % self.every  # the piece's first sample that is kept
         keep = np.arange(min(first, m), m, min(self.every, m), dtype=np.int64)
         self._held = None  # this piece shows that a held sample was not the run's last
-        for start in range(0, keep.size, _CHUNK):  # the memory of a chunk of rows
-            self._write(piece.table(keep[start:start + _CHUNK]))
+        for start in range(0, keep.size, TABLE_CHUNK):  # the memory of a chunk of rows
+            self._write(piece.table(keep[start:start + TABLE_CHUNK]))
         if not keep.size or keep[-1] != m - 1:
             self._held = piece.table(np.array([m - 1]))
         self.samples += m
@@ -286,8 +287,7 @@ class TrajectoryStream:
                 data = np.concatenate(self._buffer)
                 whole = data.shape[0] - data.shape[0] % ROW_GROUP
                 for start in range(0, whole, ROW_GROUP):  # groups of ROW_GROUP rows
-                    self._buffer = [data[start:start + ROW_GROUP]]
-                    self._flush()
+                    self._group(data[start:start + ROW_GROUP])
                 self._buffer = [data[whole:].copy()]  # the rest waits for the next rows
                 self._buffered = data.shape[0] - whole
         else:
@@ -296,10 +296,13 @@ class TrajectoryStream:
                     fh.write(np.ascontiguousarray(rows[:, i], dtype="<f8").tobytes())
 
     def _flush(self) -> None:
-        data = np.concatenate(self._buffer) if self._buffer else np.empty((0, 0))
+        """The rows left in the buffer, as the last row group."""
+        if self._buffered:
+            self._group(np.concatenate(self._buffer))
         self._buffer, self._buffered = [], 0
-        if not data.shape[0]:
-            return
+
+    def _group(self, data: np.ndarray) -> None:
+        """One Parquet row group of these rows."""
         pa = check.require("pyarrow", _EXTRA, "--format parquet")
         self._fh.write_table(pa.Table.from_arrays(
             [pa.array(data[:, i], type=pa.float64()) for i in range(len(self.columns))],
@@ -409,12 +412,7 @@ class RunWriter:
         self.name = TRAJECTORY_FILES[self.fmt]
         self.out = check_folder(out_dir, RUN_FILES)
         self.layout = layout
-        self._created = [p for p in (self.out, *self.out.parents) if not p.exists()]
-        try:
-            self.out.mkdir(parents=True, exist_ok=True)
-        except OSError as exc:
-            raise ValueError(f"output folder {check.show(str(self.out), 240)}: cannot create "
-                             f"it ({exc.strerror})") from None
+        self._created = make_folder(self.out)
         self._stream: TrajectoryStream | None = None
         fd, tmp = tempfile.mkstemp(dir=self.out, prefix=".tmp-", suffix=f"-{self.name}")
         os.close(fd)
@@ -451,10 +449,11 @@ class RunWriter:
         """
         self._stream.close()
         cols = columns_json(self.layout)
-        written = write_files(self.out, {
+        written = write_files(self.out, {  # each writer is given write_files' own temporary
             self.name: lambda path: os.replace(self._tmp, path),
-            COLUMNS_FILE: lambda path: write_atomic(path, cols),
-            METRICS_FILE: lambda path: write_atomic(path, metrics_text),
+            COLUMNS_FILE: lambda path: path.write_text(cols, encoding="utf-8", newline="\n"),
+            METRICS_FILE: lambda path: path.write_text(metrics_text, encoding="utf-8",
+                                                       newline="\n"),
         })
         self._done = True
         for other in TRAJECTORY_FILES.values():
@@ -469,11 +468,7 @@ class RunWriter:
             self._stream.discard()
         if self._tmp.exists():
             self._tmp.unlink()
-        for p in self._created:  # innermost first
-            try:
-                p.rmdir()
-            except OSError:
-                break
+        remove_made_folders(self._created)
 
     def __enter__(self) -> RunWriter:
         return self
