@@ -35,6 +35,14 @@ SETTLED_SWING_DEG = 1.0
 _EPS = 1e-12  # s: instants this close to a window's start count as inside it
 
 
+def _row_squares(a: np.ndarray) -> np.ndarray:
+    """The sum of squares of each row of three, ``(a0**2 + a1**2) + a2**2``: numpy's
+    ``np.sum(a**2, axis=1)`` (and ``np.linalg.norm(a, axis=1)**2`` before its root) bit
+    for bit, for numpy adds a row of three in order, but without its slow pass over
+    short rows."""
+    return a[:, 0] * a[:, 0] + a[:, 1] * a[:, 1] + a[:, 2] * a[:, 2]
+
+
 class _LastCrossing:
     """The instant after the last sample where a condition held (see the module)."""
 
@@ -109,7 +117,7 @@ class MetricsAccumulator:
             Itself.
         """
         t = piece.t
-        err = np.linalg.norm(piece.position_error, axis=1)
+        err = np.sqrt(_row_squares(piece.position_error))
         sw = piece.swing_deg
         phi, theta = piece.state[:, PHI], piece.state[:, THETA]
         tilt = np.degrees(np.arccos(np.clip(np.cos(phi) * np.cos(theta), -1.0, 1.0)))
@@ -124,9 +132,9 @@ class MetricsAccumulator:
         sums = self._sums
         sums["err"] += np.sum(err**2)
         sums["swing"] += np.sum(sw**2)
-        sums["load"] += np.sum(np.sum((piece.load_position - below) ** 2, axis=1))
+        sums["load"] += np.sum(_row_squares(piece.load_position - below))
         sums["thrust"] += np.sum((U[:, 0] - piece.params.hover_thrust) ** 2)
-        sums["torque"] += np.sum(np.sum(U[:, 1:] ** 2, axis=1))
+        sums["torque"] += np.sum(_row_squares(U[:, 1:]))
         mx = self._max
         mx["err"] = np.maximum(mx["err"], err.max())  # np.maximum keeps a NaN, as max() does
         mx["swing"] = np.maximum(mx["swing"], sw.max())

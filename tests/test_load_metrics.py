@@ -108,3 +108,19 @@ def test_the_control_effort_is_the_rms_departure_from_hover() -> None:
     flown = sl.simulate(P, [P.hover_thrust + 0.2, 0.0, 0.0, 0.0], duration=1.0)
     assert flown.metrics()["rms_thrust_change_N"] == pytest.approx(0.2, rel=1e-9)
     assert flown.metrics()["rms_torque_Nm"] == pytest.approx(0.0, abs=1e-12)
+
+
+def test_row_squares_are_numpys_sums_bit_for_bit() -> None:
+    """The metrics' sum of squares per row of three is numpy's np.sum(a**2, axis=1) and
+    np.linalg.norm(a, axis=1) squared, bit for bit, over twenty orders of magnitude: the
+    metrics of a run are what they were with numpy's reductions."""
+    from slungload.metrics import _row_squares
+
+    rng = np.random.default_rng(7)
+    a = rng.standard_normal((100_000, 3)) * 10.0 ** rng.uniform(-10, 10, (100_000, 1))
+    a[:10] = 0.0
+    a[10:20, 1] = -0.0
+    assert np.array_equal(_row_squares(a), np.sum(a**2, axis=1))
+    assert np.array_equal(np.sqrt(_row_squares(a)), np.linalg.norm(a, axis=1))
+    U = rng.standard_normal((1000, 4))
+    assert np.array_equal(_row_squares(U[:, 1:]), np.sum(U[:, 1:] ** 2, axis=1))

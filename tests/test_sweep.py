@@ -14,6 +14,7 @@ from pathlib import Path
 import pytest
 
 import slungload as sl
+from slungload.shaping.registry import design_from_spec
 from slungload.sweep import (
     RunSpec,
     SweepError,
@@ -135,3 +136,26 @@ def test_spec_from_a_toml_file(tmp_path: Path) -> None:
     bad.write_text("[sweep\n", encoding="utf-8")
     with pytest.raises(SweepError, match="malformed TOML"):
         load_study(bad)
+
+
+@pytest.mark.parametrize("values", [
+    (("params.m_load", 0.25),),
+    (("shaper.kind", "zvd"), ("params.cable_length", 0.8)),
+    (("shaper.kind", "ei"), ("shaper.design_cable_length", 1.3)),
+])
+def test_a_study_run_is_run_scenario_float_for_float(values: tuple) -> None:
+    """The runs of a process share the scenario's remembered samples: the row is still
+    the metrics of the same flight flown on its own by run_scenario, bit for bit, run
+    after run (the second run takes the samples the first one made)."""
+    v = dict(values)
+    p = sl.Params.sadr2014().replace(**{k[len("params."):]: x for k, x in v.items()
+                                        if k.startswith("params.")})
+    shaper = v.get("shaper.kind")
+    if "shaper.design_cable_length" in v:
+        shaper = design_from_spec(shaper, cable_length=v["shaper.design_cable_length"])
+    want = sl.run_scenario("line_curve_line", shaper=shaper, params=p).metrics()
+    want.pop("event")
+    for run_id in (0, 1):
+        row = run_one(RunSpec("line_curve_line", values, 0, run_id))
+        assert row["error"] is None
+        assert {k: row[k] for k in want} == want

@@ -521,3 +521,29 @@ def test_template_meets_the_contract() -> None:
         with pytest.raises(TrajectoryError, match=name) as info:
             StraightMove(**kwargs)
         assert "\n" not in str(info.value)
+
+
+def test_a_remembered_trajectory_gives_the_same_samples_read_only() -> None:
+    """Remembered: the wrapped trajectory's samples float for float, kept for the same
+    times (the same object back), read-only, the last KEEP samplings only; the wrapped
+    one's attributes read through it."""
+    from slungload.trajectories import Square
+    from slungload.trajectories.memo import KEEP, Remembered
+
+    inner = Square()
+    memo = Remembered(inner)
+    t = np.arange(0, 39001) * 1e-3
+    got, want = memo.evaluate(t), inner.evaluate(t)
+    for name in ("t", "pos", "vel", "acc", "yaw", "yaw_rate", "yaw_acc"):
+        assert np.array_equal(getattr(got, name), getattr(want, name))
+        assert not getattr(got, name).flags.writeable
+    assert np.array_equal(got.packed(), want.packed())
+    assert memo.evaluate(t.copy()) is got  # the same times, not the same array
+    assert memo.evaluate(t + 1e-3) is not got
+    for i in range(KEEP):
+        memo.evaluate(t - i - 1.0)
+    assert memo.evaluate(t) is not got  # pushed out by KEEP later samplings
+    assert memo.rest_time == inner.rest_time and memo.speed == inner.speed
+    assert repr(memo) == repr(inner)
+    with pytest.raises(TypeError, match="inner: expected a Trajectory"):
+        Remembered("square")

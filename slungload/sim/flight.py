@@ -46,6 +46,8 @@ def _bytes_needed(n_steps: int, n_out: int, n_state: int) -> float:
 
 def _check_positions(t: np.ndarray, pos: np.ndarray) -> None:
     """Refuse a reference that leaves the flat, local world the model is."""
+    if pos.size and np.abs(pos).max() <= MAX_POSITION:  # the usual case, at a glance
+        return
     far = np.flatnonzero(~(np.abs(pos) <= MAX_POSITION).all(axis=1))
     if far.size:
         raise ValueError(f"reference: the position {check.show(pos[far[0]])} m at t = "

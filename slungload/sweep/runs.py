@@ -25,6 +25,7 @@ from slungload.results import METRIC_KINDS, SimResult, csv_columns
 from slungload.scenario import Scenario, build_disturbances, load_scenario, run_scenario
 from slungload.shaping.registry import design_from_spec
 from slungload.sweep.spec import Study, run_seed, with_environment
+from slungload.trajectories.memo import Remembered
 
 __all__ = ["RunSpec", "run_specs", "run_spec", "run_one", "run_chunk", "run_many"]
 
@@ -93,7 +94,10 @@ def run_spec(study: Study, run_id: int) -> RunSpec:
 
 @functools.lru_cache(maxsize=16)
 def _scenario(name: str) -> Scenario:
-    return load_scenario(name)  # read once per process, never changed
+    """The scenario, read once per process and never changed: its trajectory remembers
+    its samplings, so that the runs that fly it on the same grid sample it once."""
+    sc = load_scenario(name)
+    return dataclasses.replace(sc, trajectory=Remembered(sc.trajectory))
 
 
 def _fly(spec: RunSpec) -> SimResult:

@@ -35,6 +35,8 @@ The modules:
 - :mod:`~slungload.trajectories.waypoints` -- the waypoint splines.
 - :mod:`~slungload.trajectories.registry` -- the names scenario files use, and the factory.
 - :mod:`~slungload.trajectories.template` -- a working example to copy for a new one.
+- :mod:`~slungload.trajectories.memo` -- :class:`~slungload.trajectories.memo.Remembered`,
+  a trajectory that keeps its last samplings, for the runs of a study that share one.
 """
 
 from __future__ import annotations
