@@ -11,6 +11,7 @@ import multiprocessing
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 import slungload as sl
@@ -64,6 +65,40 @@ def test_grid_crossing_order_and_monte_carlo_draws() -> None:
     other = load_study(_spec({"params.cable_length": {"uniform": [0.9, 1.1]}}, runs=4,
                              seed=8))
     assert other.values(0) != study.values(0)
+
+
+def test_latin_hypercube_puts_one_sample_in_each_stratum() -> None:
+    """[sweep] sampling = "latin-hypercube": in each grid cell, each distribution factor's
+    `runs` samples fall one in each of `runs` equally likely strata (its CDF at the
+    sample, times runs, floored, is a permutation), the factors shuffled apart; a run's
+    values depend on its id alone; the normal's stratified mean is far closer to the
+    true mean than the sd / sqrt(n) of independent draws."""
+    from scipy.special import ndtr
+
+    n = 200
+    study = load_study(_spec({"controller.kind": {"values": ["mba", "pid"]},
+                              "params.m_load": {"uniform": [0.2, 0.4]},
+                              "params.cable_length": {"normal": [1.0, 0.1]},
+                              "initial.beta": {"lognormal": [-3.0, 0.5]},
+                              "shaper.kind": {"choice": ["zv", "zvd", "ei", "none"]}},
+                             runs=n, seed=11, sampling="latin-hypercube"))
+    vals = [study.values(i) for i in range(study.n_runs)]
+    for cell in (vals[:n], vals[n:]):
+        m = np.array([v["params.m_load"] for v in cell])
+        r = np.array([v["params.cable_length"] for v in cell])
+        b = np.array([v["initial.beta"] for v in cell])
+        strata = [np.floor((m - 0.2) / 0.2 * n), np.floor(ndtr((r - 1.0) / 0.1) * n),
+                  np.floor(ndtr((np.log(b) + 3.0) / 0.5) * n)]
+        for k in strata:
+            assert sorted(k.astype(int)) == list(range(n))
+        assert not np.array_equal(strata[0], strata[1])
+        assert abs(r.mean() - 1.0) < 0.1 / np.sqrt(n) / 10
+        counts = {x: sum(v["shaper.kind"] == x for v in cell) for x in ("zv", "zvd", "ei")}
+        assert counts == {"zv": n // 4, "zvd": n // 4, "ei": n // 4}
+    assert vals[0]["params.m_load"] != vals[n]["params.m_load"]  # cells shuffled apart
+    assert [study.values(i) for i in reversed(range(study.n_runs))][::-1] == vals
+    with pytest.raises(SweepError, match=r"\[sweep\] sampling = 'sobol': allowed are "):
+        load_study(_spec({}, sampling="sobol"))
 
 
 def test_a_process_pool_gives_the_same_rows() -> None:

@@ -21,6 +21,12 @@ of the samples) draws its distribution factors, in the order the spec gives them
 generator seeded by the study's seed and ``i`` alone (:func:`run_seed`): a run's values
 and its seed never depend on which worker flies it, or when.
 
+``[sweep] sampling = "latin-hypercube"`` (default ``"random"``) stratifies the draws
+instead: within each grid cell, each distribution factor's ``runs`` samples fall one in
+each of ``runs`` equally likely strata of its distribution, in an order shuffled by the
+study's seed, the cell and the factor alone (:func:`lhs_stratum`), each at a point of its
+stratum drawn by the run's own generator. A run's values still depend on its id alone.
+
 The factors a run can set, by name (:data:`FACTORS`):
 
 - ``params.NAME``: the true plant's parameter ``NAME`` (any numeric field of
@@ -57,6 +63,7 @@ Everything in a spec is data: nothing is evaluated.
 from __future__ import annotations
 
 import copy
+import functools
 import json
 import math
 import re
@@ -67,6 +74,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from scipy.special import ndtri
 
 from slungload import validation as check
 from slungload.control import registry as controllers
@@ -74,12 +82,14 @@ from slungload.params import UNITS, Params
 from slungload.scenario import Scenario, ScenarioError, builtin_scenarios, load_scenario
 
 __all__ = ["SweepError", "StudyStopped", "Factor", "Study", "FACTORS", "GRID_KINDS",
-           "DISTRIBUTION_KINDS", "load_study", "run_seed", "builtin_studies",
-           "with_environment"]
+           "DISTRIBUTION_KINDS", "SAMPLINGS", "load_study", "run_seed", "lhs_stratum",
+           "builtin_studies", "with_environment"]
 
 #: Factor kinds crossed as a grid, and kinds drawn per run.
 GRID_KINDS = ("values", "linspace")
 DISTRIBUTION_KINDS = ("uniform", "normal", "lognormal", "choice")
+#: How the distribution factors are drawn: independently per run, or stratified.
+SAMPLINGS = ("random", "latin-hypercube")
 _PARAM_FIELDS = tuple(f.name for f in fields(Params) if f.name != "inertia")
 #: The factor names a run can set (``NAME`` a :class:`Params` field, a gain's name).
 FACTORS = ("scenario", "params.NAME", "controller.model.NAME", "controller.kind", "gains.NAME",
@@ -181,6 +191,30 @@ class Factor:
             return float(rng.lognormal(*self.args))
         return self.args[int(rng.integers(len(self.args)))]  # choice
 
+    def quantile(self, u: float) -> Any:
+        """A distribution factor's value at the probability ``u`` (its inverse CDF).
+
+        Parameters
+        ----------
+        u : float
+            In (0, 1).
+
+        Returns
+        -------
+        float or str
+            ``lo + u (hi - lo)`` (uniform), ``mean + sd Phi^-1(u)`` (normal),
+            ``exp(mu + sigma Phi^-1(u))`` (lognormal), or the ``floor(u n)``-th of the
+            ``n`` choices.
+        """
+        if self.kind == "uniform":
+            lo, hi = self.args
+            return float(lo + u * (hi - lo))
+        if self.kind == "normal":
+            return float(self.args[0] + self.args[1] * ndtri(u))
+        if self.kind == "lognormal":
+            return float(math.exp(self.args[0] + self.args[1] * ndtri(u)))
+        return self.args[min(int(u * len(self.args)), len(self.args) - 1)]  # choice
+
 
 @dataclass(frozen=True)
 class Study:
@@ -203,6 +237,8 @@ class Study:
         records).
     seed_turbulence : bool
         Whether each run's Dryden turbulence is seeded by the run's seed.
+    sampling : str
+        One of :data:`SAMPLINGS`: how the distribution factors are drawn.
     """
 
     scenario: str
@@ -212,6 +248,7 @@ class Study:
     keep: tuple = ()
     spec: dict = field(default_factory=dict, compare=False, repr=False)
     seed_turbulence: bool = False
+    sampling: str = "random"
 
     def kept(self, run_id: int) -> bool:
         """Whether run ``run_id`` keeps its full trajectory (``[sweep] keep``).
@@ -260,9 +297,17 @@ class Study:
             cell, i = divmod(cell, len(levels))
             picked[f.name] = levels[i]
         rng = np.random.default_rng(np.random.SeedSequence(self.seed, spawn_key=(run_id,)))
+        cell, sample = divmod(run_id, self.runs)
         out = {}
-        for f in self.factors:
-            out[f.name] = picked[f.name] if f.is_grid else f.draw(rng)
+        for i, f in enumerate(self.factors):
+            if f.is_grid:
+                out[f.name] = picked[f.name]
+            elif self.sampling == "random":
+                out[f.name] = f.draw(rng)
+            else:  # a point of the stratum, strictly inside (0, 1)
+                inside = int(rng.integers(1, 2**53)) / 2.0**53
+                k = lhs_stratum(self.seed, cell, i, self.runs, sample)
+                out[f.name] = f.quantile((k + inside) / self.runs)
         return out
 
 
@@ -283,6 +328,40 @@ def run_seed(study_seed: int, run_id: int) -> int:
     """
     ss = np.random.SeedSequence(study_seed, spawn_key=(run_id,))
     return int(ss.generate_state(1)[0])
+
+
+def lhs_stratum(study_seed: int, cell: int, factor: int, runs: int, sample: int) -> int:
+    """The stratum of a Latin hypercube sample: ``sample``'s place in a shuffle of
+    ``range(runs)`` drawn from the study's seed, the grid cell and the factor alone.
+
+    Parameters
+    ----------
+    study_seed : int
+        The study's seed (>= 0).
+    cell : int
+        The grid cell (``run_id // runs``).
+    factor : int
+        The factor's place in the spec.
+    runs : int
+        Samples per cell: the number of strata.
+    sample : int
+        The sample in its cell (``run_id % runs``).
+
+    Returns
+    -------
+    int
+        In [0, runs): each stratum once over the cell's samples.
+    """
+    return int(_shuffle(study_seed, cell, factor, runs)[sample])
+
+
+@functools.lru_cache(maxsize=64)
+def _shuffle(study_seed: int, cell: int, factor: int, runs: int) -> np.ndarray:
+    """The strata of a cell's samples for one factor (the spawn key, of three entries,
+    is none of a run's, of one)."""
+    rng = np.random.default_rng(np.random.SeedSequence(study_seed,
+                                                       spawn_key=(cell, factor, runs)))
+    return rng.permutation(runs)
 
 
 def _is_int(v: Any) -> bool:
@@ -531,10 +610,14 @@ def load_study(spec: str | Path | dict) -> Study:
     head = data.get("sweep")
     if not isinstance(head, dict) or "scenario" not in head:
         raise SweepError(f"{src}: [sweep] scenario is required (a built-in name or a file)")
-    unknown = set(head) - {"scenario", "runs", "seed", "keep", "seed_turbulence"}
+    unknown = set(head) - {"scenario", "runs", "seed", "keep", "seed_turbulence", "sampling"}
     if unknown:
         raise SweepError(f"{src}: [sweep] unknown key {sorted(unknown)[0]!r}; allowed are "
-                         "scenario, runs, seed, keep, seed_turbulence")
+                         "scenario, runs, seed, keep, seed_turbulence, sampling")
+    sampling = head.get("sampling", "random")
+    if sampling not in SAMPLINGS:
+        raise SweepError(f"{src}: [sweep] sampling = {check.show(sampling, 40)}: allowed are "
+                         + ", ".join(repr(x) for x in SAMPLINGS))
     scenario = head["scenario"]
     if not isinstance(scenario, str):
         raise SweepError(f"{src}: [sweep] scenario = {check.show(scenario, 40)}: must be a "
@@ -592,6 +675,7 @@ def load_study(spec: str | Path | dict) -> Study:
                          ">= 0")
     study = Study(scenario=scenario, factors=factors, runs=int(runs), seed=int(seed),
                   keep=_keep(src, head.get("keep")), seed_turbulence=seed_turbulence,
+                  sampling=sampling,
                   spec=_plain({"sweep": {**head, "scenario": scenario},
                                "factors": {**table, **{f.name: {f.kind: list(f.args)}
                                                        for f in factors
