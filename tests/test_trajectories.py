@@ -547,3 +547,39 @@ def test_a_remembered_trajectory_gives_the_same_samples_read_only() -> None:
     assert repr(memo) == repr(inner)
     with pytest.raises(TypeError, match="inner: expected a Trajectory"):
         Remembered("square")
+
+
+def test_a_remembered_trajectory_keeps_within_bounds_and_across_threads() -> None:
+    """A start (one instant) is not kept, nor a sampling larger than KEEP_BYTES; the
+    bytes kept stay under KEEP_BYTES; a copy or a pickle keeps nothing and samples the
+    same; threads sharing one get the same samples and no error."""
+    import copy
+    import pickle
+    from concurrent.futures import ThreadPoolExecutor
+
+    from slungload.trajectories import Square
+    from slungload.trajectories.memo import KEEP_BYTES, Remembered
+
+    memo = Remembered(Square())
+    assert memo.evaluate(0.0) is not memo.evaluate(0.0)
+    assert memo.evaluate(0.0).pos.flags.writeable
+    big = np.linspace(0.0, 30.0, KEEP_BYTES // (14 * 8) + 1)
+    assert memo.evaluate(big) is not memo.evaluate(big)
+    rows = KEEP_BYTES // (14 * 8) // 3  # three fit, a fourth pushes the first out
+    grids = [np.linspace(0.0, 30.0 + i, rows) for i in range(4)]
+    first = memo.evaluate(grids[0])
+    for g in grids[1:]:
+        memo.evaluate(g)
+    assert memo._bytes <= KEEP_BYTES and memo.evaluate(grids[0]) is not first
+    t = np.arange(0, 5001) * 1e-3
+    kept = memo.evaluate(t)
+    for other in (copy.copy(memo), copy.deepcopy(memo), pickle.loads(pickle.dumps(memo))):
+        assert not other._kept
+        again = other.evaluate(t)
+        assert again is not kept and np.array_equal(again.pos, kept.pos)
+    shared = Remembered(Square())
+    times = [np.arange(0, 2001) * 1e-3 + 0.01 * (i % 12) for i in range(400)]
+    want = [Square().evaluate(x).pos for x in times]
+    with ThreadPoolExecutor(4) as pool:
+        got = list(pool.map(lambda x: shared.evaluate(x).pos, times))
+    assert all(np.array_equal(a, b) for a, b in zip(got, want, strict=True))

@@ -212,7 +212,7 @@ class Factor:
         if self.kind == "normal":
             return float(self.args[0] + self.args[1] * ndtri(u))
         if self.kind == "lognormal":
-            return float(math.exp(self.args[0] + self.args[1] * ndtri(u)))
+            return float(np.exp(self.args[0] + self.args[1] * ndtri(u)))
         return self.args[min(int(u * len(self.args)), len(self.args) - 1)]  # choice
 
 
@@ -239,6 +239,11 @@ class Study:
         Whether each run's Dryden turbulence is seeded by the run's seed.
     sampling : str
         One of :data:`SAMPLINGS`: how the distribution factors are drawn.
+
+    Raises
+    ------
+    SweepError
+        For a ``sampling`` not in :data:`SAMPLINGS`.
     """
 
     scenario: str
@@ -249,6 +254,11 @@ class Study:
     spec: dict = field(default_factory=dict, compare=False, repr=False)
     seed_turbulence: bool = False
     sampling: str = "random"
+
+    def __post_init__(self) -> None:
+        if self.sampling not in SAMPLINGS:
+            raise SweepError(f"sampling = {self.sampling!r}: allowed are "
+                             + ", ".join(repr(x) for x in SAMPLINGS))
 
     def kept(self, run_id: int) -> bool:
         """Whether run ``run_id`` keeps its full trajectory (``[sweep] keep``).
@@ -304,10 +314,12 @@ class Study:
                 out[f.name] = picked[f.name]
             elif self.sampling == "random":
                 out[f.name] = f.draw(rng)
-            else:  # a point of the stratum, strictly inside (0, 1)
-                inside = int(rng.integers(1, 2**53)) / 2.0**53
+            else:  # latin-hypercube (__post_init__ allows no other)
+                # a point strictly inside stratum k: k + v is exact (v a multiple of
+                # 2**-28, k < 2**24), and (k + v) / runs is below 1 for runs <= MAX_RUNS
+                v = int(rng.integers(1, 2**28)) / 2.0**28
                 k = lhs_stratum(self.seed, cell, i, self.runs, sample)
-                out[f.name] = f.quantile((k + inside) / self.runs)
+                out[f.name] = f.quantile((k + v) / self.runs)
         return out
 
 
@@ -355,13 +367,13 @@ def lhs_stratum(study_seed: int, cell: int, factor: int, runs: int, sample: int)
     return int(_shuffle(study_seed, cell, factor, runs)[sample])
 
 
-@functools.lru_cache(maxsize=64)
+@functools.lru_cache(maxsize=8)
 def _shuffle(study_seed: int, cell: int, factor: int, runs: int) -> np.ndarray:
     """The strata of a cell's samples for one factor (the spawn key, of three entries,
-    is none of a run's, of one)."""
+    is none of a run's, of one), kept for the next samples of the cell (4 bytes each)."""
     rng = np.random.default_rng(np.random.SeedSequence(study_seed,
                                                        spawn_key=(cell, factor, runs)))
-    return rng.permutation(runs)
+    return rng.permutation(runs).astype(np.int32)
 
 
 def _is_int(v: Any) -> bool:
@@ -614,10 +626,8 @@ def load_study(spec: str | Path | dict) -> Study:
     if unknown:
         raise SweepError(f"{src}: [sweep] unknown key {sorted(unknown)[0]!r}; allowed are "
                          "scenario, runs, seed, keep, seed_turbulence, sampling")
-    sampling = head.get("sampling", "random")
-    if sampling not in SAMPLINGS:
-        raise SweepError(f"{src}: [sweep] sampling = {check.show(sampling, 40)}: allowed are "
-                         + ", ".join(repr(x) for x in SAMPLINGS))
+    sampling = check.lookup(f"{src}: [sweep] sampling", head.get("sampling", "random"),
+                            SAMPLINGS, error=SweepError)
     scenario = head["scenario"]
     if not isinstance(scenario, str):
         raise SweepError(f"{src}: [sweep] scenario = {check.show(scenario, 40)}: must be a "

@@ -3,20 +3,27 @@
 The runs of a study fly the same scenario's trajectory again and again on the same grid
 of control instants: the square's 39,001 samples cost more to compute (about 7 ms) than a
 quarter of its flight. :class:`Remembered` wraps a trajectory, samples it as the wrapped
-one does and keeps the last :data:`KEEP` samplings, keyed by their exact times, so that a
-run on a grid already sampled takes the samples as they are. A shaped reference samples
-its base at a few shifted grids, each remembered too.
+one does and keeps its last samplings, keyed by their exact times, so that a run on a
+grid already sampled takes the samples as they are. A shaped reference samples its base
+at one shifted grid per impulse, each remembered too.
+
+What it keeps is bounded twice: at most :data:`KEEP` samplings, and at most
+:data:`KEEP_BYTES` of them (the oldest go first); a sampling of fewer than
+:data:`MIN_SAMPLES` instants (a start, a single time) or of more than ``KEEP_BYTES`` is
+computed and not kept. A copy or a pickle of it keeps nothing. It is safe to share
+between threads.
 
 The samples it gives back are the wrapped trajectory's own, float for float, made
 read-only: they are shared by every run that asks for the same times, so nobody may
 change them (a caller that wants to needs a copy, as :meth:`Reference.packed` makes one).
 The wrapped trajectory must not change after it is wrapped: what is remembered would
-no longer be what it gives (:func:`slungload.sweep` wraps the scenarios it reads once
-per process and never changes).
+no longer be what it gives (:mod:`slungload.sweep` wraps the scenarios it reads once per
+process and never changes).
 """
 
 from __future__ import annotations
 
+import threading
 from collections import OrderedDict
 from typing import Any
 
@@ -24,11 +31,16 @@ import numpy as np
 
 from slungload.trajectories.base import Reference, Trajectory
 
-__all__ = ["Remembered", "KEEP"]
+__all__ = ["Remembered", "KEEP", "KEEP_BYTES", "MIN_SAMPLES"]
 
-#: Samplings remembered (the last ones used): a shaped reference with four impulses
-#: samples its base at four grids.
+#: Samplings kept at most: a shaped reference with five impulses samples its base at five
+#: grids.
 KEEP = 8
+#: Bytes of samples kept at most (each instant takes 13 floats and its key 1).
+KEEP_BYTES = 64 * 2**20
+#: Samplings of fewer instants are computed afresh (they cost less than they would take).
+MIN_SAMPLES = 64
+_FIELDS = ("t", "pos", "vel", "acc", "yaw", "yaw_rate", "yaw_acc")
 
 
 class Remembered(Trajectory):
@@ -52,28 +64,58 @@ class Remembered(Trajectory):
         self.inner = inner
         self.rest_time = inner.rest_time
         self.duration = inner.duration
+        self._start_keeping()
+
+    def _start_keeping(self) -> None:
         self._kept: OrderedDict[bytes, Reference] = OrderedDict()
+        self._bytes = 0
+        self._lock = threading.Lock()
 
     def __getattr__(self, name: str) -> Any:
-        if name.startswith("__") or name in ("inner", "_kept"):
+        if name.startswith("__") or name in ("inner", "_kept", "_bytes", "_lock"):
             raise AttributeError(name)
         return getattr(self.inner, name)
 
+    def __getstate__(self) -> dict:
+        state = dict(self.__dict__)
+        for name in ("_kept", "_bytes", "_lock"):
+            state.pop(name, None)
+        return state
+
+    def __setstate__(self, state: dict) -> None:
+        self.__dict__.update(state)
+        self._start_keeping()
+
+    def __copy__(self) -> Remembered:
+        return Remembered(self.inner)
+
+    def __deepcopy__(self, memo: dict) -> Remembered:
+        import copy
+
+        return Remembered(copy.deepcopy(self.inner, memo))
+
     def _evaluate(self, t: np.ndarray) -> Reference:
+        size = t.size * 8 * (len(_FIELDS) + 7)  # t, 3 x 3 columns, 3 yaws and the key
+        if t.size < MIN_SAMPLES or size > KEEP_BYTES:
+            return self.inner.evaluate(t)
         key = t.tobytes()
-        ref = self._kept.get(key)
-        if ref is None:
-            ref = self.inner.evaluate(t)
-            fields = {name: np.array(getattr(ref, name), dtype=float)
-                      for name in ("t", "pos", "vel", "acc", "yaw", "yaw_rate", "yaw_acc")}
-            for a in fields.values():
-                a.setflags(write=False)
-            ref = Reference(**fields)
-            self._kept[key] = ref
-            if len(self._kept) > KEEP:
-                self._kept.popitem(last=False)
-        else:
-            self._kept.move_to_end(key)
+        with self._lock:
+            ref = self._kept.get(key)
+            if ref is not None:
+                self._kept.move_to_end(key)
+                return ref
+        got = self.inner.evaluate(t)
+        fields = {name: np.array(getattr(got, name), dtype=float) for name in _FIELDS}
+        for a in fields.values():
+            a.setflags(write=False)
+        ref = Reference(**fields)
+        with self._lock:
+            if key not in self._kept:
+                self._kept[key] = ref
+                self._bytes += size
+            while len(self._kept) > KEEP or self._bytes > KEEP_BYTES:
+                old, _ = self._kept.popitem(last=False)
+                self._bytes -= len(old) * (len(_FIELDS) + 7)
         return ref
 
     def __repr__(self) -> str:
