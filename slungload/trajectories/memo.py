@@ -23,6 +23,7 @@ process and never changes).
 
 from __future__ import annotations
 
+import copy
 import threading
 from collections import OrderedDict
 from typing import Any
@@ -90,8 +91,6 @@ class Remembered(Trajectory):
         return Remembered(self.inner)
 
     def __deepcopy__(self, memo: dict) -> Remembered:
-        import copy
-
         return Remembered(copy.deepcopy(self.inner, memo))
 
     def _evaluate(self, t: np.ndarray) -> Reference:
