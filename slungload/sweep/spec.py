@@ -74,7 +74,6 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from scipy.special import ndtri
 
 from slungload import validation as check
 from slungload.control import registry as controllers
@@ -206,6 +205,8 @@ class Factor:
             ``exp(mu + sigma Phi^-1(u))`` (lognormal), or the ``floor(u n)``-th of the
             ``n`` choices.
         """
+        from scipy.special import ndtri  # here: import slungload need not load it
+
         if self.kind == "uniform":
             lo, hi = self.args
             return float(lo + u * (hi - lo))
