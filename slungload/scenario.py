@@ -54,6 +54,7 @@ from __future__ import annotations
 import inspect
 import math
 import tomllib
+from collections.abc import Iterable, Iterator
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
@@ -74,6 +75,7 @@ from slungload.params import ParamError, Params
 from slungload.results import SimResult
 from slungload.sim import Flight, initial_state, prepare_flight
 from slungload.sim.hybrid import CABLE_MODELS
+from slungload.sim.lanes import LANES, MIN_LANES, fly_lanes, lane_key, lane_ready
 from slungload.sim.limits import INITIAL_ANGLE_MAX, MAX_CONTROL_RATE, MIN_CONTROL_RATE
 from slungload.trajectories import Trajectory, make_trajectory
 
@@ -83,6 +85,7 @@ __all__ = [
     "load_scenario",
     "run_scenario",
     "scenario_flight",
+    "run_scenarios",
     "build_disturbances",
     "scenario_text",
     "builtin_scenarios",
@@ -592,6 +595,84 @@ def run_scenario(
         res = flight.run()
     except ValueError as exc:
         raise _own_duration(exc, own) from None
+    res.info.update(info)
+    return res
+
+
+def run_scenarios(calls: Iterable[dict]) -> Iterator[tuple[int, SimResult | Exception]]:
+    """:func:`run_scenario` on many sets of arguments, the runs that can fly together
+    flown as the lanes of one loop (:mod:`slungload.sim.lanes`).
+
+    Each run's result is what ``run_scenario(**call)`` gives, float for float, or the
+    exception it would raise: a bad run does not stop the others. The results come as
+    they are flown, so that a caller who keeps only what it needs of each holds at most
+    :data:`~slungload.sim.lanes.LANES` runs at a time.
+
+    Parameters
+    ----------
+    calls : iterable of dict
+        Keyword arguments of :func:`run_scenario`, one dict per run (``scenario``
+        included).
+
+    Yields
+    ------
+    tuple (int, SimResult or Exception)
+        The run's place in ``calls`` and its result, or what it raised; every run once,
+        in the order they are flown.
+    """
+    groups: dict[tuple, list] = {}
+    for i, call in enumerate(calls):
+        try:
+            bound = inspect.signature(run_scenario).bind(**call)
+            bound.apply_defaults()
+            named = dict(bound.arguments)
+            flight, info, own = _scenario_flight(named.pop("scenario"),
+                                                 named.pop("controller"),
+                                                 named.pop("shaper"), **named)
+            if not lane_ready(flight):
+                yield i, _flown(flight, info, own)
+                continue
+            try:
+                flight.check_memory()
+                inputs = flight.window_inputs(0, flight.n_steps)
+            except ValueError as exc:
+                raise _own_duration(exc, own) from None
+        except Exception as exc:  # the run's own error, given back
+            yield i, exc
+            continue
+        key = (lane_key(flight), flight.form[0])
+        groups.setdefault(key, []).append((i, flight, inputs, info, own))
+        if len(groups[key]) == LANES:
+            yield from _fly_batch(groups.pop(key))
+    for group in groups.values():
+        yield from _fly_batch(group)
+
+
+def _fly_batch(batch: list) -> Iterator[tuple[int, SimResult | Exception]]:
+    """A batch of :func:`run_scenarios`: as lanes if there are enough of them to pay
+    (:data:`~slungload.sim.lanes.MIN_LANES`), else one after the other."""
+    results: list = []
+    if len(batch) >= MIN_LANES:
+        try:
+            results = fly_lanes([b[1] for b in batch], [b[2] for b in batch])
+        except ValueError:  # too big a batch for the memory: one after the other
+            results = []
+    for n, (i, flight, _, info, own) in enumerate(batch):
+        if n < len(results):
+            results[n].info.update(info)
+            yield i, results[n]
+        else:
+            yield i, _flown(flight, info, own)
+
+
+def _flown(flight: Flight, info: dict, own: bool) -> SimResult | Exception:
+    """The run flown alone, with its info, or what it raised."""
+    try:
+        res = flight.run()
+    except ValueError as exc:
+        return _own_duration(exc, own)
+    except Exception as exc:  # what the run raised, given back
+        return exc
     res.info.update(info)
     return res
 

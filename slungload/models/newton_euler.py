@@ -54,8 +54,10 @@ from slungload.models.state import (
     VZ,
 )
 from slungload.params import I_CDL, I_G, I_JX, I_JY, I_JZ, I_KL, I_KL2, I_KR, I_M, I_ML, I_R
+from slungload.trig import sincos
 
-__all__ = ["NewtonEulerModel", "ne_derivative", "ne_accelerations", "attitude_accelerations"]
+__all__ = ["NewtonEulerModel", "ne_derivative", "ne_accel", "ne_params", "ne_accelerations",
+           "attitude_accelerations"]
 
 
 @njit(cache=True, error_model="numpy")
@@ -123,25 +125,91 @@ def ne_derivative(t: float, y: np.ndarray, u: tuple, d: tuple, p: np.ndarray,
     float
         Cable tension (N); negative means the cable could not stay taut.
     """
-    m, mL, r, g = p[I_M], p[I_ML], p[I_R], p[I_G]
-    kl = p[I_KL]
-    phi, theta, psi, alpha, beta = y[PHI], y[THETA], y[PSI], y[ALPHA], y[BETA]
-    vx, vy, vz = y[VX], y[VY], y[VZ]
-    phid, thetad, psid = y[PHI_DOT], y[THETA_DOT], y[PSI_DOT]
-    alphad, betad = y[ALPHA_DOT], y[BETA_DOT]
-    U1, U2, U3, U4 = u[0], u[1], u[2], u[3]
+    sf, cf = sincos(y[PHI])
+    st, ct = sincos(y[THETA])
+    sp, cp = sincos(y[PSI])
+    sa, ca = sincos(y[ALPHA])
+    sb, cb = sincos(y[BETA])
+    ax, ay, az, phidd, thetadd, psidd, alphadd, betadd, T = ne_accel(
+        (sf, cf, st, ct, sp, cp, sa, ca, sb, cb),
+        (y[VX], y[VY], y[VZ], y[PHI_DOT], y[THETA_DOT], y[PSI_DOT], y[ALPHA_DOT],
+         y[BETA_DOT]), u, d, ne_params(p), True)
+    for i in range(N_Q):
+        dy[i] = y[N_Q + i]
+    dy[VX] = ax
+    dy[VY] = ay
+    dy[VZ] = az
+    dy[PHI_DOT] = phidd
+    dy[THETA_DOT] = thetadd
+    dy[PSI_DOT] = psidd
+    dy[ALPHA_DOT] = alphadd
+    dy[BETA_DOT] = betadd
+    return T
 
-    cf, sf, ct, st = math.cos(phi), math.sin(phi), math.cos(theta), math.sin(theta)
-    ca, sa, cb, sb = math.cos(alpha), math.sin(alpha), math.cos(beta), math.sin(beta)
+
+@njit(cache=True, error_model="numpy", inline="always")
+def ne_params(p: np.ndarray) -> tuple:
+    """The parameters :func:`ne_accel` reads, out of the parameter array.
+
+    Parameters
+    ----------
+    p : ndarray
+        Parameter array (``Params.to_array()``).
+
+    Returns
+    -------
+    tuple of 11 float
+        ``m, m_load`` (kg), ``r`` (m), ``g`` (m/s^2), ``k_l`` (N s/m), ``k_l2`` (N s^2/m^2),
+        ``c_dl`` (N s^2/m^2), ``J_x, J_y, J_z`` (kg m^2), ``k_r`` (N m s/rad).
+    """
+    return (p[I_M], p[I_ML], p[I_R], p[I_G], p[I_KL], p[I_KL2], p[I_CDL], p[I_JX], p[I_JY],
+            p[I_JZ], p[I_KR])
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def ne_accel(trig: tuple, rates: tuple, u: tuple, d: tuple, pp: tuple,
+             drag: bool) -> tuple:
+    """The accelerations and the cable tension, from scalars only: the model's formulas.
+
+    :func:`ne_derivative` reads them out of arrays; the batched loop
+    (:mod:`slungload.sim.lanes`) calls them lane by lane, in a loop the compiler turns
+    into vector instructions, so that both give the same floats.
+
+    Parameters
+    ----------
+    trig : tuple of 10 float
+        ``sin, cos`` of phi, theta, psi, alpha and beta, in turn
+        (:func:`slungload.trig.sincos`).
+    rates : tuple of 8 float
+        ``vx, vy, vz`` (m/s), ``phi_dot, theta_dot, psi_dot, alpha_dot, beta_dot`` (rad/s).
+    u : tuple of 4 float
+        Thrust (N) and body torques (N m) actually applied.
+    d : tuple of N_D float
+        External-input row (:func:`ne_derivative`).
+    pp : tuple of 11 float
+        :func:`ne_params`.
+    drag : bool
+        Whether the optional quadratic drags (``k_l2``, ``c_dl``) are applied where
+        positive; False leaves them out (a caller that knows them to be zero).
+
+    Returns
+    -------
+    tuple of 9 float
+        ``ax, ay, az`` (m/s^2), ``phi_ddot, theta_ddot, psi_ddot, alpha_ddot, beta_ddot``
+        (rad/s^2) and the cable tension (N; negative means the cable could not stay taut).
+    """
+    m, mL, r, g, kl, kl2, cdl, Jx, Jy, Jz, kr = pp
+    sf, cf, st, ct, sp, cp, sa, ca, sb, cb = trig
+    vx, vy, vz, phid, thetad, psid, alphad, betad = rates
+    U1, U2, U3, U4 = u[0], u[1], u[2], u[3]
 
     # --- translation: non-cable force on the quadrotor
     # (drag on the airspeed, v - wind, and the external force of the environment's row)
-    R = rotation_sc(cf, sf, ct, st, math.cos(psi), math.sin(psi))
+    R = rotation_sc(cf, sf, ct, st, cp, sp)
     Fx = U1 * R[2] - kl * (vx - d[D_WIND]) + d[D_FORCE_QUADROTOR]
     Fy = U1 * R[5] - kl * (vy - d[D_WIND + 1]) + d[D_FORCE_QUADROTOR + 1]
     Fz = U1 * R[8] - kl * (vz - d[D_WIND + 2]) - m * g + d[D_FORCE_QUADROTOR + 2]
-    kl2 = p[I_KL2]
-    if kl2 > 0.0:  # the optional quadratic drag on the airspeed
+    if drag and kl2 > 0.0:  # the optional quadratic drag on the airspeed
         sx, sy, sz = vx - d[D_WIND], vy - d[D_WIND + 1], vz - d[D_WIND + 2]
         k = kl2 * math.sqrt(sx * sx + sy * sy + sz * sz)
         Fx -= k * sx
@@ -157,8 +225,7 @@ def ne_derivative(t: float, y: np.ndarray, u: tuple, d: tuple, p: np.ndarray,
     ndy = Jn[1] * alphad + Jn[4] * betad
     ndz = Jn[2] * alphad + Jn[5] * betad
     nd2 = ndx * ndx + ndy * ndy + ndz * ndz
-    cdl = p[I_CDL]
-    if cdl > 0.0:  # the load's drag on its airspeed, v_L - w with v_L = v - r n_dot
+    if drag and cdl > 0.0:  # the load's drag on its airspeed, v_L - w with v_L = v - r n_dot
         rx = vx - r * ndx - d[D_WIND]
         ry = vy - r * ndy - d[D_WIND + 1]
         rz = vz - r * ndz - d[D_WIND + 2]
@@ -191,20 +258,8 @@ def ne_derivative(t: float, y: np.ndarray, u: tuple, d: tuple, p: np.ndarray,
 
     # --- rotation: Euler's equation in the body frame
     phidd, thetadd, psidd = attitude_accelerations(cf, sf, ct, st, phid, thetad, psid,
-                                                   U2, U3, U4, p[I_JX], p[I_JY], p[I_JZ],
-                                                   p[I_KR])
-
-    for i in range(N_Q):
-        dy[i] = y[N_Q + i]
-    dy[VX] = ax
-    dy[VY] = ay
-    dy[VZ] = az
-    dy[PHI_DOT] = phidd
-    dy[THETA_DOT] = thetadd
-    dy[PSI_DOT] = psidd
-    dy[ALPHA_DOT] = alphadd
-    dy[BETA_DOT] = betadd
-    return T
+                                                   U2, U3, U4, Jx, Jy, Jz, kr)
+    return ax, ay, az, phidd, thetadd, psidd, alphadd, betadd, T
 
 
 @njit(cache=True, error_model="numpy")

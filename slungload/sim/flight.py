@@ -147,13 +147,23 @@ class Flight:
             If its arrays would not fit in the memory available (then fly it in
             :meth:`windows`).
         """
+        self.check_memory()
+        return next(self.windows(self.n_steps + 1))
+
+    def check_memory(self) -> None:
+        """Refuse to fly the whole run in one window if its arrays would not fit.
+
+        Raises
+        ------
+        ValueError
+            If its arrays would not fit in the memory available, saying what to do.
+        """
         n_out = self.n_steps // self.every + 2
         rows_bytes = 16.0 * (self.n_steps + 1) * N_D if self.disturbances else 0.0
         check_memory(f"duration = {self.duration:g} s",
                      _bytes_needed(self.n_steps, n_out, self.model.layout.size) + rows_bytes,
                      "shorten the duration, lengthen dt, keep fewer samples (record_every) "
                      "or fly it window after window (slungload.sim.prepare_flight)")
-        return next(self.windows(self.n_steps + 1))
 
     def windows(self, size: int = WINDOW) -> Iterator[SimResult]:
         """Fly the run window after window.
@@ -195,10 +205,28 @@ class Flight:
                 k_last = self.n_steps  # no window of one instant at the end
             yield self._fly(k_first, k_last)
 
-    def _fly(self, k_first: int, k_last: int) -> SimResult:
-        """The instants k_first .. k_last, as a result of their own."""
-        dt, n_state = self.dt, self.model.layout.size
-        t = np.arange(k_first, k_last + 1) * dt
+    def window_inputs(self, k_first: int, k_last: int) -> tuple:
+        """What the loop needs to fly the instants k_first .. k_last, and the record.
+
+        Parameters
+        ----------
+        k_first, k_last : int
+            The window's first and last instants.
+
+        Returns
+        -------
+        tuple
+            The instants ``t`` (s), the packed reference at them, the external-input rows
+            ``d``, the winch's reference rows ``wref`` and the empty record ``outs`` (see
+            :mod:`slungload.sim.loop`).
+
+        Raises
+        ------
+        ValueError
+            For a reference that leaves the flat world, or disturbance rows that are not
+            finite.
+        """
+        t = np.arange(k_first, k_last + 1) * self.dt
         ref = self.reference.evaluate(t)
         ref_packed = np.ascontiguousarray(ref.packed())
         _check_positions(t, ref.pos)
@@ -206,9 +234,40 @@ class Flight:
         wref = (np.ascontiguousarray(self.winch.sample(t)) if self.winch is not None
                 else np.zeros((1, 3)))
         n_out = (k_last - k_first) // self.every + 2
+        n_state = self.model.layout.size
         outs = (np.empty(n_out, dtype=np.int64), np.empty((n_out, n_state)),
                 np.empty((n_out, 4)), np.empty((n_out, 4)), np.empty(n_out),
                 np.empty((n_out, 6)), np.empty(n_out, dtype=np.int8))
+        return t, ref_packed, d, wref, outs
+
+    def flown(self, inputs: tuple, k_first: int, k_last: int, n_rec: int, ev: int,
+              k_end: int) -> SimResult:
+        """The window k_first .. k_last as a result, once a loop has flown it.
+
+        Parameters
+        ----------
+        inputs : tuple
+            What :meth:`window_inputs` gave, the record filled.
+        k_first, k_last : int
+            The window's first and last instants.
+        n_rec, ev, k_end : int
+            What the loop returned: samples recorded, the event code and the instant the
+            run ended (:func:`slungload.sim.loop.run_compiled`).
+
+        Returns
+        -------
+        SimResult
+        """
+        t, ref_packed, _, _, outs = inputs
+        self._next = k_last + 1
+        self._over = ev != EVENT_NONE or k_last == self.n_steps
+        return self._result(t, ref_packed, k_first, outs, n_rec, ev, k_end)
+
+    def _fly(self, k_first: int, k_last: int) -> SimResult:
+        """The instants k_first .. k_last, as a result of their own."""
+        dt = self.dt
+        inputs = self.window_inputs(k_first, k_last)
+        _, ref_packed, d, wref, outs = inputs
         if self.form is not None:
             code, comp = self.form
             n_rec, ev, k_end = run_compiled(
@@ -222,9 +281,7 @@ class Flight:
                 self.n_steps, k_first, k_last, self.substeps, d, self.lim, self.cable_code,
                 self.restitution, wref, self.wset, self.hyb, self.every, outs,
                 self._scratch)
-        self._next = k_last + 1
-        self._over = ev != EVENT_NONE or k_last == self.n_steps
-        return self._result(t, ref_packed, k_first, outs, n_rec, ev, k_end)
+        return self.flown(inputs, k_first, k_last, n_rec, ev, k_end)
 
     def _rows(self, k_first: int, k_last: int) -> np.ndarray:
         """The external-input rows of the window: the disturbances' sum on its instants and

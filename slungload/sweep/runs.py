@@ -22,7 +22,13 @@ from typing import Any
 from slungload import validation as check
 from slungload.control import registry as controllers
 from slungload.results import METRIC_KINDS, SimResult, csv_columns
-from slungload.scenario import Scenario, build_disturbances, load_scenario, run_scenario
+from slungload.scenario import (
+    Scenario,
+    build_disturbances,
+    load_scenario,
+    run_scenario,
+    run_scenarios,
+)
 from slungload.shaping.registry import design_from_spec
 from slungload.sweep.spec import Study, run_seed, with_environment
 from slungload.trajectories.memo import Remembered
@@ -100,8 +106,8 @@ def _scenario(name: str) -> Scenario:
     return dataclasses.replace(sc, trajectory=Remembered(sc.trajectory))
 
 
-def _fly(spec: RunSpec) -> SimResult:
-    """The run's result; raises on bad input, as run_scenario does."""
+def _call(spec: RunSpec) -> dict:
+    """The run's arguments of run_scenario; raises on bad input, as run_scenario does."""
     values = dict(spec.values)
     sc = _scenario(values.get("scenario", spec.scenario))
     plant, believed, initial, gains, env = {}, {}, {}, {}, sc.environment_spec
@@ -138,9 +144,8 @@ def _fly(spec: RunSpec) -> SimResult:
     disturbances = None
     if env is not sc.environment_spec:
         disturbances = build_disturbances(env, src=f"{sc.source} (run {spec.run_id})")
-    return run_scenario(sc, controller=kind, shaper=shaper, params=p, controller_params=pc,
-                        gains=gains_arg, disturbances=disturbances,
-                        duration=values.get("duration"))
+    return dict(scenario=sc, controller=kind, shaper=shaper, params=p, controller_params=pc,
+                gains=gains_arg, disturbances=disturbances, duration=values.get("duration"))
 
 
 def run_one(spec: RunSpec) -> dict:
@@ -161,9 +166,19 @@ def run_one(spec: RunSpec) -> dict:
         and the run flew, ``trajectory``: ``{"columns": names, "table": array}`` as
         :meth:`~slungload.SimResult.table` gives them.
     """
+    try:
+        res: SimResult | Exception = run_scenario(**_call(spec))
+    except Exception as exc:  # a failed run is a row; the study goes on
+        res = exc
+    return _row(spec, res)
+
+
+def _row(spec: RunSpec, res: SimResult | Exception) -> dict:
+    """The run's row, from its result or what it raised (:func:`run_one`)."""
     row: dict = {"run_id": spec.run_id, "seed": spec.seed, **dict(spec.values)}
     try:
-        res = _fly(spec)
+        if isinstance(res, Exception):
+            raise res
         metrics = res.metrics()
     except Exception as exc:  # a failed run is a row; the study goes on
         row.update({k: None for k in METRIC_KINDS if k != "event"})
@@ -189,9 +204,26 @@ def run_chunk(specs: Sequence[RunSpec]) -> list[dict]:
     Returns
     -------
     list of dict
-        Their rows (:func:`run_one`), in order.
+        Their rows (:func:`run_one`), in order: the same rows, but the runs that can
+        fly together flown as the lanes of one loop
+        (:func:`slungload.scenario.run_scenarios`).
     """
-    return [run_one(s) for s in specs]
+    calls: list[dict] = []
+    flown: list[int] = []
+    results: list[SimResult | Exception] = [None] * len(specs)  # type: ignore[list-item]
+    for i, spec in enumerate(specs):
+        try:
+            calls.append(_call(spec))
+            flown.append(i)
+        except Exception as exc:  # a failed run is a row; the study goes on
+            results[i] = exc
+    rows: list[dict | None] = [None] * len(specs)
+    for i, spec in enumerate(specs):
+        if results[i] is not None:
+            rows[i] = _row(spec, results[i])
+    for n, res in run_scenarios(calls):
+        rows[flown[n]] = _row(specs[flown[n]], res)  # each result dropped once it is a row
+    return rows  # type: ignore[return-value]
 
 
 def run_many(specs: Iterable[RunSpec], executor: Executor | None = None,

@@ -1,0 +1,465 @@
+"""Many runs flown at once: the runs are the lanes of one compiled loop.
+
+A study flies thousands of runs that differ only in their numbers (the plant's masses,
+the gains, the reference). :func:`fly_lanes` flies up to :data:`LANES` of them together:
+at each control instant, each lane's controller and rotor limits (scalar code, lane after
+lane: the controllers branch), then the model's derivatives and the RK4 stages over all
+the lanes in loops the compiler turns into vector instructions (the lanes are the columns
+of one buffer; the sine and cosine are :func:`slungload.trig.sincos_medium`, arithmetic
+only).
+
+**The same floats as a run flown alone.** Each lane performs the operations
+:func:`slungload.sim.loop.run_compiled` performs, in the same order: the same controller
+and rotor-limit functions, the model's formulas from one place
+(:func:`slungload.models.newton_euler.ne_accel`), RK4 written as
+:func:`slungload.sim.kernels.rk4_step` writes it. Vector instructions round as scalar
+ones do (no contraction into fused multiply-adds without fast-math), so a lane's record is
+:func:`slungload.simulate`'s bit for bit; ``tests/test_lanes.py`` checks it.
+
+**The lanes fly the plain case; anything else goes back to the loop of one run.** A lane
+flies while its period is plain: the cable taut and on its chart (tension finite and not
+negative, ``|sin alpha|`` below the chart's limit), the state finite and away from the
+singularities, the angles within :data:`slungload.trig.MEDIUM`. At the first period that is
+not, the lane's state and its controller's memory are put back as they were at the
+period's start, and the lane leaves the batch: :func:`~slungload.sim.loop.run_compiled`
+flies it from that instant on (a slack cable, an event, a load leaving the chart), into the
+rest of the same record. The others go on.
+
+Which runs can be lanes (:func:`lane_ready`): the Newton-Euler model on the taut or hybrid
+cable, a compiled controller, a calm run (no disturbance), no winch, no quadratic drag
+(``k_l2 = c_dl = 0``); the runs of a batch share the control period, the duration, the
+substeps and the recording stride (:func:`lane_key`).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from slungload.environment.base import ZERO_ROW
+from slungload.events import EVENT_NONE
+from slungload.models.newton_euler import ne_accel, ne_params
+from slungload.models.state import ALPHA, BETA, N_STATE, PHI, PSI, THETA
+from slungload.params import I_CDL, I_KL2
+from slungload.results import SimResult
+from slungload.sim._dispatch import controller_update
+from slungload.sim.borrow import borrowed
+from slungload.sim.flight import Flight
+from slungload.sim.hybrid import CABLE_HYBRID, MODE_CHART
+from slungload.sim.kernels import check_state, saturate_into
+from slungload.sim.limits import check_memory
+from slungload.sim.loop import run_compiled
+from slungload.trig import MEDIUM, sincos_medium
+
+__all__ = ["LANES", "MIN_LANES", "fly_lanes", "lane_ready", "lane_key", "ne_params_array"]
+
+#: Lanes of the batched loop: its buffer's row length, fixed when it compiles (the compiler
+#: vectorises a loop whose length it knows; 32 fills the vector units and stays in cache).
+LANES = 32
+_L = LANES
+#: Fewer runs than this are flown one after the other: the vector loops fly all
+#: :data:`LANES` lanes whatever the number in use, and below about a third of them one
+#: run at a time is as fast (``benchmarks/bench_lanes.py``).
+MIN_LANES = 12
+
+# the buffer's rows: state, delivered command, three RK4 stages, the model's parameters,
+# the tension, the largest angle of the period
+_Y, _U, _K1, _K2, _K3, _P, _T, _BIG = 0, 16, 20, 36, 52, 68, 79, 80
+_ROWS = 81
+_NEWTON_EULER = 0  # the model's code in the dispatch
+
+
+def lane_ready(flight: Flight) -> bool:
+    """Whether a prepared run can fly as a lane (see the module).
+
+    Parameters
+    ----------
+    flight : Flight
+        A run, not flown yet.
+
+    Returns
+    -------
+    bool
+    """
+    return (flight.model_code == _NEWTON_EULER and flight.form is not None
+            and not flight.disturbances and flight.winch is None
+            and flight.model.layout.size == N_STATE
+            and flight.p[I_KL2] == 0.0 and flight.p[I_CDL] == 0.0)
+
+
+def lane_key(flight: Flight) -> tuple:
+    """What the runs of one batch share: control period (s), periods, substeps, stride.
+
+    Parameters
+    ----------
+    flight : Flight
+
+    Returns
+    -------
+    tuple
+    """
+    return (flight.dt, flight.n_steps, flight.substeps, flight.every, flight.lim)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _lane_accel(B: np.ndarray, i: int, a: float, kb: int) -> tuple:
+    """The model at lane i's stage state ``y + a k`` (k at row kb; a = 0 and kb < 0: y
+    itself), as :func:`slungload.sim.kernels.rk4_stage` forms it. Returns the stage's
+    velocities, accelerations, tension and largest angle."""
+    if kb < 0:
+        s = (B[0 * _L + i], B[1 * _L + i], B[2 * _L + i], B[3 * _L + i], B[4 * _L + i],
+             B[5 * _L + i], B[6 * _L + i], B[7 * _L + i], B[8 * _L + i], B[9 * _L + i],
+             B[10 * _L + i], B[11 * _L + i], B[12 * _L + i], B[13 * _L + i],
+             B[14 * _L + i], B[15 * _L + i])
+    else:
+        s = (B[0 * _L + i] + a * B[(kb + 0) * _L + i], B[1 * _L + i] + a * B[(kb + 1) * _L + i],
+             B[2 * _L + i] + a * B[(kb + 2) * _L + i], B[3 * _L + i] + a * B[(kb + 3) * _L + i],
+             B[4 * _L + i] + a * B[(kb + 4) * _L + i], B[5 * _L + i] + a * B[(kb + 5) * _L + i],
+             B[6 * _L + i] + a * B[(kb + 6) * _L + i], B[7 * _L + i] + a * B[(kb + 7) * _L + i],
+             B[8 * _L + i] + a * B[(kb + 8) * _L + i], B[9 * _L + i] + a * B[(kb + 9) * _L + i],
+             B[10 * _L + i] + a * B[(kb + 10) * _L + i],
+             B[11 * _L + i] + a * B[(kb + 11) * _L + i],
+             B[12 * _L + i] + a * B[(kb + 12) * _L + i],
+             B[13 * _L + i] + a * B[(kb + 13) * _L + i],
+             B[14 * _L + i] + a * B[(kb + 14) * _L + i],
+             B[15 * _L + i] + a * B[(kb + 15) * _L + i])
+    sf, cf = sincos_medium(s[PHI])
+    st, ct = sincos_medium(s[THETA])
+    sp, cp = sincos_medium(s[PSI])
+    sa, ca = sincos_medium(s[ALPHA])
+    sb, cb = sincos_medium(s[BETA])
+    big = max(abs(s[PHI]), abs(s[THETA]), abs(s[PSI]), abs(s[ALPHA]), abs(s[BETA]))
+    pp = (B[(_P + 0) * _L + i], B[(_P + 1) * _L + i], B[(_P + 2) * _L + i],
+          B[(_P + 3) * _L + i], B[(_P + 4) * _L + i], B[(_P + 5) * _L + i],
+          B[(_P + 6) * _L + i], B[(_P + 7) * _L + i], B[(_P + 8) * _L + i],
+          B[(_P + 9) * _L + i], B[(_P + 10) * _L + i])
+    u = (B[_U * _L + i], B[(_U + 1) * _L + i], B[(_U + 2) * _L + i], B[(_U + 3) * _L + i])
+    acc = ne_accel((sf, cf, st, ct, sp, cp, sa, ca, sb, cb),
+                   (s[8], s[9], s[10], s[11], s[12], s[13], s[14], s[15]), u, ZERO_ROW, pp,
+                   False)
+    return s, acc, big
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _put(B: np.ndarray, i: int, row: int, s: tuple, acc: tuple) -> None:
+    """A stage's derivative ``[velocities, accelerations]`` into rows row.. of lane i."""
+    B[(row + 0) * _L + i] = s[8]
+    B[(row + 1) * _L + i] = s[9]
+    B[(row + 2) * _L + i] = s[10]
+    B[(row + 3) * _L + i] = s[11]
+    B[(row + 4) * _L + i] = s[12]
+    B[(row + 5) * _L + i] = s[13]
+    B[(row + 6) * _L + i] = s[14]
+    B[(row + 7) * _L + i] = s[15]
+    B[(row + 8) * _L + i] = acc[0]
+    B[(row + 9) * _L + i] = acc[1]
+    B[(row + 10) * _L + i] = acc[2]
+    B[(row + 11) * _L + i] = acc[3]
+    B[(row + 12) * _L + i] = acc[4]
+    B[(row + 13) * _L + i] = acc[5]
+    B[(row + 14) * _L + i] = acc[6]
+    B[(row + 15) * _L + i] = acc[7]
+
+
+@njit(cache=True, error_model="numpy")
+def _first_stage(B: np.ndarray) -> None:
+    """Every lane's derivative at its state into K1, its tension, its largest angle."""
+    B = borrowed(B)  # no reference counting in the loop: it would stop its vectorising
+    for i in range(_L):
+        s, acc, big = _lane_accel(B, i, 0.0, -1)
+        _put(B, i, _K1, s, acc)
+        B[_T * _L + i] = acc[8]
+        B[_BIG * _L + i] = max(B[_BIG * _L + i], big)
+
+
+@njit(cache=True, error_model="numpy")
+def _other_stages(B: np.ndarray, h: float) -> None:
+    """The rest of every lane's RK4 step of length h (s), K1 given: the state advanced."""
+    B = borrowed(B)
+    for i in range(_L):
+        s, acc, big = _lane_accel(B, i, 0.5 * h, _K1)
+        _put(B, i, _K2, s, acc)
+        B[_BIG * _L + i] = max(B[_BIG * _L + i], big)
+    for i in range(_L):
+        s, acc, big = _lane_accel(B, i, 0.5 * h, _K2)
+        _put(B, i, _K3, s, acc)
+        B[_BIG * _L + i] = max(B[_BIG * _L + i], big)
+    for i in range(_L):
+        s, acc, big = _lane_accel(B, i, h, _K3)
+        B[_BIG * _L + i] = max(B[_BIG * _L + i], big)
+        c = h / 6.0
+        k4 = (s[8], s[9], s[10], s[11], s[12], s[13], s[14], s[15],
+              acc[0], acc[1], acc[2], acc[3], acc[4], acc[5], acc[6], acc[7])
+        y = (B[0 * _L + i] + c * (B[(_K1 + 0) * _L + i] + 2.0 * B[(_K2 + 0) * _L + i]
+                                  + 2.0 * B[(_K3 + 0) * _L + i] + k4[0]),
+             B[1 * _L + i] + c * (B[(_K1 + 1) * _L + i] + 2.0 * B[(_K2 + 1) * _L + i]
+                                  + 2.0 * B[(_K3 + 1) * _L + i] + k4[1]),
+             B[2 * _L + i] + c * (B[(_K1 + 2) * _L + i] + 2.0 * B[(_K2 + 2) * _L + i]
+                                  + 2.0 * B[(_K3 + 2) * _L + i] + k4[2]),
+             B[3 * _L + i] + c * (B[(_K1 + 3) * _L + i] + 2.0 * B[(_K2 + 3) * _L + i]
+                                  + 2.0 * B[(_K3 + 3) * _L + i] + k4[3]),
+             B[4 * _L + i] + c * (B[(_K1 + 4) * _L + i] + 2.0 * B[(_K2 + 4) * _L + i]
+                                  + 2.0 * B[(_K3 + 4) * _L + i] + k4[4]),
+             B[5 * _L + i] + c * (B[(_K1 + 5) * _L + i] + 2.0 * B[(_K2 + 5) * _L + i]
+                                  + 2.0 * B[(_K3 + 5) * _L + i] + k4[5]),
+             B[6 * _L + i] + c * (B[(_K1 + 6) * _L + i] + 2.0 * B[(_K2 + 6) * _L + i]
+                                  + 2.0 * B[(_K3 + 6) * _L + i] + k4[6]),
+             B[7 * _L + i] + c * (B[(_K1 + 7) * _L + i] + 2.0 * B[(_K2 + 7) * _L + i]
+                                  + 2.0 * B[(_K3 + 7) * _L + i] + k4[7]),
+             B[8 * _L + i] + c * (B[(_K1 + 8) * _L + i] + 2.0 * B[(_K2 + 8) * _L + i]
+                                  + 2.0 * B[(_K3 + 8) * _L + i] + k4[8]),
+             B[9 * _L + i] + c * (B[(_K1 + 9) * _L + i] + 2.0 * B[(_K2 + 9) * _L + i]
+                                  + 2.0 * B[(_K3 + 9) * _L + i] + k4[9]),
+             B[10 * _L + i] + c * (B[(_K1 + 10) * _L + i] + 2.0 * B[(_K2 + 10) * _L + i]
+                                   + 2.0 * B[(_K3 + 10) * _L + i] + k4[10]),
+             B[11 * _L + i] + c * (B[(_K1 + 11) * _L + i] + 2.0 * B[(_K2 + 11) * _L + i]
+                                   + 2.0 * B[(_K3 + 11) * _L + i] + k4[11]),
+             B[12 * _L + i] + c * (B[(_K1 + 12) * _L + i] + 2.0 * B[(_K2 + 12) * _L + i]
+                                   + 2.0 * B[(_K3 + 12) * _L + i] + k4[12]),
+             B[13 * _L + i] + c * (B[(_K1 + 13) * _L + i] + 2.0 * B[(_K2 + 13) * _L + i]
+                                   + 2.0 * B[(_K3 + 13) * _L + i] + k4[13]),
+             B[14 * _L + i] + c * (B[(_K1 + 14) * _L + i] + 2.0 * B[(_K2 + 14) * _L + i]
+                                   + 2.0 * B[(_K3 + 14) * _L + i] + k4[14]),
+             B[15 * _L + i] + c * (B[(_K1 + 15) * _L + i] + 2.0 * B[(_K2 + 15) * _L + i]
+                                   + 2.0 * B[(_K3 + 15) * _L + i] + k4[15]))
+        B[0 * _L + i] = y[0]
+        B[1 * _L + i] = y[1]
+        B[2 * _L + i] = y[2]
+        B[3 * _L + i] = y[3]
+        B[4 * _L + i] = y[4]
+        B[5 * _L + i] = y[5]
+        B[6 * _L + i] = y[6]
+        B[7 * _L + i] = y[7]
+        B[8 * _L + i] = y[8]
+        B[9 * _L + i] = y[9]
+        B[10 * _L + i] = y[10]
+        B[11 * _L + i] = y[11]
+        B[12 * _L + i] = y[12]
+        B[13 * _L + i] = y[13]
+        B[14 * _L + i] = y[14]
+        B[15 * _L + i] = y[15]
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _plain_state(y: np.ndarray, lim_theta: float) -> bool:
+    """Whether :func:`~slungload.sim.kernels.check_state` with no limit on alpha finds
+    nothing: the state finite and the pitch away from its singularity (the caller has
+    checked alpha against its own limit)."""
+    for j in range(N_STATE):
+        if not math.isfinite(y[j]):
+            return False
+    return abs(math.sin(y[THETA])) < lim_theta
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _leave(i: int, k: int, restore_y: bool, B: np.ndarray, cstate: np.ndarray,
+           ysave: np.ndarray, csave: np.ndarray, hand: np.ndarray,
+           active: np.ndarray) -> None:
+    """Lane i leaves the batch at instant k: its state (if restore_y; otherwise it is the
+    period's start already, saved) and its controller's memory as they were then."""
+    if not restore_y:
+        for j in range(N_STATE):
+            ysave[i, j] = B[j * _L + i]
+    for j in range(cstate.shape[1]):
+        cstate[i, j] = csave[i, j]
+    hand[i] = k
+    active[i] = False
+
+
+@njit(cache=True, error_model="numpy")
+def _run_lanes(B: np.ndarray, n: int, P: np.ndarray, gains: np.ndarray, cstate: np.ndarray,
+               pm: np.ndarray, refs: np.ndarray, ref_of: np.ndarray, kind: int, dt: float,
+               n_steps: int, nsub: int, every: int, lim_theta: float, lim_alpha: float,
+               hybrid: bool, rec: tuple, ysave: np.ndarray, csave: np.ndarray,
+               hand: np.ndarray, nrec: np.ndarray) -> None:
+    """Fly lanes 0 .. n-1 of the buffer B (see the module): their records into rec, each
+    lane's number of samples into nrec, and where one left the batch, the instant into
+    hand (-1 for a lane flown to the end) with its state into ysave and its controller's
+    memory into cstate."""
+    P, gains, cstate, pm, refs = borrowed(P), borrowed(gains), borrowed(cstate), \
+        borrowed(pm), borrowed(refs)
+    rec_k, rec_y, rec_Uc, rec_Ua, rec_T, rec_mode = borrowed(rec)
+    ysave, csave, hand, nrec = borrowed(ysave), borrowed(csave), borrowed(hand), \
+        borrowed(nrec)
+    h = dt / nsub
+    yc = np.empty(N_STATE)
+    Uc = np.empty((_L, 4))
+    Ua = np.empty(4)
+    active = np.zeros(_L, dtype=np.bool_)
+    sin_alpha = np.zeros(_L)  # |sin alpha| of each lane's state at this instant
+    for i in range(n):
+        active[i] = True
+        hand[i] = -1
+        nrec[i] = 0
+    for k in range(n_steps + 1):
+        # lane by lane: the checks of the period that ended, the controller, the rotors
+        left = 0
+        for i in range(n):
+            if not active[i]:
+                continue
+            for j in range(N_STATE):
+                yc[j] = B[j * _L + i]
+            sin_alpha[i] = abs(math.sin(yc[ALPHA]))
+            if k == 0:
+                if check_state(yc, lim_theta, lim_alpha) != EVENT_NONE:
+                    _leave(i, 0, False, B, cstate, ysave, csave, hand, active)
+                    continue
+            elif (B[_BIG * _L + i] > MEDIUM or sin_alpha[i] >= lim_alpha
+                  or not _plain_state(yc, lim_theta)):
+                # (the period that ended reached a state off the chart, or one with an
+                # event: the loop of one run flies that period again, and records its
+                # first instant again)
+                _leave(i, k - 1, True, B, cstate, ysave, csave, hand, active)
+                if (k - 1) % every == 0:
+                    nrec[i] -= 1
+                continue
+            for j in range(N_STATE):
+                ysave[i, j] = yc[j]
+            for j in range(cstate.shape[1]):
+                csave[i, j] = cstate[i, j]
+            B[_BIG * _L + i] = 0.0
+            controller_update(kind, k * dt, yc, refs[ref_of[i], k], gains[i], cstate[i],
+                              pm[i], dt, Uc[i])
+            saturate_into(Uc[i], P[i], Ua)
+            for j in range(4):
+                B[(_U + j) * _L + i] = Ua[j]
+            left += 1
+        if left == 0:
+            return
+        _first_stage(B)
+        # lane by lane: the tension, the chart, the record
+        for i in range(n):
+            if not active[i]:
+                continue
+            T = B[_T * _L + i]
+            if not math.isfinite(T) or T < 0.0 or sin_alpha[i] >= lim_alpha:
+                _leave(i, k, True, B, cstate, ysave, csave, hand, active)
+                continue
+            if k % every == 0 or k == n_steps:
+                j = nrec[i]
+                rec_k[i, j] = k
+                for m in range(N_STATE):
+                    rec_y[i, j, m] = ysave[i, m]
+                for m in range(4):
+                    rec_Uc[i, j, m] = Uc[i, m]
+                    rec_Ua[i, j, m] = B[(_U + m) * _L + i]
+                rec_T[i, j] = T
+                rec_mode[i, j] = MODE_CHART
+                nrec[i] = j + 1
+            if k == n_steps:
+                active[i] = False
+        if k == n_steps:
+            return
+        _other_stages(B, h)
+        for _ in range(1, nsub):
+            for i in range(n):
+                if active[i] and abs(math.sin(B[ALPHA * _L + i])) >= lim_alpha:
+                    _leave(i, k, True, B, cstate, ysave, csave, hand, active)
+            _first_stage(B)
+            if hybrid:
+                for i in range(n):
+                    if active[i] and B[_T * _L + i] < 0.0:
+                        _leave(i, k, True, B, cstate, ysave, csave, hand, active)
+            _other_stages(B, h)
+
+
+def fly_lanes(flights: list[Flight], inputs: list[tuple] | None = None) -> list[SimResult]:
+    """Fly runs together, as the lanes of one loop (see the module).
+
+    Parameters
+    ----------
+    flights : list of Flight
+        Runs not flown yet, at most :data:`LANES`, each :func:`lane_ready`, all of one
+        :func:`lane_key` and one compiled controller kind.
+    inputs : list of tuple, optional
+        Each run's :meth:`~slungload.sim.flight.Flight.window_inputs` of the whole run, if
+        the caller made them (to check each run's input on its own); made here if not.
+
+    Returns
+    -------
+    list of SimResult
+        Each run's result, as its ``run()`` would give it, float for float.
+
+    Raises
+    ------
+    ValueError
+        If the flights cannot be one batch (too many, not ready, not alike); if their
+        records would not fit in the memory available; for a run's bad input, as
+        :meth:`~slungload.sim.flight.Flight.window_inputs` says it.
+    """
+    n = len(flights)
+    if not 1 <= n <= _L:
+        raise ValueError(f"flights: 1 to {_L} runs per batch, got {n}")
+    first = flights[0]
+    kind = first.form[0] if first.form is not None else -1
+    for f in flights:
+        if not lane_ready(f) or lane_key(f) != lane_key(first) or f.form[0] != kind:
+            raise ValueError("flights: a batch takes runs that lane_ready() accepts, "
+                             "alike by lane_key() and of one controller kind")
+    dt, n_steps, nsub, every, lim = lane_key(first)
+    n_out = n_steps // every + 2
+    check_memory(f"{n} runs flown as lanes", 8.0 * n * (n_out * (N_STATE + 16.125)
+                                                     + (n_steps + 1) * 13),
+                 "fly fewer runs at a time")
+    if inputs is None:
+        inputs = [f.window_inputs(0, n_steps) for f in flights]
+    refs, ref_of, seen = [], np.empty(_L, dtype=np.int64), {}
+    for i, (f, inp) in enumerate(zip(flights, inputs, strict=True)):
+        key = id(f.reference)
+        if key not in seen:
+            seen[key] = len(refs)
+            refs.append(inp[1])
+        ref_of[i] = seen[key]
+    ref_of[n:] = 0
+    comps = [f.form[1] for f in flights]
+    pad = [flights[0]] * (_L - n)  # the unused lanes fly lane 0's numbers, unread
+    B = np.zeros(_ROWS * _L)
+    for i, f in enumerate(flights + pad):
+        B[np.arange(N_STATE) * _L + i] = f.y0
+        B[(_P + np.arange(11)) * _L + i] = ne_params_array(f.p)
+    P = np.array([f.p for f in flights])
+    gains = np.array([c.gains for c in comps])
+    cstate = np.array([c.state for c in comps])
+    pm = np.array([c.model_params for c in comps])
+    rec = (np.empty((n, n_out), dtype=np.int64), np.empty((n, n_out, N_STATE)),
+           np.empty((n, n_out, 4)), np.empty((n, n_out, 4)), np.empty((n, n_out)),
+           np.empty((n, n_out), dtype=np.int8))
+    ysave, csave = np.empty((n, N_STATE)), np.empty_like(cstate)
+    hand, nrec = np.empty(n, dtype=np.int64), np.empty(n, dtype=np.int64)
+    _run_lanes(B, n, P, gains, cstate, pm, np.stack(refs), ref_of, kind, dt, n_steps, nsub,
+               every, lim, lim, first.cable_code == CABLE_HYBRID, rec, ysave, csave, hand,
+               nrec)
+    results = []
+    for i, (f, comp, inp) in enumerate(zip(flights, comps, inputs, strict=True)):
+        outs = (rec[0][i], rec[1][i], rec[2][i], rec[3][i], rec[4][i], inp[4][5], rec[5][i])
+        inp = (*inp[:4], outs)
+        comp.state[:] = cstate[i]
+        j, ev, k_end = int(nrec[i]), EVENT_NONE, n_steps
+        if hand[i] >= 0:  # the loop of one run flies the rest, into the rest of the record
+            k = int(hand[i])
+            f._scratch[0][:N_STATE] = ysave[i]
+            n_more, ev, k_end = run_compiled(
+                f.model_code, f.y0, f.p, dt, n_steps, k, n_steps, nsub, kind, comp.gains,
+                comp.state, comp.model_params, inp[1][k:], inp[2], lim, lim, f.cable_code,
+                f.restitution, inp[3], f.wset, f.hyb, every, tuple(o[j:] for o in outs),
+                f._scratch)
+            j += n_more
+        results.append(f.flown(inp, 0, n_steps, j, ev, k_end))
+    return results
+
+
+def ne_params_array(p: np.ndarray) -> np.ndarray:
+    """:func:`~slungload.models.newton_euler.ne_params` as an array (the buffer's rows).
+
+    Parameters
+    ----------
+    p : ndarray
+        A parameter array.
+
+    Returns
+    -------
+    ndarray, shape (11,)
+    """
+    return np.array(ne_params(p))

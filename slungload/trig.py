@@ -1,0 +1,123 @@
+"""Sine and cosine written out, so that compiled loops over many runs can vectorise them.
+
+The C library's ``sin`` and ``cos`` are calls, and a call stops the compiler from turning
+a loop over runs into vector instructions. :func:`sincos` computes both from one
+reduction with nothing but arithmetic and selects: the argument reduced by multiples of
+pi/2 (Cody and Waite, pi/2 split in three parts, as fdlibm and musl do for arguments up
+to about 2^20 pi/2), then fdlibm's minimax polynomials on [-pi/4, pi/4] with the
+reduction's tail as a correction. The model kernels the batched loop flies
+(:mod:`slungload.models.newton_euler`) use it in every run, batched or not, so that a run
+is the same float for float however it is flown.
+
+Accuracy: within 1 ulp of the exact value (fdlibm's bound) for ``|x| <=``
+:data:`MEDIUM`; beyond that, :func:`sincos` takes the C library's values (there the
+three-part reduction would lose bits), and :func:`sincos_medium`, the branch-free core
+that vectorises, must not be given such an argument (its callers check, see
+:mod:`slungload.sim.lanes`). Against the C library's (correctly rounded, on glibc) results
+they differ by one ulp in about one case in ten and never by more: ``tests/test_trig.py``
+checks that over 10^6 arguments of each range, and ``sin(-x) = -sin(x)``, ``cos(-x) =
+cos(x)``, ``sin(0) = 0``, ``cos(0) = 1`` exactly. A non-finite argument gives NaN, as the C
+library does.
+"""
+
+from __future__ import annotations
+
+import math
+
+from numba import njit
+
+__all__ = ["sincos", "sincos_medium", "MEDIUM"]
+
+#: Largest ``|x|`` (rad) for which the branch-free reduction keeps its accuracy:
+#: 2^19 pi/2, within musl's medium range with room to spare.
+MEDIUM = 2.0**19 * (math.pi / 2.0)
+
+# fdlibm's minimax coefficients of sin on [-pi/4, pi/4] (__kernel_sin) ...
+_S1 = -1.66666666666666324348e-01
+_S2 = 8.33333333332248946124e-03
+_S3 = -1.98412698298579493134e-04
+_S4 = 2.75573137070700676789e-06
+_S5 = -2.50507602534068634195e-08
+_S6 = 1.58969099521155010221e-10
+# ... and of cos (__kernel_cos)
+_C1 = 4.16666666666666019037e-02
+_C2 = -1.38888888888741095749e-03
+_C3 = 2.48015872894767294178e-05
+_C4 = -2.75573143513906633035e-07
+_C5 = 2.08757232129817482790e-09
+_C6 = -1.13596475577881948265e-11
+# pi/2 in three 33-bit parts and their tails (fdlibm's __rem_pio2)
+_TO_INT = 1.5 / 2.220446049250313e-16  # adding and removing it rounds to an integer
+_INV_PIO2 = 6.36619772367581382433e-01
+_PIO2_1 = 1.57079632673412561417e+00
+_PIO2_2 = 6.07710050630396597660e-11
+_PIO2_2T = 2.02226624879595063154e-21
+_PIO2_3 = 2.02226624871116645580e-21
+_PIO2_3T = 8.47842766036889956997e-32
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def sincos_medium(x: float) -> tuple:
+    """``(sin x, cos x)`` for ``|x| <=`` :data:`MEDIUM`, with no branch and no call.
+
+    Parameters
+    ----------
+    x : float
+        Angle (rad), ``|x| <=`` :data:`MEDIUM` (larger ones lose accuracy; not checked
+        here, so that a loop over runs vectorises).
+
+    Returns
+    -------
+    tuple (float, float)
+        The sine and the cosine (unitless), within 1 ulp.
+    """
+    fn = (x * _INV_PIO2 + _TO_INT) - _TO_INT  # the nearest multiple n of pi/2
+    # x - n pi/2 as y0 + y1, pi/2 taken in three parts
+    t = x - fn * _PIO2_1
+    w = fn * _PIO2_2
+    r = t - w
+    w = fn * _PIO2_2T - ((t - r) - w)
+    t = r
+    w = fn * _PIO2_3
+    r = t - w
+    w = fn * _PIO2_3T - ((t - r) - w)
+    y0 = r - w
+    y1 = (r - y0) - w
+    # the polynomials on [-pi/4, pi/4], the tail y1 as a first-order correction
+    z = y0 * y0
+    z2 = z * z
+    rs = _S2 + z * (_S3 + z * _S4) + z * z2 * (_S5 + z * _S6)
+    v = z * y0
+    s = y0 - ((z * (0.5 * y1 - v * rs) - y1) - v * _S1)
+    rc = z * (_C1 + z * (_C2 + z * _C3)) + z2 * z2 * (_C4 + z * (_C5 + z * _C6))
+    hz = 0.5 * z
+    w = 1.0 - hz
+    c = w + (((1.0 - w) - hz) + (z * rc - y0 * y1))
+    # the quadrant q = n mod 4 (as a float: no conversion, and NaN gives NaN):
+    # sin is s, c, -s, -c and cos is c, -s, -c, s
+    q = fn - 4.0 * math.floor(0.25 * fn)
+    odd = (q == 1.0) | (q == 3.0)
+    a = c if odd else s
+    b = s if odd else c
+    sin_x = -a if q >= 2.0 else a
+    cos_x = -b if (q == 1.0) | (q == 2.0) else b
+    return sin_x, cos_x
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def sincos(x: float) -> tuple:
+    """``(sin x, cos x)``: :func:`sincos_medium`, or the C library's beyond :data:`MEDIUM`.
+
+    Parameters
+    ----------
+    x : float
+        Angle (rad), any.
+
+    Returns
+    -------
+    tuple (float, float)
+        The sine and the cosine (unitless), within 1 ulp; NaN for a non-finite x.
+    """
+    if abs(x) > MEDIUM:
+        return math.sin(x), math.cos(x)
+    return sincos_medium(x)

@@ -1,0 +1,154 @@
+"""Runs flown together as the lanes of one loop (slungload.sim.lanes): each run's result
+is the run flown alone, float for float, whatever happens to it and to the others."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+import slungload as sl
+from slungload.environment.registry import make_disturbance
+from slungload.models.state import ALPHA, THETA
+from slungload.scenario import run_scenario, run_scenarios, scenario_flight
+from slungload.sim import prepare_flight
+from slungload.sim.lanes import LANES, MIN_LANES, fly_lanes, lane_key, lane_ready
+from slungload.sweep.runs import run_chunk, run_one, run_specs
+from slungload.sweep.spec import load_study
+
+FIELDS = ("t", "state", "U_cmd", "U", "tension", "reference", "load", "taut", "switch_t",
+          "switch_taut")
+
+
+def _same(a: sl.SimResult, b: sl.SimResult) -> None:
+    for f in FIELDS:
+        np.testing.assert_array_equal(getattr(a, f), getattr(b, f), err_msg=f)
+    assert (a.event is None) == (b.event is None)
+    if a.event is not None:
+        assert a.event.to_dict() == b.event.to_dict()
+    assert (a.slack_time, a.slack_phases, a.switches) == (b.slack_time, b.slack_phases,
+                                                          b.switches)
+    assert a.metrics() == b.metrics()
+
+
+def _square_flights(masses, **kw):
+    sc = sl.load_scenario("square")
+    return [scenario_flight(sc, params=sc.params.replace(m_load=float(m)), **kw)[0]
+            for m in masses]
+
+
+def test_the_squares_of_a_mass_study_fly_as_alone_the_light_ones_going_slack():
+    # loads 30 % lighter than the controller believes swing the cable slack late in the
+    # square (the issue's finding): those lanes leave the batch there, the others go on
+    masses = np.linspace(0.21, 0.39, LANES)
+    lanes = fly_lanes(_square_flights(masses))
+    alone = [f.run() for f in _square_flights(masses)]
+    for a, b in zip(lanes, alone, strict=True):
+        _same(a, b)
+    slack = [r.slack_phases > 0 for r in alone]
+    assert any(slack) and not all(slack)  # both kinds of lane were in the batch
+
+
+def _hover_flight(controller="mba", x0=None, cable="hybrid", substeps=1, every=1,
+                  duration=1.5, m_load=None, reference=None):
+    p = sl.Params.sadr2014() if m_load is None else sl.Params.sadr2014(m_load=m_load)
+    ref = sl.trajectories.Hover((0.0, 0.0, 2.0)) if reference is None else reference
+    return prepare_flight(sl.NewtonEulerModel(p), controller, ref, duration, x0=x0,
+                          cable=cable, substeps=substeps, record_every=every)
+
+
+def _x0(alpha=0.0, theta=0.0, z=2.0, alpha_dot=0.0, vz=0.0):
+    x = np.zeros(16)
+    x[2], x[ALPHA], x[THETA], x[8 + ALPHA], x[10] = z, alpha, theta, alpha_dot, vz
+    return x
+
+
+@pytest.mark.parametrize("controller", ["mba", "pid"])
+@pytest.mark.parametrize("substeps, every", [(1, 1), (3, 7)])
+def test_every_way_a_lane_can_leave_the_batch(controller, substeps, every):
+    cases = [
+        {},  # plain
+        {"x0": _x0(alpha=0.4)},  # a swing
+        {"x0": _x0(alpha=math.radians(89.0))},  # singular at the start: an event at 0
+        {"x0": _x0(alpha=math.radians(80.0))},  # near the chart's edge: off it at once
+        # swung high and fast, the load flies over: a taut cable stops the run ...
+        {"x0": _x0(alpha=1.2, alpha_dot=3.0), "cable": "taut"},
+        {"x0": _x0(alpha=1.2, alpha_dot=3.0)},  # ... a hybrid one goes slack, flies on
+        # climbing fast: the PID cuts the thrust and the drag brakes the quadrotor harder
+        # than the load, which flies on up
+        {"x0": _x0(vz=3.0), "cable": "taut"},
+        {"x0": _x0(vz=3.0)},
+        {"x0": _x0(theta=1.5)},  # pitched past the margin: an event at 0
+        {"x0": _x0(alpha=0.3), "m_load": 0.05},
+        {"reference": sl.trajectories.Hover((1.0, -0.5, 2.5))},
+    ]
+    cases = (cases * 2)[:max(MIN_LANES, len(cases))]
+    for c in cases:
+        c.setdefault("cable", "hybrid")
+
+    def flights():
+        return [_hover_flight(controller, substeps=substeps, every=every, **c) for c in cases]
+
+    batch = flights()
+    # a taut cable and a hybrid one differ in what they do when slack: two batches
+    results = {}
+    for cable in ("hybrid", "taut"):
+        idx = [i for i, c in enumerate(cases) if c["cable"] == cable]
+        for i, r in zip(idx, fly_lanes([batch[i] for i in idx]), strict=True):
+            results[i] = r
+    alone = [f.run() for f in flights()]
+    for i, b in enumerate(alone):
+        _same(results[i], b)
+    events = {r.event.name for r in alone if r.event is not None}
+    assert {"cable_angle_singularity", "pitch_singularity", "slack_cable"} <= events, events
+    assert any(r.slack_phases for r in alone)
+
+
+def test_which_runs_can_be_lanes_and_which_batches_are_refused():
+    f = _hover_flight()
+    assert lane_ready(f)
+    p = sl.Params.sadr2014()
+    ref = sl.trajectories.Hover((0, 0, 2))
+    assert not lane_ready(prepare_flight(sl.LagrangeModel(p), "mba", ref, 1.0))
+    assert not lane_ready(prepare_flight(sl.NewtonEulerModel(p.replace(k_l2=0.1)), "mba",
+                                         ref, 1.0))
+    wind = make_disturbance("constant", velocity=[1.0, 0.0, 0.0])
+    assert not lane_ready(prepare_flight(sl.NewtonEulerModel(p), "mba", ref, 1.0,
+                                         disturbances=[wind]))
+    with pytest.raises(ValueError, match="1 to 32 runs"):
+        fly_lanes([])
+    with pytest.raises(ValueError, match="lane_ready"):
+        fly_lanes([f, _hover_flight(duration=2.0)])
+    assert lane_key(f) != lane_key(_hover_flight(duration=2.0))
+    with pytest.raises(ValueError, match="lane_ready"):
+        fly_lanes([f, _hover_flight(controller="pid")])
+
+
+def test_run_scenarios_is_run_scenario_for_each_call_bad_ones_included():
+    sc = sl.load_scenario("circle")
+    calls = [dict(scenario=sc, params=sc.params.replace(m_load=m), duration=3.0)
+             for m in np.linspace(0.2, 0.4, MIN_LANES + 2)]
+    calls.insert(3, dict(scenario=sc, model="lagrange", duration=3.0))  # flown alone
+    calls.insert(5, dict(scenario=sc, duration=-1.0))  # bad: its error
+    calls.insert(7, dict(scenario="no-such-scenario"))
+    got = dict(run_scenarios(calls))
+    assert sorted(got) == list(range(len(calls)))
+    for i, call in enumerate(calls):
+        try:
+            want = run_scenario(**call)
+        except Exception as exc:
+            assert type(got[i]) is type(exc) and str(got[i]) == str(exc)
+            continue
+        _same(got[i], want)
+        assert got[i].info == want.info
+
+
+def test_a_study_chunk_flown_as_lanes_gives_the_rows_of_runs_flown_alone():
+    study = load_study({"sweep": {"scenario": "square", "runs": MIN_LANES + 4, "seed": 3},
+                        "factors": {"params.m_load": {"uniform": [0.21, 0.39]},
+                                    "gains.kp_pos": {"uniform": [1.5, 3.0]}}})
+    specs = run_specs(study)
+    rows = run_chunk(specs)
+    for spec, row in zip(specs, rows, strict=True):
+        assert row == run_one(spec)

@@ -1,0 +1,66 @@
+"""The vectorisable sine and cosine (slungload.trig) against the C library's."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from numba import njit
+
+from slungload.trig import MEDIUM, sincos, sincos_medium
+
+
+@njit(cache=True)
+def _both(x: np.ndarray, medium: bool) -> tuple:
+    s, c = np.empty_like(x), np.empty_like(x)
+    for i in range(x.size):
+        s[i], c[i] = sincos_medium(x[i]) if medium else sincos(x[i])
+    return s, c
+
+
+def _ulps(got: np.ndarray, want: np.ndarray) -> np.ndarray:
+    """Distance in units of the last place of the (nearly correctly rounded) C result."""
+    return np.abs(got - want) / np.spacing(np.abs(want))
+
+
+@pytest.mark.parametrize("half_width", [1e-300, 1e-8, 0.7, 4.0, 100.0, 1e4, MEDIUM])
+def test_within_one_ulp_of_the_c_library(half_width):
+    x = np.random.default_rng(7).uniform(-half_width, half_width, 1_000_000)
+    s, c = _both(x, True)
+    s_ref, c_ref = np.array([math.sin(v) for v in x]), np.array([math.cos(v) for v in x])
+    # glibc's sin and cos are within a fraction of an ulp of the exact values, ours
+    # within one: together at most one apart (they coincide for most arguments)
+    assert _ulps(s, s_ref).max() <= 1.0
+    assert _ulps(c, c_ref).max() <= 1.0
+    assert np.mean(s == s_ref) > 0.8 and np.mean(c == c_ref) > 0.8
+
+
+def test_exact_values_and_symmetries():
+    x = np.concatenate([np.random.default_rng(8).uniform(0, 50, 10_000), [0.0, 1e-310]])
+    s, c = _both(x, True)
+    sn, cn = _both(-x, True)
+    np.testing.assert_array_equal(sn, -s)  # odd
+    np.testing.assert_array_equal(cn, c)  # even
+    assert (s[-2], c[-2]) == (0.0, 1.0)
+    assert s[-1] == 1e-310  # sin x = x below the first term's reach
+    np.testing.assert_allclose(s * s + c * c, 1.0, rtol=0, atol=4e-16)
+
+
+def test_the_quadrants_have_the_right_signs():
+    # just past each multiple of pi/2 the signs are those of the four quadrants
+    k = np.arange(-8, 9)
+    x = k * (math.pi / 2) + 0.1
+    s, c = _both(x, True)
+    np.testing.assert_allclose(s, np.sin(x), rtol=1e-15, atol=0)
+    np.testing.assert_allclose(c, np.cos(x), rtol=1e-15, atol=0)
+
+
+def test_large_and_non_finite_arguments():
+    x = np.array([MEDIUM * 1.5, 1e22, -3e300, np.inf, -np.inf, np.nan])
+    s, c = _both(x, False)
+    np.testing.assert_array_equal(s[:3], [math.sin(v) for v in x[:3]])  # the C library's
+    np.testing.assert_array_equal(c[:3], [math.cos(v) for v in x[:3]])
+    assert np.isnan(s[3:]).all() and np.isnan(c[3:]).all()
+    s, c = _both(x[3:], True)  # the branch-free core: NaN too, not a stray value
+    assert np.isnan(s).all() and np.isnan(c).all()
