@@ -1,23 +1,30 @@
 """Sine and cosine written out, so that compiled loops over many runs can vectorise them.
 
 The C library's ``sin`` and ``cos`` are calls, and a call stops the compiler from turning
-a loop over runs into vector instructions. :func:`sincos` computes both from one
-reduction with nothing but arithmetic and selects: the argument reduced by multiples of
-pi/2 (Cody and Waite, pi/2 split in three parts, as fdlibm and musl do for arguments up
-to about 2^20 pi/2), then fdlibm's minimax polynomials on [-pi/4, pi/4] with the
-reduction's tail as a correction. The model kernels the batched loop flies
-(:mod:`slungload.models.newton_euler`) use it in every run, batched or not, so that a run
-is the same float for float however it is flown.
+a loop over runs into vector instructions. :func:`sincos_medium` computes both with
+nothing but arithmetic and selects: for ``|x| <= pi/4`` fdlibm's minimax polynomials of x
+itself; beyond, x reduced by the nearest multiple of pi/2 first (Cody and Waite, pi/2 split
+in three parts, as fdlibm and musl do for arguments up to about 2^20 pi/2), the
+polynomials of the remainder with its tail as a correction, and the quadrant's signs. In
+a loop over runs both cases are computed and one kept, per lane.
 
-Accuracy: within 1 ulp of the exact value (fdlibm's bound) for ``|x| <=``
-:data:`MEDIUM`; beyond that, :func:`sincos` takes the C library's values (there the
-three-part reduction would lose bits), and :func:`sincos_medium`, the branch-free core
-that vectorises, must not be given such an argument (its callers check, see
-:mod:`slungload.sim.lanes`). Against the C library's (correctly rounded, on glibc) results
-they differ by one ulp in about one case in ten and never by more: ``tests/test_trig.py``
-checks that over 10^6 arguments of each range, and ``sin(-x) = -sin(x)``, ``cos(-x) =
-cos(x)``, ``sin(0) = 0``, ``cos(0) = 1`` exactly. A non-finite argument gives NaN, as the C
-library does.
+:func:`sincos` gives the same values for a scalar kernel, and the C library's beyond
+:data:`MEDIUM`. (Calling the second case rather than inlining it, to keep the kernel's
+code small, made the Newton-Euler derivative slower: 75 ns against 49.) The model kernel
+the batched loop flies (:mod:`slungload.models.newton_euler`) uses them in every run, batched
+or not, so that a run is the same float for float however it is flown.
+
+Accuracy: within 1 ulp of the exact value (fdlibm's bound) for ``|x| <=`` :data:`MEDIUM`;
+:func:`sincos_medium` must not be given larger arguments (the three-part reduction would
+lose bits there; its callers check, see :mod:`slungload.sim.lanes`). Against the C
+library's (correctly rounded, on glibc) results they differ by one ulp for some arguments
+(none below about 1e-8 rad, about one in ten beyond) and never by more:
+``tests/test_trig.py`` checks that over 10^6 arguments of each range, that both functions
+agree bit for bit, and ``sin(-x) = -sin(x)``, ``cos(-x) = cos(x)``, ``sin(0) = 0``,
+``cos(0) = 1`` exactly. A non-finite argument gives NaN, as the C library does.
+
+On the 2-core Intel VM of ``benchmarks/`` an inlined :func:`sincos` of a small angle costs
+about 4 ns against 8 ns for the C library's ``sin`` and ``cos`` of the same angle.
 """
 
 from __future__ import annotations
@@ -49,6 +56,7 @@ _C6 = -1.13596475577881948265e-11
 # pi/2 in three 33-bit parts and their tails (fdlibm's __rem_pio2)
 _TO_INT = 1.5 / 2.220446049250313e-16  # adding and removing it rounds to an integer
 _INV_PIO2 = 6.36619772367581382433e-01
+_PIO4 = 7.85398163397448278999e-01  # pi/4, rounded down: the polynomials' own range
 _PIO2_1 = 1.57079632673412561417e+00
 _PIO2_2 = 6.07710050630396597660e-11
 _PIO2_2T = 2.02226624879595063154e-21
@@ -57,20 +65,20 @@ _PIO2_3T = 8.47842766036889956997e-32
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def sincos_medium(x: float) -> tuple:
-    """``(sin x, cos x)`` for ``|x| <=`` :data:`MEDIUM`, with no branch and no call.
+def _small(x: float) -> tuple:
+    """``(sin x, cos x)`` for ``|x| <= pi/4``: the polynomials of x itself."""
+    z = x * x
+    z2 = z * z
+    rs = _S2 + z * (_S3 + z * _S4) + z * z2 * (_S5 + z * _S6)
+    rc = z * (_C1 + z * (_C2 + z * _C3)) + z2 * z2 * (_C4 + z * (_C5 + z * _C6))
+    hz = 0.5 * z
+    w = 1.0 - hz
+    return x + z * x * (_S1 + z * rs), w + (((1.0 - w) - hz) + z * rc)
 
-    Parameters
-    ----------
-    x : float
-        Angle (rad), ``|x| <=`` :data:`MEDIUM` (larger ones lose accuracy; not checked
-        here, so that a loop over runs vectorises).
 
-    Returns
-    -------
-    tuple (float, float)
-        The sine and the cosine (unitless), within 1 ulp.
-    """
+@njit(cache=True, error_model="numpy", inline="always")
+def _reduced(x: float) -> tuple:
+    """``(sin x, cos x)`` for ``pi/4 < |x| <=`` :data:`MEDIUM`: reduced by n pi/2 first."""
     fn = (x * _INV_PIO2 + _TO_INT) - _TO_INT  # the nearest multiple n of pi/2
     # x - n pi/2 as y0 + y1, pi/2 taken in three parts
     t = x - fn * _PIO2_1
@@ -105,8 +113,31 @@ def sincos_medium(x: float) -> tuple:
 
 
 @njit(cache=True, error_model="numpy", inline="always")
+def sincos_medium(x: float) -> tuple:
+    """``(sin x, cos x)`` for ``|x| <=`` :data:`MEDIUM`, with no call: a loop over runs
+    vectorises it (both of its cases computed, one kept).
+
+    Parameters
+    ----------
+    x : float
+        Angle (rad), ``|x| <=`` :data:`MEDIUM` (larger ones lose accuracy; not checked
+        here).
+
+    Returns
+    -------
+    tuple (float, float)
+        The sine and the cosine (unitless), within 1 ulp; those of :func:`sincos`.
+    """
+    if abs(x) <= _PIO4:
+        return _small(x)
+    return _reduced(x)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
 def sincos(x: float) -> tuple:
-    """``(sin x, cos x)``: :func:`sincos_medium`, or the C library's beyond :data:`MEDIUM`.
+    """``(sin x, cos x)`` for any x: :func:`sincos_medium`'s values, and the C library's
+    beyond :data:`MEDIUM` (for a scalar kernel: a branch, which a loop over runs would
+    not vectorise).
 
     Parameters
     ----------

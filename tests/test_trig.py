@@ -28,6 +28,9 @@ def _ulps(got: np.ndarray, want: np.ndarray) -> np.ndarray:
 def test_within_one_ulp_of_the_c_library(half_width):
     x = np.random.default_rng(7).uniform(-half_width, half_width, 1_000_000)
     s, c = _both(x, True)
+    s2, c2 = _both(x, False)  # the scalar kernels' form: the same values
+    np.testing.assert_array_equal(s2, s)
+    np.testing.assert_array_equal(c2, c)
     s_ref, c_ref = np.array([math.sin(v) for v in x]), np.array([math.cos(v) for v in x])
     # glibc's sin and cos are within a fraction of an ulp of the exact values, ours
     # within one: together at most one apart (they coincide for most arguments)
