@@ -621,6 +621,7 @@ def run_scenarios(calls: Iterable[dict]) -> Iterator[tuple[int, SimResult | Exce
         in the order they are flown.
     """
     groups: dict[tuple, list] = {}
+    packed: dict[int, tuple] = {}
     for i, call in enumerate(calls):
         try:
             bound = inspect.signature(run_scenario).bind(**call)
@@ -632,11 +633,24 @@ def run_scenarios(calls: Iterable[dict]) -> Iterator[tuple[int, SimResult | Exce
             if not lane_ready(flight):
                 yield i, _flown(flight, info, own)
                 continue
+            # the runs of one reference on one grid share its samples, read-only (as a
+            # remembered trajectory's are), packed once
+            known = packed.get(id(flight.reference))
+            if known is not None and (known[0] is not flight.reference
+                                      or known[1] != (flight.dt, flight.n_steps)):
+                known = None
             try:
                 flight.check_memory()
-                inputs = flight.window_inputs(0, flight.n_steps)
+                inputs = flight.window_inputs(0, flight.n_steps,
+                                              None if known is None else known[2])
             except ValueError as exc:
                 raise _own_duration(exc, own) from None
+            if known is None:
+                if len(packed) >= 8:  # (those of the batches still to fly live on in them)
+                    packed.clear()
+                inputs[1].setflags(write=False)
+                packed[id(flight.reference)] = (flight.reference, (flight.dt, flight.n_steps),
+                                                inputs[1])
         except Exception as exc:  # the run's own error, given back
             yield i, exc
             continue

@@ -205,13 +205,17 @@ class Flight:
                 k_last = self.n_steps  # no window of one instant at the end
             yield self._fly(k_first, k_last)
 
-    def window_inputs(self, k_first: int, k_last: int) -> tuple:
+    def window_inputs(self, k_first: int, k_last: int,
+                      packed: np.ndarray | None = None) -> tuple:
         """What the loop needs to fly the instants k_first .. k_last, and the record.
 
         Parameters
         ----------
         k_first, k_last : int
             The window's first and last instants.
+        packed : ndarray, optional
+            The packed reference at those instants, if the caller has it already (another
+            run's window_inputs of the same reference and instants gave it, checked).
 
         Returns
         -------
@@ -227,9 +231,12 @@ class Flight:
             finite.
         """
         t = np.arange(k_first, k_last + 1) * self.dt
-        ref = self.reference.evaluate(t)
-        ref_packed = np.ascontiguousarray(ref.packed())
-        _check_positions(t, ref.pos)
+        if packed is None:
+            ref = self.reference.evaluate(t)
+            ref_packed = np.ascontiguousarray(ref.packed())
+            _check_positions(t, ref.pos)
+        else:
+            ref_packed = packed
         d = self._rows(k_first, k_last)
         wref = (np.ascontiguousarray(self.winch.sample(t)) if self.winch is not None
                 else np.zeros((1, 3)))

@@ -274,13 +274,17 @@ def _run_lanes(B: np.ndarray, n: int, P: np.ndarray, gains: np.ndarray, cstate: 
                n_steps: int, nsub: int, every: int, lim_theta: float, lim_alpha: float,
                hybrid: bool, rec: tuple, ysave: np.ndarray, csave: np.ndarray,
                hand: np.ndarray, nrec: np.ndarray) -> None:
-    """Fly lanes 0 .. n-1 of the buffer B (see the module): their records into rec, each
+    """Fly lanes 0 .. n-1 of the buffer B (see the module): their records into rec (the
+    index, state, command, delivered command, tension and mode, each a tuple of the
+    lanes' arrays), each
     lane's number of samples into nrec, and where one left the batch, the instant into
     hand (-1 for a lane flown to the end) with its state into ysave and its controller's
     memory into cstate."""
     P, gains, cstate, pm, refs = borrowed(P), borrowed(gains), borrowed(cstate), \
         borrowed(pm), borrowed(refs)
-    rec_k, rec_y, rec_Uc, rec_Ua, rec_T, rec_mode = borrowed(rec)
+    rec_k, rec_y, rec_Uc, rec_Ua, rec_T, rec_mode = (
+        borrowed(rec[0]), borrowed(rec[1]), borrowed(rec[2]), borrowed(rec[3]),
+        borrowed(rec[4]), borrowed(rec[5]))
     ysave, csave, hand, nrec = borrowed(ysave), borrowed(csave), borrowed(hand), \
         borrowed(nrec)
     h = dt / nsub
@@ -339,14 +343,15 @@ def _run_lanes(B: np.ndarray, n: int, P: np.ndarray, gains: np.ndarray, cstate: 
                 continue
             if k % every == 0 or k == n_steps:
                 j = nrec[i]
-                rec_k[i, j] = k
+                out_y, out_Uc, out_Ua = rec_y[i], rec_Uc[i], rec_Ua[i]
+                rec_k[i][j] = k
                 for m in range(N_STATE):
-                    rec_y[i, j, m] = ysave[i, m]
+                    out_y[j, m] = ysave[i, m]
                 for m in range(4):
-                    rec_Uc[i, j, m] = Uc[i, m]
-                    rec_Ua[i, j, m] = B[(_U + m) * _L + i]
-                rec_T[i, j] = T
-                rec_mode[i, j] = MODE_CHART
+                    out_Uc[j, m] = Uc[i, m]
+                    out_Ua[j, m] = B[(_U + m) * _L + i]
+                rec_T[i][j] = T
+                rec_mode[i][j] = MODE_CHART
                 nrec[i] = j + 1
             if k == n_steps:
                 active[i] = False
@@ -423,9 +428,12 @@ def fly_lanes(flights: list[Flight], inputs: list[tuple] | None = None) -> list[
     gains = np.array([c.gains for c in comps])
     cstate = np.array([c.state for c in comps])
     pm = np.array([c.model_params for c in comps])
-    rec = (np.empty((n, n_out), dtype=np.int64), np.empty((n, n_out, N_STATE)),
-           np.empty((n, n_out, 4)), np.empty((n, n_out, 4)), np.empty((n, n_out)),
-           np.empty((n, n_out), dtype=np.int8))
+    # each run's own record (window_inputs made it): arrays of a few MB, which the
+    # allocator recycles from run to run, where one block for the batch would be mapped
+    # afresh each time (about 3 ms of page faults per run); the unused lanes are given
+    # lane 0's, which they never write
+    outs = [inp[4] for inp in inputs] + [inputs[0][4]] * (_L - n)
+    rec = tuple(tuple(o[c] for o in outs) for c in (0, 1, 2, 3, 4, 6))
     ysave, csave = np.empty((n, N_STATE)), np.empty_like(cstate)
     hand, nrec = np.empty(n, dtype=np.int64), np.empty(n, dtype=np.int64)
     _run_lanes(B, n, P, gains, cstate, pm, np.stack(refs), ref_of, kind, dt, n_steps, nsub,
@@ -433,16 +441,17 @@ def fly_lanes(flights: list[Flight], inputs: list[tuple] | None = None) -> list[
                nrec)
     results = []
     for i, (f, comp, inp) in enumerate(zip(flights, comps, inputs, strict=True)):
-        outs = (rec[0][i], rec[1][i], rec[2][i], rec[3][i], rec[4][i], inp[4][5], rec[5][i])
-        inp = (*inp[:4], outs)
+        outs = inp[4]
         comp.state[:] = cstate[i]
         j, ev, k_end = int(nrec[i]), EVENT_NONE, n_steps
         if hand[i] >= 0:  # the loop of one run flies the rest, into the rest of the record
+            # (given its own copy of the reference's rows: they may be shared, read-only)
             k = int(hand[i])
             f._scratch[0][:N_STATE] = ysave[i]
             n_more, ev, k_end = run_compiled(
                 f.model_code, f.y0, f.p, dt, n_steps, k, n_steps, nsub, kind, comp.gains,
-                comp.state, comp.model_params, inp[1][k:], inp[2], lim, lim, f.cable_code,
+                comp.state, comp.model_params, np.array(inp[1][k:]), inp[2], lim, lim,
+                f.cable_code,
                 f.restitution, inp[3], f.wset, f.hyb, every, tuple(o[j:] for o in outs),
                 f._scratch)
             j += n_more
