@@ -599,14 +599,20 @@ def run_scenario(
     return res
 
 
+#: Runs :func:`run_scenarios` keeps waiting for others like them, at most.
+PENDING = 2 * LANES
+
+
 def run_scenarios(calls: Iterable[dict]) -> Iterator[tuple[int, SimResult | Exception]]:
     """:func:`run_scenario` on many sets of arguments, the runs that can fly together
     flown as the lanes of one loop (:mod:`slungload.sim.lanes`).
 
     Each run's result is what ``run_scenario(**call)`` gives, float for float, or the
     exception it would raise: a bad run does not stop the others. The results come as
-    they are flown, so that a caller who keeps only what it needs of each holds at most
-    :data:`~slungload.sim.lanes.LANES` runs at a time.
+    they are flown, so that a caller who keeps only what it needs of each holds few runs
+    at a time: at most :data:`PENDING` wait for others like them (beyond, those waiting
+    are flown). A call that passes a controller object, rather than a name, is flown at
+    once, alone: its memory is the object's, which another call may share.
 
     Parameters
     ----------
@@ -624,13 +630,17 @@ def run_scenarios(calls: Iterable[dict]) -> Iterator[tuple[int, SimResult | Exce
     packed: dict[int, tuple] = {}
     for i, call in enumerate(calls):
         try:
-            bound = inspect.signature(run_scenario).bind(**call)
+            try:
+                bound = inspect.signature(run_scenario).bind(**call)
+            except TypeError:
+                run_scenario(**call)  # raises run_scenario's own TypeError, at once
+                raise
             bound.apply_defaults()
             named = dict(bound.arguments)
             flight, info, own = _scenario_flight(named.pop("scenario"),
                                                  named.pop("controller"),
                                                  named.pop("shaper"), **named)
-            if not lane_ready(flight):
+            if not lane_ready(flight) or isinstance(call.get("controller"), Controller):
                 yield i, _flown(flight, info, own)
                 continue
             # the runs of one reference on one grid share its samples, read-only (as a
@@ -658,6 +668,10 @@ def run_scenarios(calls: Iterable[dict]) -> Iterator[tuple[int, SimResult | Exce
         groups.setdefault(key, []).append((i, flight, inputs, info, own))
         if len(groups[key]) == LANES:
             yield from _fly_batch(groups.pop(key))
+        elif sum(len(g) for g in groups.values()) > PENDING:  # too many kinds waiting
+            for group in groups.values():
+                yield from _fly_batch(group)
+            groups.clear()
     for group in groups.values():
         yield from _fly_batch(group)
 
@@ -669,8 +683,8 @@ def _fly_batch(batch: list) -> Iterator[tuple[int, SimResult | Exception]]:
     if len(batch) >= MIN_LANES:
         try:
             results = fly_lanes([b[1] for b in batch], [b[2] for b in batch])
-        except ValueError:  # too big a batch for the memory: one after the other
-            results = []
+        except Exception:  # (too big a batch for the memory...): one after the other,
+            results = []  # each run then says what it has
     for n, (i, flight, _, info, own) in enumerate(batch):
         if n < len(results):
             results[n].info.update(info)

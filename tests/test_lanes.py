@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 import slungload as sl
+from slungload.control.registry import make_controller
 from slungload.environment.registry import make_disturbance
 from slungload.models.state import ALPHA, THETA
 from slungload.scenario import run_scenario, run_scenarios, scenario_flight
@@ -105,6 +106,24 @@ def test_every_way_a_lane_can_leave_the_batch(controller, substeps, every):
     assert any(r.slack_phases for r in alone)
 
 
+@pytest.mark.parametrize("controller", ["mba", "pid"])
+def test_lanes_that_leave_within_a_period_are_recorded_once(controller):
+    # ten RK4 steps a period: the swing reaches the chart's edge, or the hybrid cable
+    # goes slack, at a step inside the period nine times in ten, the lane leaving there
+    # after its instant was recorded (every instant, and every third)
+    cases = [{"x0": _x0(alpha=1.1 + 0.02 * j, alpha_dot=2.0 + 0.3 * j)} for j in range(8)]
+    cases += [{"x0": _x0(vz=2.0 + 0.5 * j)} for j in range(8)]
+    cases = (cases * 2)[:MIN_LANES]
+    for every in (1, 3):
+        lanes = fly_lanes([_hover_flight(controller, substeps=10, every=every, **c)
+                           for c in cases])
+        alone = [_hover_flight(controller, substeps=10, every=every, **c).run()
+                 for c in cases]
+        for a, b in zip(lanes, alone, strict=True):
+            _same(a, b)
+        assert any(r.slack_phases or r.event for r in alone)
+
+
 def test_which_runs_can_be_lanes_and_which_batches_are_refused():
     f = _hover_flight()
     assert lane_ready(f)
@@ -123,15 +142,26 @@ def test_which_runs_can_be_lanes_and_which_batches_are_refused():
     assert lane_key(f) != lane_key(_hover_flight(duration=2.0))
     with pytest.raises(ValueError, match="lane_ready"):
         fly_lanes([f, _hover_flight(controller="pid")])
+    with pytest.raises(ValueError, match="lane_ready"):  # what a slack cable does differs
+        fly_lanes([f, _hover_flight(cable="taut")])
+    flown = _hover_flight()
+    flown.run()
+    with pytest.raises(RuntimeError, match="flown once"):
+        fly_lanes([flown])
 
 
 def test_run_scenarios_is_run_scenario_for_each_call_bad_ones_included():
     sc = sl.load_scenario("circle")
+    shared = make_controller("pid", sc.controller_params)
     calls = [dict(scenario=sc, params=sc.params.replace(m_load=m), duration=3.0)
              for m in np.linspace(0.2, 0.4, MIN_LANES + 2)]
     calls.insert(3, dict(scenario=sc, model="lagrange", duration=3.0))  # flown alone
     calls.insert(5, dict(scenario=sc, duration=-1.0))  # bad: its error
     calls.insert(7, dict(scenario="no-such-scenario"))
+    calls.insert(9, dict(scenario=sc, no_such_argument=1.0))
+    calls.insert(2, dict(scenario=sc, cable="taut", duration=3.0))  # another batch
+    # one controller object in two calls: each run starts from its reset state
+    calls += [dict(scenario=sc, controller=shared, duration=2.0)] * 2
     got = dict(run_scenarios(calls))
     assert sorted(got) == list(range(len(calls)))
     for i, call in enumerate(calls):

@@ -332,6 +332,8 @@ class Flight:
                          self.winch is not None, out_L[:n_rec])
         event = None if ev == EVENT_NONE else event_from_code(int(ev), float(k_end * self.dt))
         idx = out_k[:n_rec] - k_first
+        if not ref_packed.flags.writeable:  # samples shared by runs: this run's own copy
+            ref_packed = ref_packed[:n_rec].copy() if self.every == 1 else ref_packed
         head, switch_t, switch_taut = self.hyb
         n_switch = min(int(head[H_SWITCHES]), SWITCH_LOG)
         return SimResult(

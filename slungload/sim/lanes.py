@@ -90,7 +90,8 @@ def lane_ready(flight: Flight) -> bool:
 
 
 def lane_key(flight: Flight) -> tuple:
-    """What the runs of one batch share: control period (s), periods, substeps, stride.
+    """What the runs of one batch share: control period (s), periods, substeps, stride,
+    singularity threshold and cable model.
 
     Parameters
     ----------
@@ -100,7 +101,8 @@ def lane_key(flight: Flight) -> tuple:
     -------
     tuple
     """
-    return (flight.dt, flight.n_steps, flight.substeps, flight.every, flight.lim)
+    return (flight.dt, flight.n_steps, flight.substeps, flight.every, flight.lim,
+            flight.cable_code)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -338,7 +340,8 @@ def _run_lanes(B: np.ndarray, n: int, P: np.ndarray, gains: np.ndarray, cstate: 
             if not active[i]:
                 continue
             T = B[_T * _L + i]
-            if not math.isfinite(T) or T < 0.0 or sin_alpha[i] >= lim_alpha:
+            if (not math.isfinite(T) or T < 0.0 or sin_alpha[i] >= lim_alpha
+                    or B[_BIG * _L + i] > MEDIUM):
                 _leave(i, k, True, B, cstate, ysave, csave, hand, active)
                 continue
             if k % every == 0 or k == n_steps:
@@ -358,15 +361,20 @@ def _run_lanes(B: np.ndarray, n: int, P: np.ndarray, gains: np.ndarray, cstate: 
         if k == n_steps:
             return
         _other_stages(B, h)
+        recorded = k % every == 0  # (instant k, not the last: its sample is undone below)
         for _ in range(1, nsub):
             for i in range(n):
                 if active[i] and abs(math.sin(B[ALPHA * _L + i])) >= lim_alpha:
                     _leave(i, k, True, B, cstate, ysave, csave, hand, active)
+                    if recorded:
+                        nrec[i] -= 1  # the loop of one run records instant k again
             _first_stage(B)
             if hybrid:
                 for i in range(n):
                     if active[i] and B[_T * _L + i] < 0.0:
                         _leave(i, k, True, B, cstate, ysave, csave, hand, active)
+                        if recorded:
+                            nrec[i] -= 1
             _other_stages(B, h)
 
 
@@ -393,17 +401,21 @@ def fly_lanes(flights: list[Flight], inputs: list[tuple] | None = None) -> list[
         If the flights cannot be one batch (too many, not ready, not alike); if their
         records would not fit in the memory available; for a run's bad input, as
         :meth:`~slungload.sim.flight.Flight.window_inputs` says it.
+    RuntimeError
+        If one of them was flown already.
     """
     n = len(flights)
     if not 1 <= n <= _L:
         raise ValueError(f"flights: 1 to {_L} runs per batch, got {n}")
     first = flights[0]
     kind = first.form[0] if first.form is not None else -1
+    if any(f._next or f._over for f in flights):
+        raise RuntimeError("flights: a flight is flown once; prepare another")
     for f in flights:
         if not lane_ready(f) or lane_key(f) != lane_key(first) or f.form[0] != kind:
             raise ValueError("flights: a batch takes runs that lane_ready() accepts, "
                              "alike by lane_key() and of one controller kind")
-    dt, n_steps, nsub, every, lim = lane_key(first)
+    dt, n_steps, nsub, every, lim, _ = lane_key(first)
     n_out = n_steps // every + 2
     check_memory(f"{n} runs flown as lanes", 8.0 * n * (n_out * (N_STATE + 16.125)
                                                      + (n_steps + 1) * 13),
@@ -434,7 +446,7 @@ def fly_lanes(flights: list[Flight], inputs: list[tuple] | None = None) -> list[
     # lane 0's, which they never write
     outs = [inp[4] for inp in inputs] + [inputs[0][4]] * (_L - n)
     rec = tuple(tuple(o[c] for o in outs) for c in (0, 1, 2, 3, 4, 6))
-    ysave, csave = np.empty((n, N_STATE)), np.empty_like(cstate)
+    ysave, csave = np.empty((n, N_STATE)), cstate.copy()
     hand, nrec = np.empty(n, dtype=np.int64), np.empty(n, dtype=np.int64)
     _run_lanes(B, n, P, gains, cstate, pm, np.stack(refs), ref_of, kind, dt, n_steps, nsub,
                every, lim, lim, first.cable_code == CABLE_HYBRID, rec, ysave, csave, hand,
