@@ -256,16 +256,19 @@ def _plain_state(y: np.ndarray, lim_theta: float) -> bool:
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _leave(i: int, k: int, restore_y: bool, B: np.ndarray, cstate: np.ndarray,
-           ysave: np.ndarray, csave: np.ndarray, hand: np.ndarray,
-           active: np.ndarray) -> None:
+def _leave(i: int, k: int, restore_y: bool, recorded: bool, B: np.ndarray,
+           cstate: np.ndarray, ysave: np.ndarray, csave: np.ndarray, hand: np.ndarray,
+           active: np.ndarray, nrec: np.ndarray) -> None:
     """Lane i leaves the batch at instant k: its state (if restore_y; otherwise it is the
-    period's start already, saved) and its controller's memory as they were then."""
+    period's start already, saved) and its controller's memory as they were then, and
+    instant k's sample undone if it was recorded (the loop of one run records it again)."""
     if not restore_y:
         for j in range(N_STATE):
             ysave[i, j] = B[j * _L + i]
     for j in range(cstate.shape[1]):
         cstate[i, j] = csave[i, j]
+    if recorded:
+        nrec[i] -= 1
     hand[i] = k
     active[i] = False
 
@@ -310,16 +313,15 @@ def _run_lanes(B: np.ndarray, n: int, P: np.ndarray, gains: np.ndarray, cstate: 
             sin_alpha[i] = abs(math.sin(yc[ALPHA]))
             if k == 0:
                 if check_state(yc, lim_theta, lim_alpha) != EVENT_NONE:
-                    _leave(i, 0, False, B, cstate, ysave, csave, hand, active)
+                    _leave(i, 0, False, False, B, cstate, ysave, csave, hand, active, nrec)
                     continue
             elif (B[_BIG * _L + i] > MEDIUM or sin_alpha[i] >= lim_alpha
                   or not _plain_state(yc, lim_theta)):
                 # (the period that ended reached a state off the chart, or one with an
                 # event: the loop of one run flies that period again, and records its
                 # first instant again)
-                _leave(i, k - 1, True, B, cstate, ysave, csave, hand, active)
-                if (k - 1) % every == 0:
-                    nrec[i] -= 1
+                _leave(i, k - 1, True, (k - 1) % every == 0, B, cstate, ysave, csave, hand,
+                       active, nrec)
                 continue
             for j in range(N_STATE):
                 ysave[i, j] = yc[j]
@@ -342,7 +344,7 @@ def _run_lanes(B: np.ndarray, n: int, P: np.ndarray, gains: np.ndarray, cstate: 
             T = B[_T * _L + i]
             if (not math.isfinite(T) or T < 0.0 or sin_alpha[i] >= lim_alpha
                     or B[_BIG * _L + i] > MEDIUM):
-                _leave(i, k, True, B, cstate, ysave, csave, hand, active)
+                _leave(i, k, True, False, B, cstate, ysave, csave, hand, active, nrec)
                 continue
             if k % every == 0 or k == n_steps:
                 j = nrec[i]
@@ -361,20 +363,18 @@ def _run_lanes(B: np.ndarray, n: int, P: np.ndarray, gains: np.ndarray, cstate: 
         if k == n_steps:
             return
         _other_stages(B, h)
-        recorded = k % every == 0  # (instant k, not the last: its sample is undone below)
+        recorded = k % every == 0  # (instant k, not the last: undone by a leave below)
         for _ in range(1, nsub):
             for i in range(n):
                 if active[i] and abs(math.sin(B[ALPHA * _L + i])) >= lim_alpha:
-                    _leave(i, k, True, B, cstate, ysave, csave, hand, active)
-                    if recorded:
-                        nrec[i] -= 1  # the loop of one run records instant k again
+                    _leave(i, k, True, recorded, B, cstate, ysave, csave, hand, active,
+                           nrec)
             _first_stage(B)
             if hybrid:
                 for i in range(n):
                     if active[i] and B[_T * _L + i] < 0.0:
-                        _leave(i, k, True, B, cstate, ysave, csave, hand, active)
-                        if recorded:
-                            nrec[i] -= 1
+                        _leave(i, k, True, recorded, B, cstate, ysave, csave, hand,
+                               active, nrec)
             _other_stages(B, h)
 
 

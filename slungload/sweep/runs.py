@@ -208,19 +208,17 @@ def run_chunk(specs: Sequence[RunSpec]) -> list[dict]:
         fly together flown as the lanes of one loop
         (:func:`slungload.scenario.run_scenarios`).
     """
+    rows: list[dict | None] = [None] * len(specs)
     calls: list[dict] = []
     flown: list[int] = []
-    results: list[SimResult | Exception] = [None] * len(specs)  # type: ignore[list-item]
     for i, spec in enumerate(specs):
         try:
-            calls.append(_call(spec))
-            flown.append(i)
+            call = _call(spec)
         except Exception as exc:  # a failed run is a row; the study goes on
-            results[i] = exc
-    rows: list[dict | None] = [None] * len(specs)
-    for i, spec in enumerate(specs):
-        if results[i] is not None:
-            rows[i] = _row(spec, results[i])
+            rows[i] = _row(spec, exc)
+            continue
+        calls.append(call)
+        flown.append(i)
     for n, res in run_scenarios(calls):
         rows[flown[n]] = _row(specs[flown[n]], res)  # each result dropped once it is a row
     return rows  # type: ignore[return-value]
