@@ -1,21 +1,29 @@
-"""A run's metrics, gathered from its samples window after window: the one place they are
-computed.
+"""A run's metrics, gathered sample by sample: the one place they are computed.
 
 :meth:`slungload.SimResult.metrics` is the accumulator fed the whole run at once; a long
 run flown window after window (:class:`slungload.sim.flight.Flight`) feeds it each
-window's samples as they come, so that its metrics need no more memory than a window.
-Every metric is a sum, an extreme, a last value or the time of a last crossing, so it
-can be gathered in pieces:
+window's samples as they come, so that its metrics need no more memory than a window; the
+lanes of a study (:mod:`slungload.sim.lanes`) feed it each instant as it is flown, with no
+record at all. All three go through one compiled function, :func:`add_sample`, so a run's
+metrics are the same bit for bit however it was flown and cut. Every metric is a sum, an
+extreme, a last value or the time of a last crossing, so it is gathered as the samples
+come:
 
 - the RMS values are ``sqrt(S / N)`` of the sums of squares ``S`` over the ``N`` samples;
-  a window's sum is numpy's (pairwise), and the sums of the windows are added in order.
-  Fed in one piece, that is ``numpy.mean`` exactly (``mean`` is the same sum divided by
-  N), so a run flown whole has the metrics it always had, bit for bit; fed in several,
-  the RMS values can differ in the last bits (a test bounds them to 1e-12 relative);
-- the extremes and last values are the same whatever the windows, bit for bit;
-- the times after a last crossing (``reach_time_s``, ``swing_settle_time_s``) remember
-  whether the last sample of a window crossed, and take the next window's first instant
-  if it did.
+  each sum is compensated (Neumaier's variant of Kahan's summation), so it is the exact
+  sum to about one rounding whatever the run's length (numpy's pairwise sum, used until
+  this module was compiled, errs by up to about ``log2(N)`` roundings: the RMS values moved
+  in the last bits, at most 1e-15 relative over the built-in scenarios);
+- the extremes keep a NaN, as numpy's ``max`` does; a NaN or an infinity is reported as
+  None (JSON has neither);
+- the times after a last crossing (``reach_time_s``, ``swing_settle_time_s``) are the
+  instant of the sample that follows the last one where the condition held.
+
+Per sample, with ``c = cos`` (:func:`slungload.trig.sincos`) and ``acos`` the C library's:
+position error ``|p - p_d|``; swing ``acos(c(alpha) c(beta))``; tilt ``acos(c(phi)
+c(theta))`` (both clipped to [-1, 1] first, in degrees); the load's distance from the
+point one cable length below ``p_d``; the delivered thrust's departure from hover and the
+torque's magnitude.
 """
 
 from __future__ import annotations
@@ -24,43 +32,196 @@ import math
 from typing import Any
 
 import numpy as np
+from numba import njit
 
 from slungload import validation as check
-from slungload.models.state import PHI, THETA
+from slungload.models.state import ALPHA, BETA, PHI, THETA, X, Y, Z
+from slungload.trajectories.base import R_POS
+from slungload.trig import sincos
 
-__all__ = ["MetricsAccumulator", "SETTLED_SWING_DEG"]
+__all__ = ["MetricsAccumulator", "SETTLED_SWING_DEG", "add_sample", "add_samples",
+           "new_sums", "N_SUMS"]
 
 #: Swing (deg) below which the load counts as settled, for ``swing_settle_time_s``.
 SETTLED_SWING_DEG = 1.0
 _EPS = 1e-12  # s: instants this close to a window's start count as inside it
+_DEG = 180.0 / math.pi
+
+# Layout of the accumulator's array (new_sums): the sums and their compensations ...
+S_ERR, S_SWING, S_LOAD, S_THRUST, S_TORQUE = 0, 2, 4, 6, 8
+S_N = 10  # samples taken
+# ... the extremes, the last values, what was seen ...
+S_MAX_ERR, S_MAX_SWING, S_MAX_TILT, S_MAX_REST, S_MAX_SETTLED = 11, 12, 13, 14, 15
+S_SEEN_REST, S_SEEN_SETTLED, S_MIN_TENSION, S_FINAL_ERR, S_T_END = 16, 17, 18, 19, 20
+# ... the two last crossings (seen, pending, the instant after) ...
+S_REACH, S_UNSETTLED = 21, 24
+# ... and the run's constants
+S_TOL, S_REST_FROM, S_SETTLED_FROM, S_CALM_FROM, S_CABLE, S_HOVER = 27, 28, 29, 30, 31, 32
+#: Length of the accumulator's array.
+N_SUMS = 33
 
 
-def _row_squares(a: np.ndarray) -> np.ndarray:
-    """The sum of squares of each row of three, ``(a0**2 + a1**2) + a2**2``: numpy's
-    ``np.sum(a**2, axis=1)`` (and ``np.linalg.norm(a, axis=1)**2`` before its root) bit
-    for bit, for numpy adds a row of three in order, but without its slow pass over
-    short rows."""
-    return a[:, 0] * a[:, 0] + a[:, 1] * a[:, 1] + a[:, 2] * a[:, 2]
+def new_sums(reach_tolerance: float, rest_time: float, settle_time: float,
+             disturbed_until: float, cable_length: float, hover_thrust: float) -> np.ndarray:
+    """An empty accumulator for :func:`add_sample`.
+
+    Parameters
+    ----------
+    reach_tolerance : float
+        Position error (m) below which the quadrotor counts as on the path.
+    rest_time : float
+        When the reference comes to rest (s; inf if never).
+    settle_time : float
+        Time allowed after that for the vehicle to settle (s).
+    disturbed_until : float
+        End of the last transient disturbance (s).
+    cable_length : float
+        The nominal cable length (m): the load's reference hangs that far below p_d.
+    hover_thrust : float
+        The plant's hover thrust ``(m + m_L) g`` (N).
+
+    Returns
+    -------
+    ndarray, shape (N_SUMS,)
+    """
+    m = np.zeros(N_SUMS)
+    m[S_MAX_ERR:S_MAX_SETTLED + 1] = -math.inf
+    m[S_MIN_TENSION] = math.inf
+    m[S_FINAL_ERR] = m[S_T_END] = math.nan
+    m[S_TOL], m[S_CABLE], m[S_HOVER] = reach_tolerance, cable_length, hover_thrust
+    m[S_REST_FROM] = rest_time - _EPS
+    m[S_SETTLED_FROM] = rest_time + settle_time - _EPS
+    m[S_CALM_FROM] = max(rest_time, disturbed_until) - _EPS
+    return m
 
 
-class _LastCrossing:
-    """The instant after the last sample where a condition held (see the module)."""
+@njit(cache=True, error_model="numpy", inline="always")
+def _sum(m: np.ndarray, i: int, x: float) -> None:
+    """Add x to the compensated sum at m[i] (its compensation at m[i + 1])."""
+    s = m[i]
+    t = s + x
+    if abs(s) >= abs(x):
+        m[i + 1] += (s - t) + x
+    else:
+        m[i + 1] += (x - t) + s
+    m[i] = t
 
-    def __init__(self) -> None:
-        self.seen = False  # the condition held at some sample
-        self.pending = False  # ... at the last sample fed, so the next instant is wanted
-        self.after: float | None = None
 
-    def add(self, t: np.ndarray, holds: np.ndarray) -> None:
-        if self.pending and t.size:
-            self.after, self.pending = float(t[0]), False
-        idx = np.nonzero(holds)[0]
-        if idx.size:
-            self.seen = True
-            if idx[-1] + 1 < t.size:
-                self.after, self.pending = float(t[idx[-1] + 1]), False
-            else:
-                self.after, self.pending = None, True
+@njit(cache=True, error_model="numpy", inline="always")
+def _max(m: np.ndarray, i: int, x: float) -> None:
+    """m[i] = max(m[i], x), a NaN kept once seen (numpy's maximum)."""
+    if m[i] == m[i] and not x <= m[i]:
+        m[i] = x
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _crossing(m: np.ndarray, i: int, t: float, holds: bool) -> None:
+    """The last crossing at m[i .. i + 2] (seen, pending, instant after) after sample t."""
+    if holds:
+        m[i] = 1.0
+        m[i + 1] = 1.0
+    elif m[i + 1] != 0.0:
+        m[i + 1] = 0.0
+        m[i + 2] = t
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _angle_deg(c: float) -> float:
+    """acos(c) in degrees, c clipped to [-1, 1] first (a NaN kept)."""
+    if c > 1.0:
+        c = 1.0
+    elif c < -1.0:
+        c = -1.0
+    return math.acos(c) * _DEG
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def add_sample(m: np.ndarray, t: float, y: np.ndarray, ref: np.ndarray, rp: int,
+               U: np.ndarray, up: int, tension: float, lx: float, ly: float,
+               lz: float) -> None:
+    """Take one sample into the accumulator m (:func:`new_sums`).
+
+    Parameters
+    ----------
+    m : ndarray, shape (N_SUMS,)
+        The accumulator, updated.
+    t : float
+        The sample's time (s).
+    y : ndarray
+        Its state (the 8-DOF layout first).
+    ref : ndarray
+        The desired position at ``ref[rp:rp + 3]`` (m).
+    rp : int
+        Where it starts.
+    U : ndarray
+        The delivered command ``[U1, U2, U3, U4]`` at ``U[up:up + 4]`` (N, N m).
+    up : int
+        Where it starts.
+    tension : float
+        The cable's tension (N).
+    lx, ly, lz : float
+        The load's position (m).
+    """
+    ex, ey, ez = y[X] - ref[rp], y[Y] - ref[rp + 1], y[Z] - ref[rp + 2]
+    e2 = ex * ex + ey * ey + ez * ez
+    err = math.sqrt(e2)
+    ca = sincos(y[ALPHA])[1]
+    cb = sincos(y[BETA])[1]
+    sw = _angle_deg(ca * cb)
+    tilt = _angle_deg(sincos(y[PHI])[1] * sincos(y[THETA])[1])
+    dx, dy = lx - ref[rp], ly - ref[rp + 1]
+    dz = lz - (ref[rp + 2] - m[S_CABLE])
+    du = U[up] - m[S_HOVER]
+    _sum(m, S_ERR, e2)
+    _sum(m, S_SWING, sw * sw)
+    _sum(m, S_LOAD, dx * dx + dy * dy + dz * dz)
+    _sum(m, S_THRUST, du * du)
+    _sum(m, S_TORQUE, U[up + 1] * U[up + 1] + U[up + 2] * U[up + 2] + U[up + 3] * U[up + 3])
+    m[S_N] += 1.0
+    _max(m, S_MAX_ERR, err)
+    _max(m, S_MAX_SWING, sw)
+    _max(m, S_MAX_TILT, tilt)
+    if m[S_MIN_TENSION] == m[S_MIN_TENSION] and not tension >= m[S_MIN_TENSION]:
+        m[S_MIN_TENSION] = tension
+    m[S_FINAL_ERR] = err
+    m[S_T_END] = t
+    if t >= m[S_REST_FROM]:
+        m[S_SEEN_REST] = 1.0
+        _max(m, S_MAX_REST, sw)
+    if t >= m[S_SETTLED_FROM]:
+        m[S_SEEN_SETTLED] = 1.0
+        _max(m, S_MAX_SETTLED, sw)
+    _crossing(m, S_REACH, t, err >= m[S_TOL])
+    _crossing(m, S_UNSETTLED, t, t >= m[S_CALM_FROM] and sw >= SETTLED_SWING_DEG)
+
+
+@njit(cache=True, error_model="numpy")
+def add_samples(m: np.ndarray, t: np.ndarray, y: np.ndarray, ref: np.ndarray, rp: int,
+                U: np.ndarray, tension: np.ndarray, load: np.ndarray) -> None:
+    """Take samples into the accumulator m, in order (:func:`add_sample` each).
+
+    Parameters
+    ----------
+    m : ndarray, shape (N_SUMS,)
+        The accumulator, updated.
+    t : ndarray, shape (N,)
+        The samples' times (s).
+    y : ndarray, shape (N, n)
+        Their states.
+    ref : ndarray, shape (N, >= rp + 3)
+        Their packed reference samples, the desired position at columns ``rp:rp + 3``.
+    rp : int
+        Where it starts.
+    U : ndarray, shape (N, 4)
+        Their delivered commands (N, N m).
+    tension : ndarray, shape (N,)
+        The cable's tension (N).
+    load : ndarray, shape (N, >= 3)
+        The load's position (m) in the first three columns.
+    """
+    for j in range(t.shape[0]):
+        add_sample(m, t[j], y[j], ref[j], rp, U[j], 0, tension[j], load[j, 0], load[j, 1],
+                   load[j, 2])
 
 
 class MetricsAccumulator:
@@ -90,16 +251,8 @@ class MetricsAccumulator:
     def __init__(self, reach_tolerance: float = 0.05, settle_time: float = 5.0) -> None:
         self.reach_tolerance = check.positive("reach_tolerance", reach_tolerance, "m")
         self.settle_time = check.nonnegative("settle_time", settle_time, "s")
-        self.n = 0
-        self._sums = dict.fromkeys(("err", "swing", "load", "thrust", "torque"), 0.0)
-        self._max = dict.fromkeys(("err", "swing", "tilt", "rest", "settled"), -math.inf)
-        self._seen = {"rest": False, "settled": False}
-        self._min_tension = math.inf
-        self._final_err = math.nan
-        self._reach = _LastCrossing()
-        self._unsettled = _LastCrossing()
+        self.sums: np.ndarray | None = None  # made at the first piece (its constants)
         self._last: Any = None
-        self._t_end: float | None = None  # the last sample's time (s)
 
     def add(self, piece: Any) -> MetricsAccumulator:
         """Take the next piece of the run.
@@ -116,40 +269,46 @@ class MetricsAccumulator:
         MetricsAccumulator
             Itself.
         """
-        t = piece.t
-        err = np.sqrt(_row_squares(piece.position_error))
-        sw = piece.swing_deg
-        phi, theta = piece.state[:, PHI], piece.state[:, THETA]
-        tilt = np.degrees(np.arccos(np.clip(np.cos(phi) * np.cos(theta), -1.0, 1.0)))
+        if self.sums is None:
+            self.sums = self.start(piece)
         self._last = piece
-        if not t.size:
-            return self
-        self.n += t.size
-        self._t_end = float(t[-1])
-        below = piece.ref_pos.copy()
-        below[:, 2] -= piece.params.cable_length
-        U = piece.U
-        sums = self._sums
-        sums["err"] += np.sum(err**2)
-        sums["swing"] += np.sum(sw**2)
-        sums["load"] += np.sum(_row_squares(piece.load_position - below))
-        sums["thrust"] += np.sum((U[:, 0] - piece.params.hover_thrust) ** 2)
-        sums["torque"] += np.sum(_row_squares(U[:, 1:]))
-        mx = self._max
-        mx["err"] = np.maximum(mx["err"], err.max())  # np.maximum keeps a NaN, as max() does
-        mx["swing"] = np.maximum(mx["swing"], sw.max())
-        mx["tilt"] = np.maximum(mx["tilt"], tilt.max())
-        self._min_tension = np.minimum(self._min_tension, piece.tension.min())
-        self._final_err = err[-1]
-        for name, start in (("rest", piece.rest_time),
-                            ("settled", piece.rest_time + self.settle_time)):
-            inside = t >= start - _EPS
-            if inside.any():
-                self._seen[name] = True
-                mx[name] = np.maximum(mx[name], sw[inside].max())
-        self._reach.add(t, err >= self.reach_tolerance)
-        start = max(piece.rest_time, piece.disturbed_until)
-        self._unsettled.add(t, (t >= start - _EPS) & (sw >= SETTLED_SWING_DEG))
+        if piece.t.size:
+            add_samples(self.sums, piece.t, piece.state, piece.reference, R_POS, piece.U,
+                        piece.tension, piece.load_position)
+        return self
+
+    def start(self, piece: Any) -> np.ndarray:
+        """An empty accumulator with the run's constants (:func:`new_sums`).
+
+        Parameters
+        ----------
+        piece : SimResult
+            A piece of the run (any: they share the constants).
+
+        Returns
+        -------
+        ndarray, shape (N_SUMS,)
+        """
+        p = piece.params
+        return new_sums(self.reach_tolerance, piece.rest_time, self.settle_time,
+                        piece.disturbed_until, p.cable_length, p.hover_thrust)
+
+    def take(self, sums: np.ndarray, last: Any) -> MetricsAccumulator:
+        """Take samples gathered elsewhere (a lane of :mod:`slungload.sim.lanes`).
+
+        Parameters
+        ----------
+        sums : ndarray, shape (N_SUMS,)
+            The accumulator :meth:`start` made, fed by :func:`add_sample`.
+        last : SimResult
+            A piece with the run's scalars so far (the cable's counts, the event).
+
+        Returns
+        -------
+        MetricsAccumulator
+            Itself.
+        """
+        self.sums, self._last = sums, last
         return self
 
     def result(self) -> dict:
@@ -166,34 +325,37 @@ class MetricsAccumulator:
         ValueError
             If no piece was taken.
         """
-        last = self._last
-        if last is None:
+        last, m = self._last, self.sums
+        if last is None or m is None:
             raise ValueError("metrics: no samples were given (add() a piece of the run first)")
-        n, sums, mx = self.n, self._sums, self._max
-        t_end = self._t_end  # a last piece may hold no sample (an event at its start)
+        n = int(m[S_N])
+        t_end = float(m[S_T_END]) if n else None  # a last piece may hold no sample
         windows = {}
-        for name, start in (("rest", last.rest_time),
-                            ("settled", last.rest_time + self.settle_time)):
+        for name, seen, mx, start in (
+                ("rest", S_SEEN_REST, S_MAX_REST, last.rest_time),
+                ("settled", S_SEEN_SETTLED, S_MAX_SETTLED, last.rest_time + self.settle_time)):
             long_enough = t_end is not None and t_end - start >= last.swing_period - _EPS
-            windows[name] = _f(mx[name]) if self._seen[name] and long_enough else None
-        reach = (0.0 if not self._reach.seen else
-                 None if self._reach.pending else self._reach.after)
+            windows[name] = _f(m[mx]) if m[seen] and long_enough else None
+        reach = (0.0 if not m[S_REACH] else None if m[S_REACH + 1] else float(m[S_REACH + 2]))
 
-        def rms(key: str) -> float | None:
-            return _f(np.sqrt(sums[key] / n)) if n else None
+        def rms(at: int) -> float | None:
+            return _f(math.sqrt((m[at] + m[at + 1]) / n)) if n else None
+
+        def value(at: int) -> float | None:
+            return _f(m[at]) if n else None
 
         return {
-            "rms_position_error_m": rms("err"),
-            "max_position_error_m": _f(mx["err"]) if n else None,
-            "final_position_error_m": _f(self._final_err) if n else None,
-            "max_swing_deg": _f(mx["swing"]) if n else None,
+            "rms_position_error_m": rms(S_ERR),
+            "max_position_error_m": value(S_MAX_ERR),
+            "final_position_error_m": value(S_FINAL_ERR),
+            "max_swing_deg": value(S_MAX_SWING),
             "residual_swing_deg": windows["rest"],
             "residual_swing_settled_deg": windows["settled"],
-            "rms_swing_deg": rms("swing"),
+            "rms_swing_deg": rms(S_SWING),
             "reach_time_s": reach,
             "reach_tolerance_m": self.reach_tolerance,
-            "max_tilt_deg": _f(mx["tilt"]) if n else None,
-            "min_tension_N": _f(self._min_tension) if n else None,
+            "max_tilt_deg": value(S_MAX_TILT),
+            "min_tension_N": value(S_MIN_TENSION),
             "slack_time_s": last.slack_time,
             "slack_phases": last.slack_phases,
             "cable": last.cable,
@@ -203,22 +365,21 @@ class MetricsAccumulator:
             "event": None if last.event is None else last.event.to_dict(),
             "model": last.model,
             "controller": last.controller,
-            "rms_load_position_error_m": rms("load"),
+            "rms_load_position_error_m": rms(S_LOAD),
             "swing_settle_time_s": self._settle_time(t_end) if n else None,
-            "rms_thrust_change_N": rms("thrust"),
-            "rms_torque_Nm": rms("torque"),
+            "rms_thrust_change_N": rms(S_THRUST),
+            "rms_torque_Nm": rms(S_TORQUE),
         }
 
     def _settle_time(self, t_end: float) -> float | None:
-        last = self._last
+        last, m = self._last, self.sums
         start = max(last.rest_time, last.disturbed_until)
         if not math.isfinite(start) or t_end < start - _EPS:
             return None
         if not last.completed:
             return None  # stopped by an event: what came after is unknown
-        crossing = self._unsettled
-        settled = (start if not crossing.seen else
-                   math.inf if crossing.pending else crossing.after)
+        settled = (start if not m[S_UNSETTLED] else
+                   math.inf if m[S_UNSETTLED + 1] else float(m[S_UNSETTLED + 2]))
         if t_end - settled < last.swing_period - _EPS:
             return None  # not seen calm for a whole pendulum period (a swing passes 0 too)
         return _f(max(0.0, settled - start))

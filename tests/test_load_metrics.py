@@ -110,17 +110,36 @@ def test_the_control_effort_is_the_rms_departure_from_hover() -> None:
     assert flown.metrics()["rms_torque_Nm"] == pytest.approx(0.0, abs=1e-12)
 
 
-def test_row_squares_are_numpys_sums_bit_for_bit() -> None:
-    """The metrics' sum of squares per row of three is numpy's np.sum(a**2, axis=1) and
-    np.linalg.norm(a, axis=1) squared, bit for bit, over twenty orders of magnitude: the
-    metrics of a run are what they were with numpy's reductions."""
-    from slungload.metrics import _row_squares
+def test_the_sums_are_compensated_exact_to_a_rounding_over_a_million_samples() -> None:
+    """A constant error of 0.1 m over 10^6 samples: the sum of squares is the exact one to
+    a rounding (a plain running sum drifts by about 1e-11 relative here), so the RMS
+    is 0.1 to an ulp; the same for the torque's sum."""
+    from slungload.metrics import S_ERR, S_TORQUE, add_samples, new_sums
 
-    rng = np.random.default_rng(7)
-    a = rng.standard_normal((100_000, 3)) * 10.0 ** rng.uniform(-10, 10, (100_000, 1))
-    a[:10] = 0.0
-    a[10:20, 1] = -0.0
-    assert np.array_equal(_row_squares(a), np.sum(a**2, axis=1))
-    assert np.array_equal(np.sqrt(_row_squares(a)), np.linalg.norm(a, axis=1))
-    U = rng.standard_normal((1000, 4))
-    assert np.array_equal(_row_squares(U[:, 1:]), np.sum(U[:, 1:] ** 2, axis=1))
+    n = 1_000_000
+    state = np.zeros((n, 16))
+    state[:, 0] = 0.1  # x: 0.1 m from the reference at the origin
+    ref, U = np.zeros((n, 12)), np.zeros((n, 4))
+    U[:, 1] = 0.1
+    m = new_sums(0.05, math.inf, 5.0, 0.0, 1.0, 0.0)
+    add_samples(m, np.arange(n) * 1e-3, state, ref, 0, U, np.ones(n), np.zeros((n, 3)))
+    exact = math.fsum([0.1 * 0.1] * n)
+    naive = 0.0
+    for _ in range(n):
+        naive += 0.1 * 0.1
+    assert abs(naive - exact) > 1e-12 * exact  # the case needs the compensation
+    for at in (S_ERR, S_TORQUE):
+        assert abs((m[at] + m[at + 1]) - exact) <= 4.5e-16 * exact
+        assert math.sqrt((m[at] + m[at + 1]) / n) == pytest.approx(0.1, rel=2.3e-16)
+
+
+def test_the_extremes_keep_a_nan_as_numpy_does() -> None:
+    from slungload.metrics import S_MAX_ERR, S_MIN_TENSION, add_samples, new_sums
+
+    state, ref, U = np.zeros((3, 16)), np.zeros((3, 12)), np.zeros((3, 4))
+    state[:, 0] = [1.0, math.nan, 2.0]
+    m = new_sums(0.05, math.inf, 5.0, 0.0, 1.0, 0.0)
+    add_samples(m, np.arange(3.0), state, ref, 0, U, np.array([3.0, math.nan, 1.0]),
+                np.zeros((3, 3)))
+    assert math.isnan(m[S_MAX_ERR]) and math.isnan(m[S_MIN_TENSION])
+    assert np.isnan(np.maximum(1.0, np.array([math.nan, 2.0]).max()))  # numpy's own rule

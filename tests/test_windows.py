@@ -24,8 +24,6 @@ from slungload.scenario import scenario_flight
 from slungload.sim import prepare_flight
 
 FIELDS = ("t", "state", "U_cmd", "U", "tension", "reference", "load", "taut")
-RMS = ("rms_position_error_m", "rms_swing_deg", "rms_load_position_error_m",
-       "rms_thrust_change_N", "rms_torque_Nm")
 
 
 def _joined(pieces):
@@ -160,12 +158,7 @@ def test_metrics_in_windows_are_the_whole_runs(name):
     whole = sl.run_scenario(name).metrics()
     for size in (1234, 10_000):
         m = _metrics_in_windows(name, size)
-        assert m.keys() == whole.keys()
-        for key, value in whole.items():
-            if key in RMS:
-                assert m[key] == pytest.approx(value, rel=1e-12, abs=0.0), key
-            else:
-                assert m[key] == value, key
+        assert m == whole  # bit for bit: one sum carried across the windows
 
 
 def test_a_last_crossing_at_a_windows_end_takes_the_next_windows_first_instant():
@@ -252,7 +245,7 @@ def test_a_run_that_fails_midway_leaves_nothing(tmp_path, fmt):
 
 def test_cli_run_of_a_long_flight_is_written_as_flown(tmp_path, capsys, monkeypatch):
     """Longer than WHOLE periods: flown in windows; the files hold what the flight flown
-    whole would write, the metrics the same (RMS values to 1e-12)."""
+    whole would write, the metrics the same, bit for bit."""
     monkeypatch.setattr(cli_run, "WHOLE", 5_000)
     monkeypatch.setattr(cli_run, "WINDOW", 1_500)
     out = tmp_path / "long"
@@ -262,12 +255,8 @@ def test_cli_run_of_a_long_flight_is_written_as_flown(tmp_path, capsys, monkeypa
     write_run(res, tmp_path / "whole", "{}\n", every=10)
     assert (out / "trajectory.csv").read_bytes() == \
         (tmp_path / "whole" / "trajectory.csv").read_bytes()
-    got = json.loads((out / "metrics.json").read_text())
-    for key, value in res.metrics().items():
-        if key in RMS:
-            assert got[key] == pytest.approx(value, rel=1e-12, abs=0.0), key
-        else:
-            assert got[key] == value, key
+    got, whole = json.loads((out / "metrics.json").read_text()), res.metrics()
+    assert {key: got[key] for key in whole} == whole
 
 
 def test_cli_run_of_a_short_flight_has_the_whole_runs_metrics_bit_for_bit(tmp_path):
@@ -369,8 +358,7 @@ def test_metrics_of_windows_whose_last_holds_no_sample():
     for piece in pieces:
         m.add(piece)
     got = m.result()
-    for key, value in expected.items():
-        assert got[key] == (pytest.approx(value, rel=1e-12) if key in RMS else value), key
+    assert got == expected
 
 
 def test_cli_run_ending_on_an_event_at_a_windows_start_exits_1(tmp_path, capsys,
