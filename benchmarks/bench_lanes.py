@@ -7,8 +7,10 @@ the ways taking turns within each repeat (medians of ``--repeats``), the flights
 before the clock (their reference sampled once, as a study's are). Reports the time per
 run, simulated seconds per wall second, the ratio, and the compiled loop's time alone
 (the lanes' kernel against ``run_compiled``), so that the loop's gain shows apart from
-what every run costs around it (sampling the reference, building the result). Checks
-that both ways give the same records, bit for bit.
+what every run costs around it (sampling the reference, building the result); and the
+lanes with no record, their metrics gathered as they fly (``record=False``, what a study
+does), the whole run and the loop. Checks that the ways give the same records and the
+same metrics, bit for bit.
 
 Run: ``python benchmarks/bench_lanes.py`` (about a minute on 2 cores, after the first
 compilation).
@@ -67,17 +69,20 @@ def main() -> None:
     lanes.fly_lanes(flights([0.3] * 2))  # compile (or load the cache) here
     flights([0.3])[0].run()
     print(f"{'n':>3s} {'alone ms/run':>13s} {'lanes ms/run':>13s} {'ratio':>6s} "
-          f"{'loop alone':>11s} {'loop lanes':>11s} {'ratio':>6s} {'lanes sim s/s':>14s}")
+          f"{'loop alone':>11s} {'loop lanes':>11s} {'ratio':>6s} {'lanes sim s/s':>14s} "
+          f"{'metrics only ms/run':>20s} {'its loop':>9s}")
     for n in args.sizes:
         masses = rng.uniform(0.21, 0.39, n)
         # the records, bit for bit
         for a, b in zip(lanes.fly_lanes(flights(masses)), [f.run() for f in flights(masses)],
                         strict=True):
             assert np.array_equal(a.state, b.state) and np.array_equal(a.U, b.U)
-        total = {"alone": [], "lanes": []}
-        kernel = {"alone": [], "lanes": []}
+        assert (lanes.fly_lanes(flights(masses), record=False)
+                == [f.run().metrics() for f in flights(masses)])
+        total = {"alone": [], "lanes": [], "metrics": []}
+        kernel = {"alone": [], "lanes": [], "metrics": []}
         for _ in range(args.repeats):
-            for way in ("alone", "lanes"):
+            for way in ("alone", "lanes", "metrics"):
                 batch = flights(masses)
                 spent = [0.0]
                 if way == "alone":
@@ -94,7 +99,7 @@ def main() -> None:
                     orig2, loop_fn2 = _timed(lanes, "run_compiled", spent)
                     lanes._run_lanes, lanes.run_compiled = loop_fn, loop_fn2
                     t0 = time.perf_counter()
-                    lanes.fly_lanes(batch)
+                    lanes.fly_lanes(batch, record=way == "lanes")
                     t = time.perf_counter() - t0
                     lanes._run_lanes, lanes.run_compiled = orig, orig2
                 total[way].append(t / n)
@@ -104,7 +109,8 @@ def main() -> None:
         print(f"{n:3d} {med['alone'] * 1e3:13.2f} {med['lanes'] * 1e3:13.2f} "
               f"{med['alone'] / med['lanes']:6.2f} {kmed['alone'] * 1e3:9.2f}ms "
               f"{kmed['lanes'] * 1e3:9.2f}ms {kmed['alone'] / kmed['lanes']:6.2f} "
-              f"{SIM_SECONDS / med['lanes']:14.0f}")
+              f"{SIM_SECONDS / med['lanes']:14.0f} {med['metrics'] * 1e3:20.2f} "
+              f"{kmed['metrics'] * 1e3:7.2f}ms")
     print(f"(the vector loops fly all {lanes.LANES} lanes whatever n; 'loop' is "
           "run_compiled alone, or the lanes' kernel and run_compiled for the runs that "
           "left the batch)")

@@ -603,12 +603,15 @@ def run_scenario(
 PENDING = 2 * LANES
 
 
-def run_scenarios(calls: Iterable[dict]) -> Iterator[tuple[int, SimResult | Exception]]:
+def run_scenarios(calls: Iterable[dict], metrics: bool = False,
+                  ) -> Iterator[tuple[int, SimResult | dict | Exception]]:
     """:func:`run_scenario` on many sets of arguments, the runs that can fly together
     flown as the lanes of one loop (:mod:`slungload.sim.lanes`).
 
     Each run's result is what ``run_scenario(**call)`` gives, float for float, or the
-    exception it would raise: a bad run does not stop the others. The results come as
+    exception it would raise: a bad run does not stop the others. With ``metrics``, each
+    run's ``metrics()`` in its place, bit for bit, a lane's gathered as it is flown, with
+    no record of its samples. The results come as
     they are flown, so that a caller who keeps only what it needs of each holds few runs
     at a time: at most :data:`PENDING` wait for others like them (beyond, those waiting
     are flown). A call that passes a controller object, rather than a name, is flown at
@@ -619,12 +622,15 @@ def run_scenarios(calls: Iterable[dict]) -> Iterator[tuple[int, SimResult | Exce
     calls : iterable of dict
         Keyword arguments of :func:`run_scenario`, one dict per run (``scenario``
         included).
+    metrics : bool
+        Give each run's metrics (:meth:`~slungload.SimResult.metrics`, its default
+        arguments) rather than its result.
 
     Yields
     ------
-    tuple (int, SimResult or Exception)
-        The run's place in ``calls`` and its result, or what it raised; every run once,
-        in the order they are flown.
+    tuple (int, SimResult or dict or Exception)
+        The run's place in ``calls`` and its result (or metrics), or what it raised;
+        every run once, in the order they are flown.
     """
     groups: dict[tuple, list] = {}
     packed: dict[int, tuple] = {}
@@ -641,7 +647,7 @@ def run_scenarios(calls: Iterable[dict]) -> Iterator[tuple[int, SimResult | Exce
                                                  named.pop("controller"),
                                                  named.pop("shaper"), **named)
             if not lane_ready(flight) or isinstance(call.get("controller"), Controller):
-                yield i, _flown(flight, info, own)
+                yield i, _flown(flight, info, own, metrics)
                 continue
             # the runs of one reference on one grid share its samples, read-only (as a
             # remembered trajectory's are), packed once
@@ -652,7 +658,8 @@ def run_scenarios(calls: Iterable[dict]) -> Iterator[tuple[int, SimResult | Exce
             try:
                 flight.check_memory()
                 inputs = flight.window_inputs(0, flight.n_steps,
-                                              None if known is None else known[2])
+                                              None if known is None else known[2],
+                                              record=not metrics)
             except ValueError as exc:
                 raise _own_duration(exc, own) from None
             if known is None:
@@ -667,34 +674,38 @@ def run_scenarios(calls: Iterable[dict]) -> Iterator[tuple[int, SimResult | Exce
         key = (lane_key(flight), flight.form[0])
         groups.setdefault(key, []).append((i, flight, inputs, info, own))
         if len(groups[key]) == LANES:
-            yield from _fly_batch(groups.pop(key))
+            yield from _fly_batch(groups.pop(key), metrics)
         elif sum(len(g) for g in groups.values()) > PENDING:  # too many kinds waiting
             for group in groups.values():
-                yield from _fly_batch(group)
+                yield from _fly_batch(group, metrics)
             groups.clear()
     for group in groups.values():
-        yield from _fly_batch(group)
+        yield from _fly_batch(group, metrics)
 
 
-def _fly_batch(batch: list) -> Iterator[tuple[int, SimResult | Exception]]:
+def _fly_batch(batch: list, metrics: bool,
+               ) -> Iterator[tuple[int, SimResult | dict | Exception]]:
     """A batch of :func:`run_scenarios`: as lanes if there are enough of them to pay
     (:data:`~slungload.sim.lanes.MIN_LANES`), else one after the other."""
     results: list = []
     if len(batch) >= MIN_LANES:
         try:
-            results = fly_lanes([b[1] for b in batch], [b[2] for b in batch])
+            results = fly_lanes([b[1] for b in batch], [b[2] for b in batch],
+                                record=not metrics)
         except Exception:  # (too big a batch for the memory...): one after the other,
             results = []  # each run then says what it has
     for n, (i, flight, _, info, own) in enumerate(batch):
         if n < len(results):
-            results[n].info.update(info)
+            if not metrics:
+                results[n].info.update(info)
             yield i, results[n]
         else:
-            yield i, _flown(flight, info, own)
+            yield i, _flown(flight, info, own, metrics)
 
 
-def _flown(flight: Flight, info: dict, own: bool) -> SimResult | Exception:
-    """The run flown alone, with its info, or what it raised."""
+def _flown(flight: Flight, info: dict, own: bool,
+           metrics: bool = False) -> SimResult | dict | Exception:
+    """The run flown alone, with its info (or its metrics), or what it raised."""
     try:
         res = flight.run()
     except ValueError as exc:
@@ -702,7 +713,7 @@ def _flown(flight: Flight, info: dict, own: bool) -> SimResult | Exception:
     except Exception as exc:  # what the run raised, given back
         return exc
     res.info.update(info)
-    return res
+    return res.metrics() if metrics else res
 
 
 def scenario_flight(*args: Any, **kwargs: Any) -> tuple[Flight, dict]:

@@ -47,6 +47,8 @@ def test_the_squares_of_a_mass_study_fly_as_alone_the_light_ones_going_slack():
     alone = [f.run() for f in _square_flights(masses)]
     for a, b in zip(lanes, alone, strict=True):
         _same(a, b)
+    # with no record, each lane's metrics gathered as it flies: the run's, bit for bit
+    assert fly_lanes(_square_flights(masses), record=False) == [b.metrics() for b in alone]
     slack = [r.slack_phases > 0 for r in alone]
     assert any(slack) and not all(slack)  # both kinds of lane were in the batch
 
@@ -91,16 +93,20 @@ def test_every_way_a_lane_can_leave_the_batch(controller, substeps, every):
     def flights():
         return [_hover_flight(controller, substeps=substeps, every=every, **c) for c in cases]
 
-    batch = flights()
+    batch, unrecorded = flights(), flights()
     # a taut cable and a hybrid one differ in what they do when slack: two batches
-    results = {}
+    results, metrics = {}, {}
     for cable in ("hybrid", "taut"):
         idx = [i for i, c in enumerate(cases) if c["cable"] == cable]
         for i, r in zip(idx, fly_lanes([batch[i] for i in idx]), strict=True):
             results[i] = r
+        for i, m in zip(idx, fly_lanes([unrecorded[i] for i in idx], record=False),
+                        strict=True):
+            metrics[i] = m
     alone = [f.run() for f in flights()]
     for i, b in enumerate(alone):
         _same(results[i], b)
+        assert metrics[i] == b.metrics()
     events = {r.event.name for r in alone if r.event is not None}
     assert {"cable_angle_singularity", "pitch_singularity", "slack_cable"} <= events, events
     assert any(r.slack_phases for r in alone)
@@ -121,6 +127,8 @@ def test_lanes_that_leave_within_a_period_are_recorded_once(controller):
                  for c in cases]
         for a, b in zip(lanes, alone, strict=True):
             _same(a, b)
+        assert fly_lanes([_hover_flight(controller, substeps=10, every=every, **c)
+                          for c in cases], record=False) == [b.metrics() for b in alone]
         assert any(r.slack_phases or r.event for r in alone)
 
 
@@ -163,15 +171,18 @@ def test_run_scenarios_is_run_scenario_for_each_call_bad_ones_included():
     # one controller object in two calls: each run starts from its reset state
     calls += [dict(scenario=sc, controller=shared, duration=2.0)] * 2
     got = dict(run_scenarios(calls))
-    assert sorted(got) == list(range(len(calls)))
+    metrics = dict(run_scenarios(calls, metrics=True))
+    assert sorted(got) == sorted(metrics) == list(range(len(calls)))
     for i, call in enumerate(calls):
         try:
             want = run_scenario(**call)
         except Exception as exc:
-            assert type(got[i]) is type(exc) and str(got[i]) == str(exc)
+            for res in (got[i], metrics[i]):
+                assert type(res) is type(exc) and str(res) == str(exc)
             continue
         _same(got[i], want)
         assert got[i].info == want.info
+        assert metrics[i] == want.metrics()
 
 
 def test_a_study_chunk_flown_as_lanes_gives_the_rows_of_runs_flown_alone():

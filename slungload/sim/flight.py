@@ -25,13 +25,14 @@ from slungload.environment.base import N_D, Disturbance, zero_rows
 from slungload.events import EVENT_NONE, event_from_code
 from slungload.models.base import Model
 from slungload.models.winch_servo import Winch
+from slungload.params import Params
 from slungload.results import SimResult
 from slungload.sim.hybrid import H_PHASES, H_SLACK_TIME, H_SWITCHES, MODE_SLACK, SWITCH_LOG
 from slungload.sim.limits import MAX_POSITION, check_memory
 from slungload.sim.loop import fill_chart_loads, loop_arrays, run_compiled, run_python
 from slungload.trajectories import Trajectory
 
-__all__ = ["Flight", "WINDOW"]
+__all__ = ["Flight", "WINDOW", "empty_record"]
 
 #: Control periods per window of :meth:`Flight.windows` by default (10 s at 1 kHz).
 WINDOW = 10_000
@@ -53,6 +54,26 @@ def _check_positions(t: np.ndarray, pos: np.ndarray) -> None:
         raise ValueError(f"reference: the position {check.show(pos[far[0]])} m at t = "
                          f"{t[far[0]]:g} s is beyond {MAX_POSITION:g} m from the origin on "
                          "an axis (the model is a flat, local world)")
+
+
+def empty_record(n_out: int, n_state: int) -> tuple:
+    """A record of n_out samples, not written yet (see :mod:`slungload.sim.loop`).
+
+    Parameters
+    ----------
+    n_out : int
+        Samples it holds.
+    n_state : int
+        The state's length.
+
+    Returns
+    -------
+    tuple of 7 ndarray
+        Index, state, command, delivered command, tension, load, cable mode.
+    """
+    return (np.empty(n_out, dtype=np.int64), np.empty((n_out, n_state)),
+            np.empty((n_out, 4)), np.empty((n_out, 4)), np.empty(n_out),
+            np.empty((n_out, 6)), np.empty(n_out, dtype=np.int8))
 
 
 @dataclass
@@ -133,6 +154,21 @@ class Flight:
         """The run's simulated time ``n_steps dt`` (s)."""
         return self.n_steps * self.dt
 
+    @property
+    def params(self) -> Params:
+        """The plant's parameters."""
+        return self.model.params
+
+    @property
+    def rest_time(self) -> float:
+        """When the reference comes to rest (s; inf if never)."""
+        return float(self.reference.rest_time)
+
+    @property
+    def disturbed_until(self) -> float:
+        """The end of the last transient disturbance (s; 0 if none)."""
+        return max((float(x.transient_until) for x in self.disturbances), default=0.0)
+
     def run(self) -> SimResult:
         """Fly the whole run in one window.
 
@@ -205,8 +241,8 @@ class Flight:
                 k_last = self.n_steps  # no window of one instant at the end
             yield self._fly(k_first, k_last)
 
-    def window_inputs(self, k_first: int, k_last: int,
-                      packed: np.ndarray | None = None) -> tuple:
+    def window_inputs(self, k_first: int, k_last: int, packed: np.ndarray | None = None,
+                      record: bool = True) -> tuple:
         """What the loop needs to fly the instants k_first .. k_last, and the record.
 
         Parameters
@@ -216,6 +252,9 @@ class Flight:
         packed : ndarray, optional
             The packed reference at those instants, if the caller has it already (another
             run's window_inputs of the same reference and instants gave it, checked).
+        record : bool
+            Make the empty record (else None in its place: the batched loop gathers the
+            metrics of a run flown to its end without one).
 
         Returns
         -------
@@ -240,12 +279,9 @@ class Flight:
         d = self._rows(k_first, k_last)
         wref = (np.ascontiguousarray(self.winch.sample(t)) if self.winch is not None
                 else np.zeros((1, 3)))
-        n_out = (k_last - k_first) // self.every + 2
-        n_state = self.model.layout.size
-        outs = (np.empty(n_out, dtype=np.int64), np.empty((n_out, n_state)),
-                np.empty((n_out, 4)), np.empty((n_out, 4)), np.empty(n_out),
-                np.empty((n_out, 6)), np.empty(n_out, dtype=np.int8))
-        return t, ref_packed, d, wref, outs
+        n_out = (k_last - k_first) // self.every + 2 if record else 0
+        return t, ref_packed, d, wref, (empty_record(n_out, self.model.layout.size)
+                                        if record else None)
 
     def flown(self, inputs: tuple, k_first: int, k_last: int, n_rec: int, ev: int,
               k_end: int) -> SimResult:
@@ -347,9 +383,8 @@ class Flight:
             model=mdl.name,
             controller=self.controller.name,
             dt=self.dt,
-            rest_time=float(self.reference.rest_time),
-            disturbed_until=max((float(x.transient_until) for x in self.disturbances),
-                                default=0.0),
+            rest_time=self.rest_time,
+            disturbed_until=self.disturbed_until,
             event=event,
             layout=mdl.layout,
             load=out_L[:n_rec],

@@ -40,17 +40,20 @@ from numba import njit
 
 from slungload.environment.base import ZERO_ROW
 from slungload.events import EVENT_NONE
+from slungload.metrics import N_SUMS, MetricsAccumulator, add_sample
 from slungload.models.newton_euler import ne_accel, ne_params
+from slungload.models.slack import taut_load
 from slungload.models.state import ALPHA, BETA, N_STATE, PHI, PSI, THETA
-from slungload.params import I_CDL, I_KL2
+from slungload.params import I_CDL, I_KL2, I_R
 from slungload.results import SimResult
 from slungload.sim._dispatch import controller_update
 from slungload.sim.borrow import borrowed
-from slungload.sim.flight import Flight
+from slungload.sim.flight import Flight, empty_record
 from slungload.sim.hybrid import CABLE_HYBRID, MODE_CHART
 from slungload.sim.kernels import check_state, saturate_into
 from slungload.sim.limits import check_memory
 from slungload.sim.loop import run_compiled
+from slungload.trajectories.base import R_POS
 from slungload.trig import MEDIUM, sincos_medium
 
 __all__ = ["LANES", "MIN_LANES", "fly_lanes", "lane_ready", "lane_key", "ne_params_array"]
@@ -258,10 +261,11 @@ def _plain_state(y: np.ndarray, lim_theta: float) -> bool:
 @njit(cache=True, error_model="numpy", inline="always")
 def _leave(i: int, k: int, restore_y: bool, recorded: bool, B: np.ndarray,
            cstate: np.ndarray, ysave: np.ndarray, csave: np.ndarray, hand: np.ndarray,
-           active: np.ndarray, nrec: np.ndarray) -> None:
+           active: np.ndarray, nrec: np.ndarray, pend: np.ndarray) -> None:
     """Lane i leaves the batch at instant k: its state (if restore_y; otherwise it is the
     period's start already, saved) and its controller's memory as they were then, and
-    instant k's sample undone if it was recorded (the loop of one run records it again)."""
+    instant k's sample undone if it was recorded or is waiting for the metrics (the loop
+    of one run takes it again)."""
     if not restore_y:
         for j in range(N_STATE):
             ysave[i, j] = B[j * _L + i]
@@ -269,22 +273,36 @@ def _leave(i: int, k: int, restore_y: bool, recorded: bool, B: np.ndarray,
         cstate[i, j] = csave[i, j]
     if recorded:
         nrec[i] -= 1
+        pend[i] = -1
     hand[i] = k
     active[i] = False
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _take(m: np.ndarray, k: int, dt: float, y: np.ndarray, ref: np.ndarray, U: np.ndarray,
+          T: float, r: float, load: np.ndarray) -> None:
+    """Instant k's sample into the metrics' accumulator m, as the record's would be: the
+    load where :func:`~slungload.sim.loop.fill_chart_loads` puts it."""
+    taut_load(y, r, load)
+    add_sample(m, k * dt, y, ref, R_POS, U, 0, T, load[0], load[1], load[2])
 
 
 @njit(cache=True, error_model="numpy")
 def _run_lanes(B: np.ndarray, n: int, P: np.ndarray, gains: np.ndarray, cstate: np.ndarray,
                pm: np.ndarray, refs: np.ndarray, ref_of: np.ndarray, kind: int, dt: float,
                n_steps: int, nsub: int, every: int, lim_theta: float, lim_alpha: float,
-               hybrid: bool, rec: tuple, ysave: np.ndarray, csave: np.ndarray,
-               hand: np.ndarray, nrec: np.ndarray) -> None:
+               hybrid: bool, keep: bool, rec: tuple, sums: np.ndarray, ysave: np.ndarray,
+               csave: np.ndarray, hand: np.ndarray, nrec: np.ndarray) -> None:
     """Fly lanes 0 .. n-1 of the buffer B (see the module): their records into rec (the
     index, state, command, delivered command, tension and mode, each a tuple of the
-    lanes' arrays), each
-    lane's number of samples into nrec, and where one left the batch, the instant into
-    hand (-1 for a lane flown to the end) with its state into ysave and its controller's
-    memory into cstate."""
+    lanes' arrays) if keep, else their samples into the metrics' accumulators sums
+    (:func:`slungload.metrics.add_sample`, a row per lane); each lane's number of samples
+    into nrec, and where one left the batch, the instant into hand (-1 for a lane flown
+    to the end) with its state into ysave and its controller's memory into cstate.
+
+    Without a record, instant k's sample waits until the period after it is flown plain
+    (pend holds its instant, or -1): a lane that leaves during that period leaves it to
+    the loop of one run, which takes it again."""
     P, gains, cstate, pm, refs = borrowed(P), borrowed(gains), borrowed(cstate), \
         borrowed(pm), borrowed(refs)
     rec_k, rec_y, rec_Uc, rec_Ua, rec_T, rec_mode = (
@@ -292,6 +310,11 @@ def _run_lanes(B: np.ndarray, n: int, P: np.ndarray, gains: np.ndarray, cstate: 
         borrowed(rec[4]), borrowed(rec[5]))
     ysave, csave, hand, nrec = borrowed(ysave), borrowed(csave), borrowed(hand), \
         borrowed(nrec)
+    sums = borrowed(sums)
+    pend = np.full(_L, -1, dtype=np.int64)  # the instant of a lane's sample not yet taken
+    pend_T = np.empty(_L)  # ... and its tension
+    Ul = np.empty((_L, 4))  # each lane's delivered command at this instant
+    load = np.empty(6)
     h = dt / nsub
     yc = np.empty(N_STATE)
     Uc = np.empty((_L, 4))
@@ -313,7 +336,7 @@ def _run_lanes(B: np.ndarray, n: int, P: np.ndarray, gains: np.ndarray, cstate: 
             sin_alpha[i] = abs(math.sin(yc[ALPHA]))
             if k == 0:
                 if check_state(yc, lim_theta, lim_alpha) != EVENT_NONE:
-                    _leave(i, 0, False, False, B, cstate, ysave, csave, hand, active, nrec)
+                    _leave(i, 0, False, False, B, cstate, ysave, csave, hand, active, nrec, pend)
                     continue
             elif (B[_BIG * _L + i] > MEDIUM or sin_alpha[i] >= lim_alpha
                   or not _plain_state(yc, lim_theta)):
@@ -321,8 +344,12 @@ def _run_lanes(B: np.ndarray, n: int, P: np.ndarray, gains: np.ndarray, cstate: 
                 # event: the loop of one run flies that period again, and records its
                 # first instant again)
                 _leave(i, k - 1, True, (k - 1) % every == 0, B, cstate, ysave, csave, hand,
-                       active, nrec)
+                       active, nrec, pend)
                 continue
+            if pend[i] >= 0:  # the period after it was plain: the sample is the run's
+                _take(sums[i], pend[i], dt, ysave[i], refs[ref_of[i], pend[i]], Ul[i],
+                      pend_T[i], P[i, I_R], load)
+                pend[i] = -1
             for j in range(N_STATE):
                 ysave[i, j] = yc[j]
             for j in range(cstate.shape[1]):
@@ -333,6 +360,7 @@ def _run_lanes(B: np.ndarray, n: int, P: np.ndarray, gains: np.ndarray, cstate: 
             saturate_into(Uc[i], P[i], Ua)
             for j in range(4):
                 B[(_U + j) * _L + i] = Ua[j]
+                Ul[i, j] = Ua[j]
             left += 1
         if left == 0:
             return
@@ -344,21 +372,28 @@ def _run_lanes(B: np.ndarray, n: int, P: np.ndarray, gains: np.ndarray, cstate: 
             T = B[_T * _L + i]
             if (not math.isfinite(T) or T < 0.0 or sin_alpha[i] >= lim_alpha
                     or B[_BIG * _L + i] > MEDIUM):
-                _leave(i, k, True, False, B, cstate, ysave, csave, hand, active, nrec)
+                _leave(i, k, True, False, B, cstate, ysave, csave, hand, active, nrec, pend)
                 continue
             if k % every == 0 or k == n_steps:
                 j = nrec[i]
-                out_y, out_Uc, out_Ua = rec_y[i], rec_Uc[i], rec_Ua[i]
-                rec_k[i][j] = k
-                for m in range(N_STATE):
-                    out_y[j, m] = ysave[i, m]
-                for m in range(4):
-                    out_Uc[j, m] = Uc[i, m]
-                    out_Ua[j, m] = B[(_U + m) * _L + i]
-                rec_T[i][j] = T
-                rec_mode[i][j] = MODE_CHART
+                if keep:
+                    out_y, out_Uc, out_Ua = rec_y[i], rec_Uc[i], rec_Ua[i]
+                    rec_k[i][j] = k
+                    for m in range(N_STATE):
+                        out_y[j, m] = ysave[i, m]
+                    for m in range(4):
+                        out_Uc[j, m] = Uc[i, m]
+                        out_Ua[j, m] = B[(_U + m) * _L + i]
+                    rec_T[i][j] = T
+                    rec_mode[i][j] = MODE_CHART
+                else:
+                    pend[i] = k
+                    pend_T[i] = T
                 nrec[i] = j + 1
             if k == n_steps:
+                if pend[i] >= 0:
+                    _take(sums[i], k, dt, ysave[i], refs[ref_of[i], k], Ul[i], T, P[i, I_R],
+                          load)
                 active[i] = False
         if k == n_steps:
             return
@@ -368,17 +403,18 @@ def _run_lanes(B: np.ndarray, n: int, P: np.ndarray, gains: np.ndarray, cstate: 
             for i in range(n):
                 if active[i] and abs(math.sin(B[ALPHA * _L + i])) >= lim_alpha:
                     _leave(i, k, True, recorded, B, cstate, ysave, csave, hand, active,
-                           nrec)
+                           nrec, pend)
             _first_stage(B)
             if hybrid:
                 for i in range(n):
                     if active[i] and B[_T * _L + i] < 0.0:
                         _leave(i, k, True, recorded, B, cstate, ysave, csave, hand,
-                               active, nrec)
+                               active, nrec, pend)
             _other_stages(B, h)
 
 
-def fly_lanes(flights: list[Flight], inputs: list[tuple] | None = None) -> list[SimResult]:
+def fly_lanes(flights: list[Flight], inputs: list[tuple] | None = None,
+              record: bool = True) -> list[SimResult] | list[dict]:
     """Fly runs together, as the lanes of one loop (see the module).
 
     Parameters
@@ -388,12 +424,18 @@ def fly_lanes(flights: list[Flight], inputs: list[tuple] | None = None) -> list[
         :func:`lane_key` and one compiled controller kind.
     inputs : list of tuple, optional
         Each run's :meth:`~slungload.sim.flight.Flight.window_inputs` of the whole run, if
-        the caller made them (to check each run's input on its own); made here if not.
+        the caller made them (to check each run's input on its own), with a record if
+        ``record``; made here if not.
+    record : bool
+        Keep each run's samples and give its result; else gather its metrics as it is
+        flown, in no record (a lane that leaves the batch records the rest of its run
+        only), and give them.
 
     Returns
     -------
-    list of SimResult
-        Each run's result, as its ``run()`` would give it, float for float.
+    list of SimResult, or list of dict
+        Each run's result, as its ``run()`` would give it, float for float; or, without
+        a record, its ``run().metrics()``, bit for bit.
 
     Raises
     ------
@@ -416,12 +458,12 @@ def fly_lanes(flights: list[Flight], inputs: list[tuple] | None = None) -> list[
             raise ValueError("flights: a batch takes runs that lane_ready() accepts, "
                              "alike by lane_key() and of one controller kind")
     dt, n_steps, nsub, every, lim, _ = lane_key(first)
-    n_out = n_steps // every + 2
+    n_out = n_steps // every + 2 if record else 0
     check_memory(f"{n} runs flown as lanes", 8.0 * n * (n_out * (N_STATE + 16.125)
                                                      + (n_steps + 1) * 13),
                  "fly fewer runs at a time")
     if inputs is None:
-        inputs = [f.window_inputs(0, n_steps) for f in flights]
+        inputs = [f.window_inputs(0, n_steps, record=record) for f in flights]
     refs, ref_of, seen = [], np.empty(_L, dtype=np.int64), {}
     for i, (f, inp) in enumerate(zip(flights, inputs, strict=True)):
         key = id(f.reference)
@@ -443,31 +485,43 @@ def fly_lanes(flights: list[Flight], inputs: list[tuple] | None = None) -> list[
     # each run's own record (window_inputs made it): arrays of a few MB, which the
     # allocator recycles from run to run, where one block for the batch would be mapped
     # afresh each time (about 3 ms of page faults per run); the unused lanes are given
-    # lane 0's, which they never write
-    outs = [inp[4] for inp in inputs] + [inputs[0][4]] * (_L - n)
+    # lane 0's, which they never write (and with no record, all are one of one sample)
+    outs = ([inp[4] for inp in inputs] + [inputs[0][4]] * (_L - n) if record
+            else [empty_record(1, N_STATE)] * _L)
     rec = tuple(tuple(o[c] for o in outs) for c in (0, 1, 2, 3, 4, 6))
+    accs = [MetricsAccumulator() for _ in flights] if not record else []
+    sums = (np.array([a.start(f) for a, f in zip(accs, flights, strict=True)]) if accs
+            else np.empty((1, N_SUMS)))
     ysave, csave = np.empty((n, N_STATE)), cstate.copy()
     hand, nrec = np.empty(n, dtype=np.int64), np.empty(n, dtype=np.int64)
     _run_lanes(B, n, P, gains, cstate, pm, np.stack(refs), ref_of, kind, dt, n_steps, nsub,
-               every, lim, lim, first.cable_code == CABLE_HYBRID, rec, ysave, csave, hand,
-               nrec)
-    results = []
+               every, lim, lim, first.cable_code == CABLE_HYBRID, record, rec, sums, ysave,
+               csave, hand, nrec)
+    results: list = []
     for i, (f, comp, inp) in enumerate(zip(flights, comps, inputs, strict=True)):
-        outs = inp[4]
         comp.state[:] = cstate[i]
-        j, ev, k_end = int(nrec[i]), EVENT_NONE, n_steps
-        if hand[i] >= 0:  # the loop of one run flies the rest, into the rest of the record
+        j, ev, k_end, k = int(nrec[i]), EVENT_NONE, n_steps, int(hand[i])
+        k_rest = k if k >= 0 else n_steps + 1  # the instants the loop of one run flies
+        if record:  # into the rest of the run's record
+            win = (None, inp[1][k_rest:], inp[2], inp[3], tuple(o[j:] for o in inp[4]))
+        else:  # into a record of their own (none for a lane flown to the end)
+            win = f.window_inputs(k_rest, n_steps, inp[1][k_rest:])
+        if k >= 0:
             # (given its own copy of the reference's rows: they may be shared, read-only)
-            k = int(hand[i])
             f._scratch[0][:N_STATE] = ysave[i]
             n_more, ev, k_end = run_compiled(
                 f.model_code, f.y0, f.p, dt, n_steps, k, n_steps, nsub, kind, comp.gains,
-                comp.state, comp.model_params, np.array(inp[1][k:]), inp[2], lim, lim,
-                f.cable_code,
-                f.restitution, inp[3], f.wset, f.hyb, every, tuple(o[j:] for o in outs),
+                comp.state, comp.model_params, np.array(win[1]), win[2], lim, lim,
+                f.cable_code, f.restitution, win[3], f.wset, f.hyb, every, win[4],
                 f._scratch)
-            j += n_more
-        results.append(f.flown(inp, 0, n_steps, j, ev, k_end))
+        else:
+            n_more = 0
+        if record:
+            results.append(f.flown(inp, 0, n_steps, j + n_more, ev, k_end))
+        else:
+            accs[i].sums = sums[i].copy()
+            rest = f.flown(win, k_rest, n_steps, n_more, ev, k_end)
+            results.append(accs[i].add(rest).result())
     return results
 
 

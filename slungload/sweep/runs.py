@@ -173,13 +173,14 @@ def run_one(spec: RunSpec) -> dict:
     return _row(spec, res)
 
 
-def _row(spec: RunSpec, res: SimResult | Exception) -> dict:
-    """The run's row, from its result or what it raised (:func:`run_one`)."""
+def _row(spec: RunSpec, res: SimResult | dict | Exception) -> dict:
+    """The run's row, from its result (or its metrics) or what it raised
+    (:func:`run_one`)."""
     row: dict = {"run_id": spec.run_id, "seed": spec.seed, **dict(spec.values)}
     try:
         if isinstance(res, Exception):
             raise res
-        metrics = res.metrics()
+        metrics = dict(res) if isinstance(res, dict) else res.metrics()
     except Exception as exc:  # a failed run is a row; the study goes on
         row.update({k: None for k in METRIC_KINDS if k != "event"})
         row.update(event=None, event_time_s=None, error=f"{type(exc).__name__}: {exc}")
@@ -206,7 +207,8 @@ def run_chunk(specs: Sequence[RunSpec]) -> list[dict]:
     list of dict
         Their rows (:func:`run_one`), in order: the same rows, but the runs that can
         fly together flown as the lanes of one loop
-        (:func:`slungload.scenario.run_scenarios`).
+        (:func:`slungload.scenario.run_scenarios`), their metrics gathered as they fly
+        unless a run of the chunk keeps its trajectory.
     """
     rows: list[dict | None] = [None] * len(specs)
     calls: list[dict] = []
@@ -219,7 +221,8 @@ def run_chunk(specs: Sequence[RunSpec]) -> list[dict]:
             continue
         calls.append(call)
         flown.append(i)
-    for n, res in run_scenarios(calls):
+    keep = any(specs[i].keep for i in flown)
+    for n, res in run_scenarios(calls, metrics=not keep):
         rows[flown[n]] = _row(specs[flown[n]], res)  # each result dropped once it is a row
     return rows  # type: ignore[return-value]
 
