@@ -113,12 +113,16 @@ def lagrange_cable_tension(q: np.ndarray, qd: np.ndarray, qdd: np.ndarray,
     return p[I_ML] * (n_pdd + p[I_R] * nd2 + p[I_G] * n[2])
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy")
 def lagrange_derivative(t: float, y: np.ndarray, u: tuple, d: tuple,
                         p: np.ndarray, dy: np.ndarray) -> float:
     """State derivative ``[qd, qdd]`` of the Lagrange model, written into ``dy`` (the kernel).
 
-    The calling convention of every model kernel (:mod:`slungload.models.base`).
+    The calling convention of every model kernel (:mod:`slungload.models.base`). Compiled
+    once and called, not inlined into the simulator's loop: inlined at each of the loop's
+    call sites it took 42 s of the loop's first compile (208 s against 166), and a call
+    costs a run nothing measurable beside the linear solve (the Lagrange circle 228 ms
+    either way).
 
     Parameters
     ----------
