@@ -148,14 +148,16 @@ def rk4_combine(y: np.ndarray, h: float, work: tuple, n: int) -> None:
         y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy")
 def rk4_step(model: int, t: float, y: np.ndarray, u: tuple, d: tuple, p: np.ndarray,
              h: float, work: tuple) -> None:
     """One classical RK4 step of length h of the model's kernel on y, u and d held.
 
     The first stage's derivative must be in ``work[0]`` already (the caller computes it,
-    and checks the tension it returns): three kernel calls here, not four, so that each
-    compiled loop holds as few inlined copies of the kernels as it can.
+    and checks the tension it returns): three kernel calls here, not four. Compiled once
+    and called, not inlined into the loops: its three inlined copies of every model's
+    kernel made the loop's first compile 166 s against 90 (numba's typing of the inlined
+    code, not LLVM, took the time).
 
     Parameters
     ----------
