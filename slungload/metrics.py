@@ -13,9 +13,12 @@ come:
   each sum is compensated (Neumaier's variant of Kahan's summation), so it is the exact
   sum to about one rounding whatever the run's length (numpy's pairwise sum, used until
   this module was compiled, errs by up to about ``log2(N)`` roundings: the RMS values moved
-  in the last bits, at most 1e-15 relative over the built-in scenarios);
+  in the last bits, by at most 3e-16 relative over a study of 1000 squares);
 - the extremes keep a NaN, as numpy's ``max`` does; a NaN or an infinity is reported as
-  None (JSON has neither);
+  None (JSON has neither). The swing and tilt are this module's (below), not numpy's
+  ``arccos`` of numpy's ``cos``: their extremes moved by up to 7e-15 relative when it was
+  compiled (an arccosine near zero magnifies an ulp of its argument), and need not equal
+  the largest of :attr:`~slungload.SimResult.swing_deg` bit for bit;
 - the times after a last crossing (``reach_time_s``, ``swing_settle_time_s``) are the
   instant of the sample that follows the last one where the condition held.
 
@@ -237,6 +240,12 @@ class MetricsAccumulator:
         Time (s) allowed after the reference comes to rest for the vehicle to settle,
         for ``residual_swing_settled_deg``; >= 0.
 
+    Attributes
+    ----------
+    sums : ndarray, shape (N_SUMS,), or None
+        What was gathered (:func:`new_sums`; None before the first piece). The batched
+        loop (:mod:`slungload.sim.lanes`) fills it as a lane flies, then adds the rest.
+
     Examples
     --------
     >>> import slungload as sl
@@ -292,24 +301,6 @@ class MetricsAccumulator:
         p = piece.params
         return new_sums(self.reach_tolerance, piece.rest_time, self.settle_time,
                         piece.disturbed_until, p.cable_length, p.hover_thrust)
-
-    def take(self, sums: np.ndarray, last: Any) -> MetricsAccumulator:
-        """Take samples gathered elsewhere (a lane of :mod:`slungload.sim.lanes`).
-
-        Parameters
-        ----------
-        sums : ndarray, shape (N_SUMS,)
-            The accumulator :meth:`start` made, fed by :func:`add_sample`.
-        last : SimResult
-            A piece with the run's scalars so far (the cable's counts, the event).
-
-        Returns
-        -------
-        MetricsAccumulator
-            Itself.
-        """
-        self.sums, self._last = sums, last
-        return self
 
     def result(self) -> dict:
         """The metrics of the pieces taken: the keys and meanings of

@@ -688,17 +688,20 @@ def _fly_batch(batch: list, metrics: bool,
     """A batch of :func:`run_scenarios`: as lanes if there are enough of them to pay
     (:data:`~slungload.sim.lanes.MIN_LANES`), else one after the other."""
     results: list = []
+    failed: Exception | None = None
     if len(batch) >= MIN_LANES:
         try:
             results = fly_lanes([b[1] for b in batch], [b[2] for b in batch],
                                 record=not metrics)
-        except Exception:  # (too big a batch for the memory...): one after the other,
-            results = []  # each run then says what it has
+        except Exception as exc:  # (too big a batch for the memory...): one after the
+            results, failed = [], exc  # other, each run then says what it has
     for n, (i, flight, _, info, own) in enumerate(batch):
         if n < len(results):
             if not metrics:
                 results[n].info.update(info)
             yield i, results[n]
+        elif failed is not None and flight.flown_once:  # (the batch failed after it flew)
+            yield i, failed
         else:
             yield i, _flown(flight, info, own, metrics)
 
@@ -713,7 +716,12 @@ def _flown(flight: Flight, info: dict, own: bool,
     except Exception as exc:  # what the run raised, given back
         return exc
     res.info.update(info)
-    return res.metrics() if metrics else res
+    if not metrics:
+        return res
+    try:
+        return res.metrics()
+    except Exception as exc:  # (a sweep's row says it, the study goes on)
+        return exc
 
 
 def scenario_flight(*args: Any, **kwargs: Any) -> tuple[Flight, dict]:

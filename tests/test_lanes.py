@@ -193,3 +193,30 @@ def test_a_study_chunk_flown_as_lanes_gives_the_rows_of_runs_flown_alone():
     rows = run_chunk(specs)
     for spec, row in zip(specs, rows, strict=True):
         assert row == run_one(spec)
+
+
+def test_a_batch_that_fails_gives_each_run_an_answer(monkeypatch):
+    """A batch that raises after its lanes flew gives those runs its error, not 'already
+    flown'; a run whose metrics raise is that error, and the others go on."""
+    import slungload.scenario as scenario_module
+
+    sc = sl.load_scenario("hover")
+    calls = [dict(scenario=sc, params=sc.params.replace(m_load=m), duration=0.5)
+             for m in np.linspace(0.2, 0.4, MIN_LANES)]
+    real = scenario_module.fly_lanes
+
+    def flies_then_fails(*args, **kwargs):
+        real(*args, **kwargs)
+        raise MemoryError("out of memory after the batch")
+
+    monkeypatch.setattr(scenario_module, "fly_lanes", flies_then_fails)
+    got = dict(run_scenarios(calls, metrics=True))
+    assert all(isinstance(r, MemoryError) for r in got.values()), got
+    monkeypatch.undo()
+
+    def no_metrics(self, *args, **kwargs):
+        raise ArithmeticError("no metrics")
+
+    monkeypatch.setattr(sl.SimResult, "metrics", no_metrics)
+    got = dict(run_scenarios(calls[:2], metrics=True))  # too few for lanes: flown alone
+    assert sorted(got) == [0, 1] and all(isinstance(r, ArithmeticError) for r in got.values())

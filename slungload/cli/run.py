@@ -53,8 +53,8 @@ _WHOLE = 1e-9
 _MAX_NAME = 120
 #: Control periods of a run flown in one window (60 s at 1 kHz: every built-in scenario),
 #: its metrics bit for bit those of ``run_scenario(...).metrics()``; a longer run is flown
-#: window after window of :data:`WINDOW` periods in flat memory, its RMS metrics then
-#: summed window by window (:mod:`slungload.metrics`: the same to about 1e-16).
+#: window after window of :data:`WINDOW` periods in flat memory, its metrics gathered
+#: window by window (:mod:`slungload.metrics`: the same bit for bit).
 #: Measured peak resident memory of ``run circle --duration 5000`` on a 2-core Xeon:
 #: 209 MB with windows of 5,000 periods, 221 MB with 20,000, 287 MB with 100,000; a short
 #: run alone takes about 180 MB (numpy, numba and the compiled loop).

@@ -155,6 +155,11 @@ class Flight:
         return self.n_steps * self.dt
 
     @property
+    def flown_once(self) -> bool:
+        """Whether some of the run was flown already (a Flight is flown once)."""
+        return bool(self._next or self._over)
+
+    @property
     def params(self) -> Params:
         """The plant's parameters."""
         return self.model.params
@@ -228,7 +233,7 @@ class Flight:
             If the flight was already flown (a Flight is flown once).
         """
         size = check.integer("size", size, 1)
-        if self._next:
+        if self.flown_once:
             raise RuntimeError("this flight was already flown: prepare another")
         if size <= self.n_steps:  # the whole reference checked before the first window
             for k in range(0, self.n_steps + 1, size):
@@ -253,8 +258,8 @@ class Flight:
             The packed reference at those instants, if the caller has it already (another
             run's window_inputs of the same reference and instants gave it, checked).
         record : bool
-            Make the empty record (else None in its place: the batched loop gathers the
-            metrics of a run flown to its end without one).
+            Make the empty record (else None in its place: the batched loop, gathering a
+            run's metrics as it flies, keeps no record of the instants it flies).
 
         Returns
         -------

@@ -23,7 +23,8 @@ singularities, the angles within :data:`slungload.trig.MEDIUM`. At the first per
 not, the lane's state and its controller's memory are put back as they were at the
 period's start, and the lane leaves the batch: :func:`~slungload.sim.loop.run_compiled`
 flies it from that instant on (a slack cable, an event, a load leaving the chart), into the
-rest of the same record. The others go on.
+rest of the same record (or, for a lane that keeps no record, into a record of the rest
+only, which its metrics then take in). The others go on.
 
 Which runs can be lanes (:func:`lane_ready`): the Newton-Euler model on the taut or hybrid
 cable, a compiled controller, a calm run (no disturbance), no winch, no quadratic drag
@@ -451,7 +452,7 @@ def fly_lanes(flights: list[Flight], inputs: list[tuple] | None = None,
         raise ValueError(f"flights: 1 to {_L} runs per batch, got {n}")
     first = flights[0]
     kind = first.form[0] if first.form is not None else -1
-    if any(f._next or f._over for f in flights):
+    if any(f.flown_once for f in flights):
         raise RuntimeError("flights: a flight is flown once; prepare another")
     for f in flights:
         if not lane_ready(f) or lane_key(f) != lane_key(first) or f.form[0] != kind:
@@ -504,7 +505,7 @@ def fly_lanes(flights: list[Flight], inputs: list[tuple] | None = None,
         k_rest = k if k >= 0 else n_steps + 1  # the instants the loop of one run flies
         if record:  # into the rest of the run's record
             win = (None, inp[1][k_rest:], inp[2], inp[3], tuple(o[j:] for o in inp[4]))
-        else:  # into a record of their own (none for a lane flown to the end)
+        else:  # into a record of their own (of one unwritten sample if none are left)
             win = f.window_inputs(k_rest, n_steps, inp[1][k_rest:])
         if k >= 0:
             # (given its own copy of the reference's rows: they may be shared, read-only)
