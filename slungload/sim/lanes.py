@@ -262,11 +262,11 @@ def _plain_state(y: np.ndarray, lim_theta: float) -> bool:
 @njit(cache=True, error_model="numpy", inline="always")
 def _leave(i: int, k: int, restore_y: bool, recorded: bool, B: np.ndarray,
            cstate: np.ndarray, ysave: np.ndarray, csave: np.ndarray, hand: np.ndarray,
-           active: np.ndarray, nrec: np.ndarray, pend: np.ndarray) -> None:
+           active: np.ndarray, nrec: np.ndarray) -> None:
     """Lane i leaves the batch at instant k: its state (if restore_y; otherwise it is the
     period's start already, saved) and its controller's memory as they were then, and
-    instant k's sample undone if it was recorded or is waiting for the metrics (the loop
-    of one run takes it again)."""
+    instant k's sample undone if it was recorded (the loop of one run records it again;
+    one waiting for the metrics is never taken, the lane being out)."""
     if not restore_y:
         for j in range(N_STATE):
             ysave[i, j] = B[j * _L + i]
@@ -274,7 +274,6 @@ def _leave(i: int, k: int, restore_y: bool, recorded: bool, B: np.ndarray,
         cstate[i, j] = csave[i, j]
     if recorded:
         nrec[i] -= 1
-        pend[i] = -1
     hand[i] = k
     active[i] = False
 
@@ -337,7 +336,7 @@ def _run_lanes(B: np.ndarray, n: int, P: np.ndarray, gains: np.ndarray, cstate: 
             sin_alpha[i] = abs(math.sin(yc[ALPHA]))
             if k == 0:
                 if check_state(yc, lim_theta, lim_alpha) != EVENT_NONE:
-                    _leave(i, 0, False, False, B, cstate, ysave, csave, hand, active, nrec, pend)
+                    _leave(i, 0, False, False, B, cstate, ysave, csave, hand, active, nrec)
                     continue
             elif (B[_BIG * _L + i] > MEDIUM or sin_alpha[i] >= lim_alpha
                   or not _plain_state(yc, lim_theta)):
@@ -345,7 +344,7 @@ def _run_lanes(B: np.ndarray, n: int, P: np.ndarray, gains: np.ndarray, cstate: 
                 # event: the loop of one run flies that period again, and records its
                 # first instant again)
                 _leave(i, k - 1, True, (k - 1) % every == 0, B, cstate, ysave, csave, hand,
-                       active, nrec, pend)
+                       active, nrec)
                 continue
             if pend[i] >= 0:  # the period after it was plain: the sample is the run's
                 _take(sums[i], pend[i], dt, ysave[i], refs[ref_of[i], pend[i]], Ul[i],
@@ -373,7 +372,7 @@ def _run_lanes(B: np.ndarray, n: int, P: np.ndarray, gains: np.ndarray, cstate: 
             T = B[_T * _L + i]
             if (not math.isfinite(T) or T < 0.0 or sin_alpha[i] >= lim_alpha
                     or B[_BIG * _L + i] > MEDIUM):
-                _leave(i, k, True, False, B, cstate, ysave, csave, hand, active, nrec, pend)
+                _leave(i, k, True, False, B, cstate, ysave, csave, hand, active, nrec)
                 continue
             if k % every == 0 or k == n_steps:
                 j = nrec[i]
@@ -404,13 +403,13 @@ def _run_lanes(B: np.ndarray, n: int, P: np.ndarray, gains: np.ndarray, cstate: 
             for i in range(n):
                 if active[i] and abs(math.sin(B[ALPHA * _L + i])) >= lim_alpha:
                     _leave(i, k, True, recorded, B, cstate, ysave, csave, hand, active,
-                           nrec, pend)
+                           nrec)
             _first_stage(B)
             if hybrid:
                 for i in range(n):
                     if active[i] and B[_T * _L + i] < 0.0:
                         _leave(i, k, True, recorded, B, cstate, ysave, csave, hand,
-                               active, nrec, pend)
+                               active, nrec)
             _other_stages(B, h)
 
 
