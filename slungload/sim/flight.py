@@ -284,7 +284,7 @@ class Flight:
         d = self._rows(k_first, k_last)
         wref = (np.ascontiguousarray(self.winch.sample(t)) if self.winch is not None
                 else np.zeros((1, 3)))
-        n_out = (k_last - k_first) // self.every + 2 if record else 0
+        n_out = (k_last - k_first) // self.every + 2
         return t, ref_packed, d, wref, (empty_record(n_out, self.model.layout.size)
                                         if record else None)
 

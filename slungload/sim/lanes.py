@@ -502,16 +502,17 @@ def fly_lanes(flights: list[Flight], inputs: list[tuple] | None = None,
         comp.state[:] = cstate[i]
         j, ev, k_end, k = int(nrec[i]), EVENT_NONE, n_steps, int(hand[i])
         k_rest = k if k >= 0 else n_steps + 1  # the instants the loop of one run flies
+        # (given its own copy of the reference's rows: they may be shared, read-only)
+        ref_rest = np.array(inp[1][k_rest:])
         if record:  # into the rest of the run's record
-            win = (None, inp[1][k_rest:], inp[2], inp[3], tuple(o[j:] for o in inp[4]))
+            win = (None, ref_rest, inp[2], inp[3], tuple(o[j:] for o in inp[4]))
         else:  # into a record of their own (of one unwritten sample if none are left)
-            win = f.window_inputs(k_rest, n_steps, inp[1][k_rest:])
+            win = f.window_inputs(k_rest, n_steps, ref_rest)
         if k >= 0:
-            # (given its own copy of the reference's rows: they may be shared, read-only)
             f._scratch[0][:N_STATE] = ysave[i]
             n_more, ev, k_end = run_compiled(
                 f.model_code, f.y0, f.p, dt, n_steps, k, n_steps, nsub, kind, comp.gains,
-                comp.state, comp.model_params, np.array(win[1]), win[2], lim, lim,
+                comp.state, comp.model_params, win[1], win[2], lim, lim,
                 f.cable_code, f.restitution, win[3], f.wset, f.hyb, every, win[4],
                 f._scratch)
         else:
