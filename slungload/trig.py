@@ -1,4 +1,5 @@
-"""Sine and cosine written out, so that compiled loops over many runs can vectorise them.
+"""Sine, cosine and arctangent written out, so that compiled loops over many runs can
+vectorise them.
 
 The C library's ``sin`` and ``cos`` are calls, and a call stops the compiler from turning
 a loop over runs into vector instructions. :func:`sincos_medium` computes both with
@@ -23,6 +24,11 @@ library's (correctly rounded, on glibc) results they differ by one ulp for some 
 agree bit for bit, and ``sin(-x) = -sin(x)``, ``cos(-x) = cos(x)``, ``sin(0) = 0``,
 ``cos(0) = 1`` exactly. A non-finite argument gives NaN, as the C library does.
 
+:func:`atan` is fdlibm's arctangent in the same spirit: its five argument reductions
+selected, one division, its polynomial; within 1 ulp of the C library's (correctly
+rounded) ``atan`` over every range, odd, exact at 0, +-1 and the infinities
+(``tests/test_trig.py``). The MBA's set-points use it (:mod:`slungload.control.model_based`).
+
 On the 2-core Intel VM of ``benchmarks/`` an inlined :func:`sincos` of a small angle costs
 about 4 ns against 8 ns for the C library's ``sin`` and ``cos`` of the same angle.
 """
@@ -33,7 +39,7 @@ import math
 
 from numba import njit
 
-__all__ = ["sincos", "sincos_medium", "MEDIUM"]
+__all__ = ["sincos", "sincos_medium", "atan", "MEDIUM"]
 
 #: Largest ``|x|`` (rad) for which the branch-free reduction keeps its accuracy:
 #: 2^19 pi/2, within musl's medium range with room to spare.
@@ -65,21 +71,33 @@ _PIO2_3T = 8.47842766036889956997e-32
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _small(x: float) -> tuple:
-    """``(sin x, cos x)`` for ``|x| <= pi/4``: the polynomials of x itself."""
-    z = x * x
-    z2 = z * z
-    rs = _S2 + z * (_S3 + z * _S4) + z * z2 * (_S5 + z * _S6)
-    rc = z * (_C1 + z * (_C2 + z * _C3)) + z2 * z2 * (_C4 + z * (_C5 + z * _C6))
-    hz = 0.5 * z
-    w = 1.0 - hz
-    return x + z * x * (_S1 + z * rs), w + (((1.0 - w) - hz) + z * rc)
+def sincos_medium(x: float) -> tuple:
+    """``(sin x, cos x)`` for ``|x| <=`` :data:`MEDIUM`, with no call: a loop over runs
+    vectorises it (both of its cases computed, one kept).
 
+    Parameters
+    ----------
+    x : float
+        Angle (rad), ``|x| <=`` :data:`MEDIUM` (larger ones lose accuracy; not checked
+        here).
 
-@njit(cache=True, error_model="numpy", inline="always")
-def _reduced(x: float) -> tuple:
-    """``(sin x, cos x)`` for ``pi/4 < |x| <=`` :data:`MEDIUM`: reduced by n pi/2 first."""
-    fn = (x * _INV_PIO2 + _TO_INT) - _TO_INT  # the nearest multiple n of pi/2
+    Returns
+    -------
+    tuple (float, float)
+        The sine and the cosine (unitless), within 1 ulp; those of :func:`sincos`.
+    """
+    # (one body, no helper inlined into it: numba's inlining of each nested function
+    # costs compile time at every call site)
+    if abs(x) <= _PIO4:  # the polynomials of x itself
+        z = x * x
+        z2 = z * z
+        rs = _S2 + z * (_S3 + z * _S4) + z * z2 * (_S5 + z * _S6)
+        rc = z * (_C1 + z * (_C2 + z * _C3)) + z2 * z2 * (_C4 + z * (_C5 + z * _C6))
+        hz = 0.5 * z
+        w = 1.0 - hz
+        return x + z * x * (_S1 + z * rs), w + (((1.0 - w) - hz) + z * rc)
+    # beyond pi/4: reduced by the nearest multiple n of pi/2 first
+    fn = (x * _INV_PIO2 + _TO_INT) - _TO_INT
     # x - n pi/2 as y0 + y1, pi/2 taken in three parts
     t = x - fn * _PIO2_1
     w = fn * _PIO2_2
@@ -113,27 +131,6 @@ def _reduced(x: float) -> tuple:
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def sincos_medium(x: float) -> tuple:
-    """``(sin x, cos x)`` for ``|x| <=`` :data:`MEDIUM`, with no call: a loop over runs
-    vectorises it (both of its cases computed, one kept).
-
-    Parameters
-    ----------
-    x : float
-        Angle (rad), ``|x| <=`` :data:`MEDIUM` (larger ones lose accuracy; not checked
-        here).
-
-    Returns
-    -------
-    tuple (float, float)
-        The sine and the cosine (unitless), within 1 ulp; those of :func:`sincos`.
-    """
-    if abs(x) <= _PIO4:
-        return _small(x)
-    return _reduced(x)
-
-
-@njit(cache=True, error_model="numpy", inline="always")
 def sincos(x: float) -> tuple:
     """``(sin x, cos x)`` for any x: :func:`sincos_medium`'s values, and the C library's
     beyond :data:`MEDIUM` (for a scalar kernel: a branch, which a loop over runs would
@@ -152,3 +149,71 @@ def sincos(x: float) -> tuple:
     if abs(x) > MEDIUM:
         return math.sin(x), math.cos(x)
     return sincos_medium(x)
+
+
+# fdlibm's arctangent (s_atan.c): atan(0.5), atan(1), atan(1.5) and atan(inf) = pi/2 as
+# high and low parts, ...
+_ATAN_HI = (4.63647609000806093515e-01, 7.85398163397448278999e-01,
+            9.82793723247329054082e-01, 1.57079632679489655800e+00)
+_ATAN_LO = (2.26987774529616870924e-17, 3.06161699786838301793e-17,
+            1.39033110312309984516e-17, 6.12323399573676603587e-17)
+# ... and its minimax coefficients of (atan(x) - x) / x^3 in x^2 on [-7/16, 7/16]
+_AT0 = 3.33333333333329318027e-01
+_AT1 = -1.99999999998764832476e-01
+_AT2 = 1.42857142725034663711e-01
+_AT3 = -1.11111104054623557880e-01
+_AT4 = 9.09088713343650656196e-02
+_AT5 = -7.69187620504482999495e-02
+_AT6 = 6.66107313738753120669e-02
+_AT7 = -5.83357013379057348645e-02
+_AT8 = 4.97687799461593236017e-02
+_AT9 = -3.65315727442169155270e-02
+_AT10 = 1.62858201153657823623e-02
+_TINY_ATAN = 2.0**-29  # below it, atan(x) rounds to x
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def atan(x: float) -> float:
+    """The arctangent, with no call and no branch: a loop over runs vectorises it.
+
+    fdlibm's algorithm: ``|x|`` reduced into ``[-7/16, 7/16]`` about 0, 0.5, 1, 1.5 or
+    infinity (``(2|x| - 1) / (2 + |x|)``, ``(|x| - 1) / (|x| + 1)``,
+    ``(|x| - 1.5) / (1 + 1.5 |x|)``, ``-1 / |x|``), the minimax polynomial of the
+    remainder, and the reduction's arctangent added back in two parts. The reductions'
+    numerators and denominators are selected first, so that a single division is left;
+    every case is computed and one kept.
+
+    Parameters
+    ----------
+    x : float
+        Any number.
+
+    Returns
+    -------
+    float
+        ``atan(x)`` (rad), in ``[-pi/2, pi/2]``, within 1 ulp (fdlibm's bound); ``x``
+        itself for ``|x| < 2^-29`` (signed zeros kept), ``+-pi/2`` for infinities, NaN
+        for NaN.
+    """
+    ax = abs(x)
+    near = ax < 0.4375
+    # the reduction: which of fdlibm's five cases (none, 0.5, 1, 1.5, infinity)
+    c0 = ax < 0.6875
+    c1 = ax < 1.1875
+    c2 = ax < 2.4375
+    num = x if near else (2.0 * ax - 1.0 if c0 else (ax - 1.0 if c1 else (
+        ax - 1.5 if c2 else -1.0)))
+    den = 1.0 if near else (2.0 + ax if c0 else (ax + 1.0 if c1 else (
+        1.0 + 1.5 * ax if c2 else ax)))
+    hi = _ATAN_HI[0] if c0 else (_ATAN_HI[1] if c1 else (_ATAN_HI[2] if c2 else _ATAN_HI[3]))
+    lo = _ATAN_LO[0] if c0 else (_ATAN_LO[1] if c1 else (_ATAN_LO[2] if c2 else _ATAN_LO[3]))
+    r = num / den
+    z = r * r
+    w = z * z
+    s1 = z * (_AT0 + w * (_AT2 + w * (_AT4 + w * (_AT6 + w * (_AT8 + w * _AT10)))))
+    s2 = w * (_AT1 + w * (_AT3 + w * (_AT5 + w * (_AT7 + w * _AT9))))
+    small = r - r * (s1 + s2)
+    big = hi - ((r * (s1 + s2) - lo) - r)
+    big = -big if x < 0.0 else big
+    out = small if near else big
+    return x if ax < _TINY_ATAN else out

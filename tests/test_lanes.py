@@ -11,7 +11,7 @@ import pytest
 import slungload as sl
 from slungload.control.registry import make_controller
 from slungload.environment.registry import make_disturbance
-from slungload.models.state import ALPHA, THETA
+from slungload.models.state import ALPHA, PSI, THETA
 from slungload.scenario import run_scenario, run_scenarios, scenario_flight
 from slungload.sim import prepare_flight
 from slungload.sim.lanes import LANES, MIN_LANES, fly_lanes, lane_key, lane_ready
@@ -61,9 +61,10 @@ def _hover_flight(controller="mba", x0=None, cable="hybrid", substeps=1, every=1
                           cable=cable, substeps=substeps, record_every=every)
 
 
-def _x0(alpha=0.0, theta=0.0, z=2.0, alpha_dot=0.0, vz=0.0):
+def _x0(alpha=0.0, theta=0.0, z=2.0, alpha_dot=0.0, vz=0.0, psi=0.0):
     x = np.zeros(16)
     x[2], x[ALPHA], x[THETA], x[8 + ALPHA], x[10] = z, alpha, theta, alpha_dot, vz
+    x[PSI] = psi
     return x
 
 
@@ -85,6 +86,12 @@ def test_every_way_a_lane_can_leave_the_batch(controller, substeps, every):
         {"x0": _x0(theta=1.5)},  # pitched past the margin: an event at 0
         {"x0": _x0(alpha=0.3), "m_load": 0.05},
         {"reference": sl.trajectories.Hover((1.0, -0.5, 2.5))},
+        # yawed beyond pi from the reference: the MBA's lane form does not wrap angles,
+        # such a lane leaves at once and the loop of one run wraps them; a yaw beyond
+        # the lanes' sine range
+        {"x0": _x0(psi=4.0)},
+        {"x0": _x0(psi=-3.5, alpha=0.2)},
+        {"x0": _x0(psi=1e7)},
     ]
     cases = (cases * 2)[:max(MIN_LANES, len(cases))]
     for c in cases:

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from numba import njit
 
-from slungload.trig import MEDIUM, sincos, sincos_medium
+from slungload.trig import MEDIUM, atan, sincos, sincos_medium
 
 
 @njit(cache=True)
@@ -67,3 +67,42 @@ def test_large_and_non_finite_arguments():
     assert np.isnan(s[3:]).all() and np.isnan(c[3:]).all()
     s, c = _both(x[3:], True)  # the branch-free core: NaN too, not a stray value
     assert np.isnan(s).all() and np.isnan(c).all()
+
+
+@njit(cache=True)
+def _atans(x: np.ndarray) -> np.ndarray:
+    out = np.empty_like(x)
+    for i in range(x.size):
+        out[i] = atan(x[i])
+    return out
+
+
+@pytest.mark.parametrize("half_width", [1e-300, 1e-8, 0.5, 1.3, 3.0, 100.0, 1e20, 1e300])
+def test_atan_within_one_ulp_of_the_c_library(half_width):
+    x = np.random.default_rng(11).uniform(-half_width, half_width, 1_000_000)
+    got = _atans(x)
+    want = np.array([math.atan(v) for v in x])
+    # glibc's atan is correctly rounded; fdlibm's algorithm is within one ulp of exact
+    assert _ulps(got, want).max() <= 1.0
+    assert np.mean(got == want) > 0.8
+
+
+def test_atan_at_its_reduction_boundaries_and_special_values():
+    edges = np.array([0.4375, 0.6875, 1.1875, 2.4375, 2.0**-29, 2.0**66])
+    x = np.concatenate([np.nextafter(edges, 0.0), edges, np.nextafter(edges, np.inf)])
+    x = np.concatenate([x, -x])
+    want = np.array([math.atan(v) for v in x])
+    assert _ulps(_atans(x), want).max() <= 1.0
+    special = np.array([0.0, -0.0, np.inf, -np.inf, np.nan, 5e-324, -5e-324, 1.0, -1.0])
+    got = _atans(special)
+    assert got[0] == 0.0 and math.copysign(1.0, got[0]) == 1.0
+    assert got[1] == 0.0 and math.copysign(1.0, got[1]) == -1.0  # the sign of zero kept
+    assert got[2] == math.pi / 2 and got[3] == -math.pi / 2
+    assert math.isnan(got[4])
+    assert got[5] == 5e-324 and got[6] == -5e-324
+    assert got[7] == math.pi / 4 and got[8] == -math.pi / 4  # pi/4 rounded, exactly
+
+
+def test_atan_is_odd():
+    x = np.random.default_rng(3).uniform(0.0, 50.0, 100_000)
+    np.testing.assert_array_equal(_atans(-x), -_atans(x))

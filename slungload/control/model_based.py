@@ -16,7 +16,11 @@ z axis is ``F / |F|``; ``phi_d = asin((Fx s_psi - Fy c_psi) / |F|)``,
 ``theta_d = atan2(Fx c_psi + Fy s_psi, Fz)``, and ``U1 = Fz / (c_theta c_phi)`` with the
 measured angles, as the paper writes it. Before that, the horizontal force is limited so
 that the tilt stays below ``max_tilt`` and Fz is kept positive, so a large error cannot
-demand an impossible attitude (or a NaN from arcsin).
+demand an impossible attitude. Both angles are computed as arctangents of ratios
+(:func:`attitude_setpoint`: the arcsine's angle, with no domain to leave), and every sine,
+cosine and arctangent with :mod:`slungload.trig`, arithmetic only: the same function
+(:func:`mba_core`) is the controller of a run flown alone and, in its lane form, of runs
+flown as the lanes of a vector (:mod:`slungload.sim.lanes`), float for float.
 
 Attitude loop (eq. 28), computed torque through the rotational model:
 ``omega_dot_d = W v + W_dot eta_dot``, ``tau = J omega_dot_d + omega x J omega + k_r omega``
@@ -64,6 +68,7 @@ from slungload.models.state import (
 from slungload.params import I_G, I_JX, I_JY, I_JZ, I_KL, I_KR, I_M, I_ML, I_R, Params
 from slungload.rotors import max_thrust
 from slungload.trajectories.base import R_ACC, R_POS, R_VEL, R_YAW, R_YAW_ACC, R_YAW_RATE
+from slungload.trig import MEDIUM, atan, sincos, sincos_medium
 
 # Layout of MBAGains.to_array (three entries for the per-axis gains).
 G_KP_POS, G_KD_POS, G_KP_ATT, G_KD_ATT = 0, 3, 6, 9
@@ -73,7 +78,7 @@ C_PHI_D, C_THETA_D, C_PRIMED, C_PHI_D_RATE, C_THETA_D_RATE, C_RATES_PRIMED = ran
 
 __all__ = ["ModelBasedController", "MBAGains", "mba_update", "mba_command", "force_command",
            "position_accel", "cable_motion", "carried_direction", "clamp", "integrate_bounded",
-           "attitude_setpoint", "wrap_angle"]
+           "attitude_setpoint", "wrap_angle", "mba_core"]
 
 
 @njit(cache=True, error_model="numpy")
@@ -96,10 +101,34 @@ def wrap_angle(a: float) -> float:
     return (a + math.pi) % (2.0 * math.pi) - math.pi
 
 
+@njit(cache=True, error_model="numpy", inline="always")
+def _setpoint(Fx: float, Fy: float, Fz: float, cp: float, sp: float, tan_tilt: float,
+              fz_min: float) -> tuple:
+    """:func:`attitude_setpoint` from the desired yaw's cosine and sine and the tilt
+    limit's tangent, with selects only (a loop over runs vectorises it)."""
+    Fz = fz_min if Fz < fz_min else Fz
+    fh = math.sqrt(Fx * Fx + Fy * Fy)
+    fh_max = Fz * tan_tilt
+    s = fh_max / fh if fh > fh_max else 1.0  # (times 1: the force as it is, exactly)
+    Fx = Fx * s
+    Fy = Fy * s
+    a = Fx * sp - Fy * cp  # |F| sin(phi_d)
+    b = Fx * cp + Fy * sp  # |F| cos(phi_d) sin(theta_d)
+    phi_d = atan(a / math.sqrt(b * b + Fz * Fz))
+    theta_d = atan(b / Fz)
+    return Fx, Fy, Fz, phi_d, theta_d
+
+
 @njit(cache=True, error_model="numpy")
 def attitude_setpoint(Fx: float, Fy: float, Fz: float, psi_d: float,
                       max_tilt: float, fz_min: float) -> tuple:
     """Limit a desired force and turn it into roll and pitch set-points.
+
+    The body z axis along the force: ``sin(phi_d) = (Fx s_psi - Fy c_psi) / |F|`` and
+    ``tan(theta_d) = (Fx c_psi + Fy s_psi) / Fz``, computed as arctangents of ratios
+    (``phi_d = atan(a / sqrt(b^2 + Fz^2))``, ``theta_d = atan(b / Fz)``, a and b the two
+    numerators), the same angles as eq. 27's arcsine, never out of its domain, with
+    :func:`slungload.trig.atan`.
 
     Parameters
     ----------
@@ -117,21 +146,29 @@ def attitude_setpoint(Fx: float, Fy: float, Fz: float, psi_d: float,
     tuple
         ``(Fx, Fy, Fz, phi_d, theta_d)`` with the limited force (N) and angles (rad).
     """
-    if Fz < fz_min:
-        Fz = fz_min
-    fh = math.sqrt(Fx * Fx + Fy * Fy)
-    fh_max = Fz * math.tan(max_tilt)
-    if fh > fh_max:
-        s = fh_max / fh
-        Fx *= s
-        Fy *= s
-    F = math.sqrt(Fx * Fx + Fy * Fy + Fz * Fz)
-    cp, sp = math.cos(psi_d), math.sin(psi_d)
-    sphi = (Fx * sp - Fy * cp) / F
-    sphi = min(1.0, max(-1.0, sphi))
-    phi_d = math.asin(sphi)
-    theta_d = math.atan2(Fx * cp + Fy * sp, Fz)
-    return Fx, Fy, Fz, phi_d, theta_d
+    sp, cp = sincos(psi_d)
+    return _setpoint(Fx, Fy, Fz, cp, sp, math.tan(max_tilt), fz_min)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _wrapped(a: float, lane: bool) -> tuple:
+    """``(wrap_angle(a), True)``; in a lane (no modulo there) ``(a, a in [-pi, pi))``:
+    where it is not, the lane leaves its batch and the loop of one run wraps it."""
+    if lane:
+        return a, (a >= -math.pi) & (a < math.pi)
+    return wrap_angle(a), True
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _sin_cos(x: float, lane: bool) -> tuple:
+    """``(sin x, cos x, True)`` (:func:`slungload.trig.sincos`); in a lane
+    :func:`~slungload.trig.sincos_medium`'s values, the same, and whether x is within
+    its range."""
+    s, c = sincos_medium(x)  # (one copy of it for both forms: compile time)
+    inside = abs(x) <= MEDIUM
+    if not lane and not inside:
+        s, c = math.sin(x), math.cos(x)  # as sincos gives them there
+    return s, c, inside | (not lane)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -162,6 +199,20 @@ def position_accel(y: np.ndarray, ref: np.ndarray, gains: np.ndarray) -> tuple:
 
 
 @njit(cache=True, error_model="numpy", inline="always")
+def _cable_motion(y, lane: bool) -> tuple:
+    """:func:`cable_motion`, and whether its angles were in range (:func:`_sin_cos`)."""
+    sa, ca, oka = _sin_cos(y[ALPHA], lane)
+    sb, cb, okb = _sin_cos(y[BETA], lane)
+    nx, ny, nz = cable_direction_sc(ca, sa, cb, sb)
+    Jn = cable_jacobian_sc(ca, sa, cb, sb)
+    alphad, betad = y[ALPHA_DOT], y[BETA_DOT]
+    ndx = Jn[0] * alphad + Jn[3] * betad
+    ndy = Jn[1] * alphad + Jn[4] * betad
+    ndz = Jn[2] * alphad + Jn[5] * betad
+    return nx, ny, nz, ndx, ndy, ndz, oka & okb
+
+
+@njit(cache=True, error_model="numpy", inline="always")
 def cable_motion(y: np.ndarray) -> tuple:
     """The measured cable direction n (from the load up to the quadrotor) and its rate.
 
@@ -175,15 +226,8 @@ def cable_motion(y: np.ndarray) -> tuple:
     tuple of 6 floats
         ``(n_x, n_y, n_z, dn_x/dt, dn_y/dt, dn_z/dt)`` (unitless, 1/s).
     """
-    ca, sa = math.cos(y[ALPHA]), math.sin(y[ALPHA])
-    cb, sb = math.cos(y[BETA]), math.sin(y[BETA])
-    nx, ny, nz = cable_direction_sc(ca, sa, cb, sb)
-    Jn = cable_jacobian_sc(ca, sa, cb, sb)
-    alphad, betad = y[ALPHA_DOT], y[BETA_DOT]
-    ndx = Jn[0] * alphad + Jn[3] * betad
-    ndy = Jn[1] * alphad + Jn[4] * betad
-    ndz = Jn[2] * alphad + Jn[5] * betad
-    return nx, ny, nz, ndx, ndy, ndz
+    m = _cable_motion(y, False)
+    return m[0], m[1], m[2], m[3], m[4], m[5]
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -260,6 +304,39 @@ def integrate_bounded(cstate: np.ndarray, i: int, e: float, ki: float, limit: fl
 
 
 @njit(cache=True, error_model="numpy", inline="always")
+def mba_core(y, ref, gains, mem, pm, dt: float, tan_tilt: float, lane: bool) -> tuple:
+    """The MBA's command and memory as values: the one body of :func:`mba_update` and of
+    the batched runs' MBA (:mod:`slungload.sim.lanes`), where its arguments are tuples.
+
+    Parameters
+    ----------
+    y, ref, gains, mem, pm
+        The measured state, the packed reference sample, the gains, the memory and the
+        model's parameters, as for :func:`mba_update` (arrays, or tuples of the same
+        entries).
+    dt : float
+        Control period (s).
+    tan_tilt : float
+        ``tan(gains[G_MAX_TILT])`` (unitless), computed once by a caller that can.
+    lane : bool
+        Written for a loop over runs: :func:`slungload.trig.sincos_medium` and no wrap
+        of an angle (see the third output).
+
+    Returns
+    -------
+    tuple
+        The command ``(U1, U2, U3, U4)`` (N, N m), the new memory (6 floats) and whether
+        the lane form's shortcuts held (its angles within :data:`slungload.trig.MEDIUM`,
+        the angle differences within [-pi, pi)); always True otherwise.
+    """
+    acx, acy, acz = position_accel(y, ref, gains)
+    nx, ny, nz, ndx, ndy, ndz, ok = _cable_motion(y, lane)
+    Fx, Fy, Fz = _carried_force(y, pm, acx, acy, acz, nx, ny, nz, ndx, ndy, ndz)
+    U, m, ok2 = _force_core(y, ref, gains, mem, pm, dt, Fx, Fy, Fz, tan_tilt, lane)
+    return U, m, ok & ok2
+
+
+@njit(cache=True, error_model="numpy", inline="always")
 def mba_update(t: float, y: np.ndarray, ref: np.ndarray, gains: np.ndarray,
                cstate: np.ndarray, pm: np.ndarray, dt: float, U: np.ndarray) -> None:
     """One step of the model-based controller (compiled).
@@ -283,9 +360,33 @@ def mba_update(t: float, y: np.ndarray, ref: np.ndarray, gains: np.ndarray,
     U : ndarray, shape (4,)
         Output command: thrust (N) and body torques (N m).
     """
+    # mba_core's steps, the last one called (force_command: compiled once for the
+    # controllers that share it; its lane form is inlined in the lanes' loop instead)
     acx, acy, acz = position_accel(y, ref, gains)
     nx, ny, nz, ndx, ndy, ndz = cable_motion(y)
-    mba_command(y, ref, gains, cstate, pm, dt, acx, acy, acz, nx, ny, nz, ndx, ndy, ndz, U)
+    Fx, Fy, Fz = _carried_force(y, pm, acx, acy, acz, nx, ny, nz, ndx, ndy, ndz)
+    force_command(y, ref, gains, cstate, pm, dt, Fx, Fy, Fz, U)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _store(u: tuple, m: tuple, cstate: np.ndarray, U: np.ndarray) -> None:
+    """A command and the new memory into U and the first 6 entries of cstate."""
+    U[0], U[1], U[2], U[3] = u[0], u[1], u[2], u[3]
+    cstate[C_PHI_D], cstate[C_THETA_D], cstate[C_PRIMED] = m[0], m[1], m[2]
+    cstate[C_PHI_D_RATE], cstate[C_THETA_D_RATE], cstate[C_RATES_PRIMED] = m[3], m[4], m[5]
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _carried_force(y, pm, acx: float, acy: float, acz: float, nx: float, ny: float,
+                   nz: float, ndx: float, ndy: float, ndz: float) -> tuple:
+    """The translational model with the cable's pull (eq. 27): the force (N) that gives
+    the quadrotor the acceleration a_c (see :func:`mba_command`)."""
+    m, mL, r, g = pm[I_M], pm[I_ML], pm[I_R], pm[I_G]
+    kl = pm[I_KL]
+    Tc = mL * (nx * acx + ny * acy + nz * (acz + g) + r * (ndx * ndx + ndy * ndy + ndz * ndz))
+    Tc = 0.0 if Tc < 0.0 else Tc  # a cable only pulls
+    return (m * acx + kl * y[VX] + Tc * nx, m * acy + kl * y[VY] + Tc * ny,
+            m * (acz + g) + kl * y[VZ] + Tc * nz)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -318,19 +419,11 @@ def mba_command(y: np.ndarray, ref: np.ndarray, gains: np.ndarray, cstate: np.nd
     U : ndarray, shape (4,)
         Output command: thrust (N) and body torques (N m).
     """
-    m, mL, r, g = pm[I_M], pm[I_ML], pm[I_R], pm[I_G]
-    kl = pm[I_KL]
-    # ---- translational model: the force that gives a_c, the cable's pull included
-    Tc = mL * (nx * acx + ny * acy + nz * (acz + g) + r * (ndx * ndx + ndy * ndy + ndz * ndz))
-    if Tc < 0.0:
-        Tc = 0.0  # a cable only pulls
-    Fx = m * acx + kl * y[VX] + Tc * nx
-    Fy = m * acy + kl * y[VY] + Tc * ny
-    Fz = m * (acz + g) + kl * y[VZ] + Tc * nz
+    Fx, Fy, Fz = _carried_force(y, pm, acx, acy, acz, nx, ny, nz, ndx, ndy, ndz)
     force_command(y, ref, gains, cstate, pm, dt, Fx, Fy, Fz, U)
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy")
 def force_command(y: np.ndarray, ref: np.ndarray, gains: np.ndarray, cstate: np.ndarray,
                   pm: np.ndarray, dt: float, Fx: float, Fy: float, Fz: float,
                   U: np.ndarray) -> None:
@@ -357,43 +450,49 @@ def force_command(y: np.ndarray, ref: np.ndarray, gains: np.ndarray, cstate: np.
     U : ndarray, shape (4,)
         Output command: thrust (N) and body torques (N m).
     """
+    u, m, _ = _force_core(y, ref, gains, cstate, pm, dt, Fx, Fy, Fz,
+                          math.tan(gains[G_MAX_TILT]), False)
+    _store(u, m, cstate, U)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _force_core(y, ref, gains, mem, pm, dt: float, Fx: float, Fy: float, Fz: float,
+                tan_tilt: float, lane: bool) -> tuple:
+    """:func:`force_command` as values (see :func:`mba_core`): the command, the new
+    memory and whether the lane form's shortcuts held. Branch-free but for ``lane``."""
     kr = pm[I_KR]
     Jx, Jy, Jz = pm[I_JX], pm[I_JY], pm[I_JZ]
     phi, theta = y[PHI], y[THETA]
     phid, thetad, psid = y[PHI_DOT], y[THETA_DOT], y[PSI_DOT]
 
     psi_d = ref[R_YAW]
-    Fx, Fy, Fz, phi_d, theta_d = attitude_setpoint(Fx, Fy, Fz, psi_d, gains[G_MAX_TILT],
-                                                   gains[G_FZ_MIN])
-    cf, sf, ct, st = math.cos(phi), math.sin(phi), math.cos(theta), math.sin(theta)
+    sp, cp, ok = _sin_cos(psi_d, lane)
+    Fx, Fy, Fz, phi_d, theta_d = _setpoint(Fx, Fy, Fz, cp, sp, tan_tilt, gains[G_FZ_MIN])
+    sf, cf, ok_phi = _sin_cos(phi, lane)
+    st, ct, ok_theta = _sin_cos(theta, lane)
     U1 = Fz / (ct * cf)
     U1 = min(max(U1, 0.0), gains[G_U1_MAX])
 
     # ---- set-point rates by differencing over the control period (feed-forward)
-    rphi = 0.0
-    rtheta = 0.0
-    aphi = 0.0
-    atheta = 0.0
-    if gains[G_RATE_LIMIT] > 0.0 and cstate[C_PRIMED] > 0.5 and dt > 0.0:
-        lim = gains[G_RATE_LIMIT]
-        rphi = clamp(wrap_angle(phi_d - cstate[C_PHI_D]) / dt, lim)
-        rtheta = clamp(wrap_angle(theta_d - cstate[C_THETA_D]) / dt, lim)
-        if gains[G_ACCEL_LIMIT] > 0.0 and cstate[C_RATES_PRIMED] > 0.5:
-            alim = gains[G_ACCEL_LIMIT]
-            aphi = clamp((rphi - cstate[C_PHI_D_RATE]) / dt, alim)
-            atheta = clamp((rtheta - cstate[C_THETA_D_RATE]) / dt, alim)
-        cstate[C_RATES_PRIMED] = 1.0
-    cstate[C_PHI_D] = phi_d
-    cstate[C_THETA_D] = theta_d
-    cstate[C_PRIMED] = 1.0
-    cstate[C_PHI_D_RATE] = rphi
-    cstate[C_THETA_D_RATE] = rtheta
+    lim, alim = gains[G_RATE_LIMIT], gains[G_ACCEL_LIMIT]
+    primed = (lim > 0.0) & (mem[C_PRIMED] > 0.5) & (dt > 0.0)
+    dphi, ok_dphi = _wrapped(phi_d - mem[C_PHI_D], lane)
+    dtheta, ok_dtheta = _wrapped(theta_d - mem[C_THETA_D], lane)
+    rphi = clamp(dphi / dt, lim) if primed else 0.0
+    rtheta = clamp(dtheta / dt, lim) if primed else 0.0
+    accel = primed & (alim > 0.0) & (mem[C_RATES_PRIMED] > 0.5)
+    aphi = clamp((rphi - mem[C_PHI_D_RATE]) / dt, alim) if accel else 0.0
+    atheta = clamp((rtheta - mem[C_THETA_D_RATE]) / dt, alim) if accel else 0.0
+    rates_primed = 1.0 if primed else mem[C_RATES_PRIMED]
 
     # ---- attitude loop: computed torque through the rotational model
-    vphi = aphi + gains[G_KP_ATT] * wrap_angle(phi_d - phi) + gains[G_KD_ATT] * (rphi - phid)
-    vtheta = (atheta + gains[G_KP_ATT + 1] * wrap_angle(theta_d - theta)
+    e_phi, ok_phi_e = _wrapped(phi_d - phi, lane)
+    e_theta, ok_theta_e = _wrapped(theta_d - theta, lane)
+    e_psi, ok_psi_e = _wrapped(psi_d - y[PSI], lane)
+    vphi = aphi + gains[G_KP_ATT] * e_phi + gains[G_KD_ATT] * (rphi - phid)
+    vtheta = (atheta + gains[G_KP_ATT + 1] * e_theta
               + gains[G_KD_ATT + 1] * (rtheta - thetad))
-    vpsi = (ref[R_YAW_ACC] + gains[G_KP_ATT + 2] * wrap_angle(psi_d - y[PSI])
+    vpsi = (ref[R_YAW_ACC] + gains[G_KP_ATT + 2] * e_psi
             + gains[G_KD_ATT + 2] * (ref[R_YAW_RATE] - psid))
     wx, wy, wz = body_rates_sc(cf, sf, ct, st, phid, thetad, psid)
     ax, ay, az = body_rates_sc(cf, sf, ct, st, vphi, vtheta, vpsi)  # W v
@@ -401,10 +500,11 @@ def force_command(y: np.ndarray, ref: np.ndarray, gains: np.ndarray, cstate: np.
     ax += Wd[0] * phid + Wd[1] * thetad + Wd[2] * psid
     ay += Wd[3] * phid + Wd[4] * thetad + Wd[5] * psid
     az += Wd[6] * phid + Wd[7] * thetad + Wd[8] * psid
-    U[0] = U1
-    U[1] = Jx * ax + (Jz - Jy) * wy * wz + kr * wx
-    U[2] = Jy * ay + (Jx - Jz) * wz * wx + kr * wy
-    U[3] = Jz * az + (Jy - Jx) * wx * wy + kr * wz
+    U = (U1, Jx * ax + (Jz - Jy) * wy * wz + kr * wx, Jy * ay + (Jx - Jz) * wz * wx + kr * wy,
+         Jz * az + (Jy - Jx) * wx * wy + kr * wz)
+    ok = (ok & ok_phi & ok_theta & ok_phi_e & ok_theta_e & ok_psi_e
+          & ((ok_dphi & ok_dtheta) | (not primed)))
+    return U, (phi_d, theta_d, 1.0, rphi, rtheta, rates_primed), ok
 
 
 @dataclass

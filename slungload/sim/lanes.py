@@ -2,11 +2,12 @@
 
 A study flies thousands of runs that differ only in their numbers (the plant's masses,
 the gains, the reference). :func:`fly_lanes` flies up to :data:`LANES` of them together:
-at each control instant, each lane's controller and rotor limits (scalar code, lane after
-lane: the controllers branch), then the model's derivatives and the RK4 stages over all
-the lanes in loops the compiler turns into vector instructions (the lanes are the columns
-of one buffer; the sine and cosine are :func:`slungload.trig.sincos_medium`, arithmetic
-only).
+at each control instant, the controller and the rotor limits, then the model's
+derivatives and the RK4 stages, over all the lanes in loops the compiler turns into vector
+instructions (the lanes are the columns of one buffer; the sine, cosine and arctangent are
+:mod:`slungload.trig`'s, arithmetic only). The MBA is flown so (:func:`_mba_stage`, the
+lane form of :func:`slungload.control.model_based.mba_core`); the other compiled
+controllers lane after lane, as scalar code.
 
 **The same floats as a run flown alone.** Each lane performs the operations
 :func:`slungload.sim.loop.run_compiled` performs, in the same order: the same controller
@@ -19,8 +20,10 @@ ones do (no contraction into fused multiply-adds without fast-math), so a lane's
 **The lanes fly the plain case; anything else goes back to the loop of one run.** A lane
 flies while its period is plain: the cable taut and on its chart (tension finite and not
 negative, ``|sin alpha|`` below the chart's limit), the state finite and away from the
-singularities, the angles within :data:`slungload.trig.MEDIUM`. At the first period that is
-not, the lane's state and its controller's memory are put back as they were at the
+singularities, the angles within :data:`slungload.trig.MEDIUM` (the reference's yaw too,
+for the MBA), and for the MBA the angle differences it wraps within [-pi, pi) (its lane
+form wraps none: a yaw more than pi from its reference leaves). At the first period that
+is not, the lane's state and its controller's memory are put back as they were at the
 period's start, and the lane leaves the batch: :func:`~slungload.sim.loop.run_compiled`
 flies it from that instant on (a slack cable, an event, a load leaving the chart), into the
 rest of the same record (or, for a lane that keeps no record, into a record of the rest
@@ -39,6 +42,7 @@ import math
 import numpy as np
 from numba import njit
 
+from slungload.control.model_based import G_MAX_TILT, mba_core
 from slungload.environment.base import ZERO_ROW
 from slungload.events import EVENT_NONE
 from slungload.metrics import N_SUMS, MetricsAccumulator, add_sample
@@ -47,7 +51,8 @@ from slungload.models.slack import taut_load
 from slungload.models.state import ALPHA, BETA, N_STATE, PHI, PSI, THETA
 from slungload.params import I_CDL, I_KL2, I_R
 from slungload.results import SimResult
-from slungload.sim._dispatch import controller_update
+from slungload.rotors import saturate_tuple
+from slungload.sim._dispatch import CONTROLLER_NAMES, controller_update
 from slungload.sim.borrow import borrowed
 from slungload.sim.flight import Flight, empty_record
 from slungload.sim.hybrid import CABLE_HYBRID, MODE_CHART
@@ -69,10 +74,16 @@ _L = LANES
 MIN_LANES = 24
 
 # the buffer's rows: state, delivered command, three RK4 stages, the model's parameters,
-# the tension, the largest angle of the period
+# the tension, the largest angle of the period; and for the MBA flown as a vector
+# (_mba_stage): the reference sample, the gains and the tangent of the tilt limit, the
+# controller's model, its memory, its command, whether the lane form held, the plant's
+# parameter array (for the rotor limits)
 _Y, _U, _K1, _K2, _K3, _P, _T, _BIG = 0, 16, 20, 36, 52, 68, 79, 80
-_ROWS = 81
+_REF, _G, _TAN, _PM, _MEM, _UC, _OK, _PP = 81, 93, 110, 111, 127, 133, 137, 138
+_ROWS = 154
 _NEWTON_EULER = 0  # the model's code in the dispatch
+_MBA = CONTROLLER_NAMES.index("mba")  # the controller flown as a vector
+_N_GAINS, _N_PARAMS, _N_MEM = 17, 16, 6  # the MBA's gains, a parameter array, its memory
 
 
 def lane_ready(flight: Flight) -> bool:
@@ -249,6 +260,47 @@ def _other_stages(B: np.ndarray, h: float) -> None:
 
 
 @njit(cache=True, error_model="numpy", inline="always")
+def _col6(B: np.ndarray, r: int, i: int) -> tuple:
+    """Rows r .. r + 5 of lane i."""
+    return (B[r * _L + i], B[(r + 1) * _L + i], B[(r + 2) * _L + i], B[(r + 3) * _L + i],
+            B[(r + 4) * _L + i], B[(r + 5) * _L + i])
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _col12(B: np.ndarray, r: int, i: int) -> tuple:
+    """Rows r .. r + 11 of lane i."""
+    return _col6(B, r, i) + _col6(B, r + 6, i)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _col16(B: np.ndarray, r: int, i: int) -> tuple:
+    """Rows r .. r + 15 of lane i."""
+    return _col12(B, r, i) + (B[(r + 12) * _L + i], B[(r + 13) * _L + i],
+                              B[(r + 14) * _L + i], B[(r + 15) * _L + i])
+
+
+@njit(cache=True, error_model="numpy")
+def _mba_stage(B: np.ndarray, dt: float) -> None:
+    """Every lane's MBA (:func:`slungload.control.model_based.mba_core`, its lane form)
+    and rotor limits: the command, the delivered command, the new memory and whether the
+    lane form held, into their rows."""
+    B = borrowed(B)
+    for i in range(_L):
+        gains = _col16(B, _G, i) + (B[(_G + 16) * _L + i],)
+        u, m, ok = mba_core(_col16(B, _Y, i), _col12(B, _REF, i), gains, _col6(B, _MEM, i),
+                            _col16(B, _PM, i), dt, B[_TAN * _L + i], True)
+        a = saturate_tuple(u[0], u[1], u[2], u[3], _col16(B, _PP, i))
+        B[_UC * _L + i], B[(_UC + 1) * _L + i] = u[0], u[1]
+        B[(_UC + 2) * _L + i], B[(_UC + 3) * _L + i] = u[2], u[3]
+        B[_U * _L + i], B[(_U + 1) * _L + i] = a[0], a[1]
+        B[(_U + 2) * _L + i], B[(_U + 3) * _L + i] = a[2], a[3]
+        B[_MEM * _L + i], B[(_MEM + 1) * _L + i], B[(_MEM + 2) * _L + i] = m[0], m[1], m[2]
+        B[(_MEM + 3) * _L + i], B[(_MEM + 4) * _L + i], B[(_MEM + 5) * _L + i] = (
+            m[3], m[4], m[5])
+        B[_OK * _L + i] = 1.0 if ok else 0.0
+
+
+@njit(cache=True, error_model="numpy", inline="always")
 def _plain_state(y: np.ndarray, lim_theta: float) -> bool:
     """Whether :func:`~slungload.sim.kernels.check_state` with no limit on alpha finds
     nothing: the state finite and the pitch away from its singularity (the caller has
@@ -317,8 +369,9 @@ def _run_lanes(B: np.ndarray, n: int, P: np.ndarray, gains: np.ndarray, cstate: 
     load = np.empty(6)
     h = dt / nsub
     yc = np.empty(N_STATE)
-    Uc = np.empty((_L, 4))
+    Uc = np.empty(4)
     Ua = np.empty(4)
+    vector = kind == _MBA
     active = np.zeros(_L, dtype=np.bool_)
     sin_alpha = np.zeros(_L)  # |sin alpha| of each lane's state at this instant
     for i in range(n):
@@ -352,18 +405,27 @@ def _run_lanes(B: np.ndarray, n: int, P: np.ndarray, gains: np.ndarray, cstate: 
                 pend[i] = -1
             for j in range(N_STATE):
                 ysave[i, j] = yc[j]
+            B[_BIG * _L + i] = 0.0
+            left += 1
+            if vector:  # the controller below, over all lanes
+                for j in range(_N_MEM):
+                    csave[i, j] = B[(_MEM + j) * _L + i]
+                ref = refs[ref_of[i], k]
+                for j in range(ref.shape[0]):
+                    B[(_REF + j) * _L + i] = ref[j]
+                continue
             for j in range(cstate.shape[1]):
                 csave[i, j] = cstate[i, j]
-            B[_BIG * _L + i] = 0.0
             controller_update(kind, k * dt, yc, refs[ref_of[i], k], gains[i], cstate[i],
-                              pm[i], dt, Uc[i])
-            saturate_into(Uc[i], P[i], Ua)
+                              pm[i], dt, Uc)
+            saturate_into(Uc, P[i], Ua)
             for j in range(4):
+                B[(_UC + j) * _L + i] = Uc[j]
                 B[(_U + j) * _L + i] = Ua[j]
-                Ul[i, j] = Ua[j]
-            left += 1
         if left == 0:
             return
+        if vector:
+            _mba_stage(B, dt)
         _first_stage(B)
         # lane by lane: the tension, the chart, the record
         for i in range(n):
@@ -371,9 +433,11 @@ def _run_lanes(B: np.ndarray, n: int, P: np.ndarray, gains: np.ndarray, cstate: 
                 continue
             T = B[_T * _L + i]
             if (not math.isfinite(T) or T < 0.0 or sin_alpha[i] >= lim_alpha
-                    or B[_BIG * _L + i] > MEDIUM):
+                    or B[_BIG * _L + i] > MEDIUM or B[_OK * _L + i] == 0.0):
                 _leave(i, k, True, False, B, cstate, ysave, csave, hand, active, nrec)
                 continue
+            for j in range(4):
+                Ul[i, j] = B[(_U + j) * _L + i]
             if k % every == 0 or k == n_steps:
                 j = nrec[i]
                 if keep:
@@ -382,7 +446,7 @@ def _run_lanes(B: np.ndarray, n: int, P: np.ndarray, gains: np.ndarray, cstate: 
                     for m in range(N_STATE):
                         out_y[j, m] = ysave[i, m]
                     for m in range(4):
-                        out_Uc[j, m] = Uc[i, m]
+                        out_Uc[j, m] = B[(_UC + m) * _L + i]
                         out_Ua[j, m] = B[(_U + m) * _L + i]
                     rec_T[i][j] = T
                     rec_mode[i][j] = MODE_CHART
@@ -394,6 +458,9 @@ def _run_lanes(B: np.ndarray, n: int, P: np.ndarray, gains: np.ndarray, cstate: 
                 if pend[i] >= 0:
                     _take(sums[i], k, dt, ysave[i], refs[ref_of[i], k], Ul[i], T, P[i, I_R],
                           load)
+                if vector:  # the memory the run ends with, as a run flown alone leaves it
+                    for j in range(_N_MEM):
+                        cstate[i, j] = B[(_MEM + j) * _L + i]
                 active[i] = False
         if k == n_steps:
             return
@@ -482,6 +549,15 @@ def fly_lanes(flights: list[Flight], inputs: list[tuple] | None = None,
     gains = np.array([c.gains for c in comps])
     cstate = np.array([c.state for c in comps])
     pm = np.array([c.model_params for c in comps])
+    B[_OK * _L:(_OK + 1) * _L] = 1.0
+    if kind == _MBA:
+        for i, (f, c) in enumerate(zip(flights + pad, comps + [comps[0]] * (_L - n),
+                                       strict=True)):
+            B[(_G + np.arange(_N_GAINS)) * _L + i] = c.gains
+            B[_TAN * _L + i] = math.tan(c.gains[G_MAX_TILT])  # as mba_update computes it
+            B[(_PM + np.arange(_N_PARAMS)) * _L + i] = c.model_params[:_N_PARAMS]
+            B[(_MEM + np.arange(_N_MEM)) * _L + i] = c.state
+            B[(_PP + np.arange(_N_PARAMS)) * _L + i] = f.p[:_N_PARAMS]
     # each run's own record (window_inputs made it): arrays of a few MB, which the
     # allocator recycles from run to run, where one block for the batch would be mapped
     # afresh each time (about 3 ms of page faults per run); the unused lanes are given
