@@ -69,9 +69,10 @@ __all__ = ["LANES", "MIN_LANES", "fly_lanes", "lane_ready", "lane_key", "ne_para
 LANES = 32
 _L = LANES
 #: Fewer runs than this are flown one after the other: the vector loops fly all
-#: :data:`LANES` lanes whatever the number in use, and below about three quarters of them
-#: one run at a time is as fast (``benchmarks/bench_lanes.py``).
-MIN_LANES = 24
+#: :data:`LANES` lanes whatever the number in use, and below about half of them one run
+#: at a time is as fast (``benchmarks/bench_lanes.py``: the squares with the MBA, 16 lanes
+#: with no record 27.0 ms a run against 33 alone, metrics included; 12 lanes 33.6).
+MIN_LANES = 16
 
 # the buffer's rows: state, delivered command, three RK4 stages, the model's parameters,
 # the tension, the largest angle of the period; and for the MBA flown as a vector

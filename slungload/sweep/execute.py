@@ -25,6 +25,7 @@ from typing import Any, TextIO
 import numpy as np
 
 from slungload import validation as check
+from slungload.sim.lanes import LANES
 from slungload.sweep.progress import Progress
 from slungload.sweep.runs import run_chunk, run_spec
 from slungload.sweep.spec import Study, StudyStopped, SweepError, load_study
@@ -35,8 +36,9 @@ __all__ = ["run", "fly", "send_chunks", "local_pool", "default_chunk_size", "IN_
 
 #: Chunks out per worker at a time.
 IN_FLIGHT = 4
-#: The largest chunk a default chunk size makes (runs).
-MAX_CHUNK = 32
+#: The largest chunk a default chunk size makes (runs): one batch of lanes
+#: (:data:`slungload.sim.lanes.LANES`).
+MAX_CHUNK = LANES
 
 
 def _workers(workers: int | None) -> int:
@@ -65,7 +67,12 @@ def local_pool(workers: int | None = None) -> ProcessPoolExecutor:
 
 
 def default_chunk_size(n_runs: int, workers: int) -> int:
-    """Runs per chunk: about eight chunks per worker, at most :data:`MAX_CHUNK`.
+    """Runs per chunk: a batch of lanes (:data:`MAX_CHUNK`), or the runs shared evenly
+    among the workers where each would get fewer.
+
+    A chunk's runs fly together as the lanes of one loop when there are at least
+    :data:`slungload.sim.lanes.MIN_LANES` of them (:func:`slungload.scenario.run_scenarios`),
+    which is why chunks are not made smaller to spread a small study over more of them.
 
     Parameters
     ----------
@@ -79,7 +86,7 @@ def default_chunk_size(n_runs: int, workers: int) -> int:
     int
         At least 1.
     """
-    return max(1, min(MAX_CHUNK, math.ceil(n_runs / (8 * max(workers, 1)))))
+    return max(1, min(MAX_CHUNK, math.ceil(n_runs / max(workers, 1))))
 
 
 def _chunks(study: Study, pending: np.ndarray, size: int) -> Iterator[list]:
