@@ -167,3 +167,47 @@ def test_paper_mba_gains_fly_badly():
     tuned = run_scenario("circle", controller="mba")
     assert (not res.completed) or res.metrics()["max_swing_deg"] > 5 * tuned.metrics()[
         "max_swing_deg"]
+
+
+def test_the_mba_of_a_run_alone_and_of_the_lanes_give_the_same_floats(rng):
+    # mba_update (the loop of one run) takes mba_core's steps with its last one called;
+    # the lanes inline mba_core's lane form (tuples, no wrapping, sincos_medium). All
+    # three must agree bit for bit wherever the lane form says its shortcuts held, and
+    # it must say so exactly where they could not (an angle difference beyond pi, an
+    # angle beyond trig.MEDIUM)
+    from slungload.control.model_based import G_MAX_TILT, MBAGains, mba_core, mba_update
+    p = sl.Params.sadr2014()
+    pm = p.to_array()
+    gains = MBAGains().to_array(p)
+    n_ok = n_out = 0
+    for j in range(400):
+        y = rng.normal(0.0, 0.3, 16)
+        y[2] += 2.0
+        ref = rng.normal(0.0, 0.5, 12)
+        mem = np.array([rng.normal(0.0, 0.2), rng.normal(0.0, 0.2), float(j % 3 != 0),
+                        rng.normal(0.0, 1.0), rng.normal(0.0, 1.0), float(j % 5 != 0)])
+        if j % 4 == 1:  # yawed far from the reference: the lane form cannot wrap it
+            y[5] = rng.choice([-1.0, 1.0]) * rng.uniform(3.2, 9.0)
+        if j % 8 == 3:  # a memory of set-points more than pi away (rates differenced)
+            mem[0] = rng.choice([-1.0, 1.0]) * 4.0
+        if j % 16 == 7:  # a yaw beyond the lanes' sine range
+            ref[9] = 1e7
+        U, c = np.empty(4), mem.copy()
+        mba_update(0.0, y, ref, gains, c, pm, 0.001, U)
+        tan_tilt = math.tan(gains[G_MAX_TILT])
+        u0, m0, ok0 = mba_core(y, ref, gains, mem.copy(), pm, 0.001, tan_tilt, False)
+        u1, m1, ok1 = mba_core(tuple(y), tuple(ref), tuple(gains), tuple(mem), tuple(pm),
+                               0.001, tan_tilt, True)
+        assert ok0
+        np.testing.assert_array_equal(np.array(u0), U)
+        np.testing.assert_array_equal(np.array(m0), c)
+        far = (abs(y[5] - ref[9]) > math.pi
+               or (mem[2] > 0.5 and abs(m0[0] - mem[0]) >= math.pi) or abs(ref[9]) > 1e6)
+        assert ok1 == (not far), j
+        if ok1:
+            np.testing.assert_array_equal(np.array(u1), U)
+            np.testing.assert_array_equal(np.array(m1), c)
+            n_ok += 1
+        else:
+            n_out += 1
+    assert n_ok > 200 and n_out > 50

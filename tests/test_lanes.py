@@ -43,10 +43,13 @@ def test_the_squares_of_a_mass_study_fly_as_alone_the_light_ones_going_slack():
     # loads 30 % lighter than the controller believes swing the cable slack late in the
     # square (the finding): those lanes leave the batch there, the others go on
     masses = np.linspace(0.21, 0.39, LANES)
-    lanes = fly_lanes(_square_flights(masses))
-    alone = [f.run() for f in _square_flights(masses)]
+    batch, singles = _square_flights(masses), _square_flights(masses)
+    lanes = fly_lanes(batch)
+    alone = [f.run() for f in singles]
     for a, b in zip(lanes, alone, strict=True):
         _same(a, b)
+    for f, g in zip(batch, singles, strict=True):  # the controller's memory left behind
+        np.testing.assert_array_equal(f.form[1].state, g.form[1].state)
     # with no record, each lane's metrics gathered as it flies: the run's, bit for bit
     assert fly_lanes(_square_flights(masses), record=False) == [b.metrics() for b in alone]
     slack = [r.slack_phases > 0 for r in alone]

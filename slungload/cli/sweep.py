@@ -55,8 +55,8 @@ def register(sub: argparse._SubParsersAction) -> None:
                        help="start a Dask LocalCluster of N worker processes on 127.0.0.1 "
                             "only (needs slungload[dask])")
     p.add_argument("--chunk-size", type=int, default=None, metavar="N",
-                   help="runs sent to a worker at a time (default: about 8 chunks per "
-                        "worker, at most 32)")
+                   help="runs sent to a worker at a time (default: 32, one batch of lanes, "
+                        "or the runs shared evenly into fewer)")
     p.add_argument("--quiet", action="store_true", help="no progress")
     p.set_defaults(func=run_command)
 

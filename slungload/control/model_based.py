@@ -128,7 +128,7 @@ def attitude_setpoint(Fx: float, Fy: float, Fz: float, psi_d: float,
     ``tan(theta_d) = (Fx c_psi + Fy s_psi) / Fz``, computed as arctangents of ratios
     (``phi_d = atan(a / sqrt(b^2 + Fz^2))``, ``theta_d = atan(b / Fz)``, a and b the two
     numerators), the same angles as eq. 27's arcsine, never out of its domain, with
-    :func:`slungload.trig.atan`.
+    :func:`slungload.trig.atan`. A NaN in the force gives NaN angles.
 
     Parameters
     ----------
@@ -305,8 +305,9 @@ def integrate_bounded(cstate: np.ndarray, i: int, e: float, ki: float, limit: fl
 
 @njit(cache=True, error_model="numpy", inline="always")
 def mba_core(y, ref, gains, mem, pm, dt: float, tan_tilt: float, lane: bool) -> tuple:
-    """The MBA's command and memory as values: the one body of :func:`mba_update` and of
-    the batched runs' MBA (:mod:`slungload.sim.lanes`), where its arguments are tuples.
+    """The MBA's command and memory as values: the batched runs' MBA
+    (:mod:`slungload.sim.lanes`, its arguments tuples). :func:`mba_update` takes the same
+    steps with its last one called (:func:`force_command`), to the same floats (tested).
 
     Parameters
     ----------

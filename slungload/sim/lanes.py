@@ -42,14 +42,14 @@ import math
 import numpy as np
 from numba import njit
 
-from slungload.control.model_based import G_MAX_TILT, mba_core
+from slungload.control.model_based import G_ACCEL_LIMIT, G_MAX_TILT, mba_core
 from slungload.environment.base import ZERO_ROW
 from slungload.events import EVENT_NONE
 from slungload.metrics import N_SUMS, MetricsAccumulator, add_sample
 from slungload.models.newton_euler import ne_accel, ne_params
 from slungload.models.slack import taut_load
 from slungload.models.state import ALPHA, BETA, N_STATE, PHI, PSI, THETA
-from slungload.params import I_CDL, I_KL2, I_R
+from slungload.params import I_CDL, I_KL2, I_R, N_PARAM_ARRAY
 from slungload.results import SimResult
 from slungload.rotors import saturate_tuple
 from slungload.sim._dispatch import CONTROLLER_NAMES, controller_update
@@ -71,7 +71,9 @@ _L = LANES
 #: Fewer runs than this are flown one after the other: the vector loops fly all
 #: :data:`LANES` lanes whatever the number in use, and below about half of them one run
 #: at a time is as fast (``benchmarks/bench_lanes.py``: the squares with the MBA, 16 lanes
-#: with no record 27.0 ms a run against 33 alone, metrics included; 12 lanes 33.6).
+#: with no record 27.0 ms a run against 33 alone, metrics included; 12 lanes 33.6; with
+#: records and a controller flown lane after lane, 16 to 23 lanes were about 7 % slower
+#: than alone, and a study keeps none).
 MIN_LANES = 16
 
 # the buffer's rows: state, delivered command, three RK4 stages, the model's parameters,
@@ -84,7 +86,9 @@ _REF, _G, _TAN, _PM, _MEM, _UC, _OK, _PP = 81, 93, 110, 111, 127, 133, 137, 138
 _ROWS = 154
 _NEWTON_EULER = 0  # the model's code in the dispatch
 _MBA = CONTROLLER_NAMES.index("mba")  # the controller flown as a vector
-_N_GAINS, _N_PARAMS, _N_MEM = 17, 16, 6  # the MBA's gains, a parameter array, its memory
+# the MBA's gains (read as 16 + 1 rows in _mba_stage), a parameter array, its memory
+_N_GAINS, _N_PARAMS, _N_MEM = G_ACCEL_LIMIT + 1, N_PARAM_ARRAY, 6
+assert _N_GAINS == 17 and _N_PARAMS == 16, "the rows of _mba_stage follow these sizes"
 
 
 def lane_ready(flight: Flight) -> bool:

@@ -67,12 +67,13 @@ def local_pool(workers: int | None = None) -> ProcessPoolExecutor:
 
 
 def default_chunk_size(n_runs: int, workers: int) -> int:
-    """Runs per chunk: a batch of lanes (:data:`MAX_CHUNK`), or the runs shared evenly
-    among the workers where each would get fewer.
+    """Runs per chunk: the fewest chunks of at most :data:`MAX_CHUNK` (one batch of lanes)
+    that give every worker as many, the runs shared evenly among them (100 runs on 2
+    workers: 4 chunks of 25; 1000: 32 of 32).
 
     A chunk's runs fly together as the lanes of one loop when there are at least
     :data:`slungload.sim.lanes.MIN_LANES` of them (:func:`slungload.scenario.run_scenarios`),
-    which is why chunks are not made smaller to spread a small study over more of them.
+    which is why chunks are not made smaller to spread a study over more of them.
 
     Parameters
     ----------
@@ -86,7 +87,9 @@ def default_chunk_size(n_runs: int, workers: int) -> int:
     int
         At least 1.
     """
-    return max(1, min(MAX_CHUNK, math.ceil(n_runs / max(workers, 1))))
+    w = max(workers, 1)
+    n_chunks = w * max(1, math.ceil(n_runs / (MAX_CHUNK * w)))
+    return max(1, math.ceil(n_runs / n_chunks))
 
 
 def _chunks(study: Study, pending: np.ndarray, size: int) -> Iterator[list]:
