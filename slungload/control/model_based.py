@@ -361,12 +361,11 @@ def mba_update(t: float, y: np.ndarray, ref: np.ndarray, gains: np.ndarray,
     U : ndarray, shape (4,)
         Output command: thrust (N) and body torques (N m).
     """
-    # mba_core's steps, the last one called (force_command: compiled once for the
-    # controllers that share it; its lane form is inlined in the lanes' loop instead)
+    # mba_core's steps, its last one called (mba_command ends in force_command, compiled
+    # once for the controllers that share it; the lanes inline mba_core's lane form)
     acx, acy, acz = position_accel(y, ref, gains)
     nx, ny, nz, ndx, ndy, ndz = cable_motion(y)
-    Fx, Fy, Fz = _carried_force(y, pm, acx, acy, acz, nx, ny, nz, ndx, ndy, ndz)
-    force_command(y, ref, gains, cstate, pm, dt, Fx, Fy, Fz, U)
+    mba_command(y, ref, gains, cstate, pm, dt, acx, acy, acz, nx, ny, nz, ndx, ndy, ndz, U)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
