@@ -22,7 +22,9 @@ come:
 - the times after a last crossing (``reach_time_s``, ``swing_settle_time_s``) are the
   instant of the sample that follows the last one where the condition held.
 
-Per sample, with ``c = cos`` (:func:`slungload.trig.sincos`) and ``acos`` the C library's:
+Per sample, with ``c = cos`` (:func:`slungload.trig.sincos`) and ``acos``
+:func:`slungload.trig.acos` (fdlibm's, within an ulp of the C library's, branch-free so
+that the lanes gather it as vector code):
 position error ``|p - p_d|``; swing ``acos(c(alpha) c(beta))``; tilt ``acos(c(phi)
 c(theta))`` (both clipped to [-1, 1] first, in degrees); the load's distance from the
 point one cable length below ``p_d``; the delivered thrust's departure from hover and the
@@ -40,10 +42,10 @@ from numba import njit
 from slungload import validation as check
 from slungload.models.state import ALPHA, BETA, PHI, THETA, X, Y, Z
 from slungload.trajectories.base import R_POS
-from slungload.trig import sincos
+from slungload.trig import acos, sincos
 
-__all__ = ["MetricsAccumulator", "SETTLED_SWING_DEG", "add_sample", "add_samples",
-           "new_sums", "N_SUMS"]
+__all__ = ["MetricsAccumulator", "SETTLED_SWING_DEG", "accumulate", "add_sample",
+           "add_samples", "new_sums", "N_SUMS"]
 
 #: Swing (deg) below which the load counts as settled, for ``swing_settle_time_s``.
 SETTLED_SWING_DEG = 1.0
@@ -98,44 +100,110 @@ def new_sums(reach_tolerance: float, rest_time: float, settle_time: float,
     return m
 
 
+# The accumulator is read at m[o + st * S] for each entry S: o = 0, st = 1 for one run's
+# array (add_sample); the lanes' buffer keeps it in rows, o = row * lanes + lane and
+# st = lanes (slungload.sim.lanes). Every update is a select on ``take``, with no branch,
+# so that a loop over lanes vectorises it; a sample not taken leaves m as it was.
+
+
 @njit(cache=True, error_model="numpy", inline="always")
-def _sum(m: np.ndarray, i: int, x: float) -> None:
-    """Add x to the compensated sum at m[i] (its compensation at m[i + 1])."""
-    s = m[i]
+def _sum(m: np.ndarray, a: int, b: int, x: float, take: bool) -> None:
+    """Add x to the compensated sum at m[a] (its compensation at m[b])."""
+    s = m[a]
     t = s + x
-    if abs(s) >= abs(x):
-        m[i + 1] += (s - t) + x
-    else:
-        m[i + 1] += (x - t) + s
-    m[i] = t
+    c = (s - t) + x if abs(s) >= abs(x) else (x - t) + s
+    m[b] = m[b] + c if take else m[b]
+    m[a] = t if take else s
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _max(m: np.ndarray, i: int, x: float) -> None:
-    """m[i] = max(m[i], x), a NaN kept once seen (numpy's maximum)."""
-    if m[i] == m[i] and not x <= m[i]:
-        m[i] = x
+def _max(m: np.ndarray, a: int, x: float, take: bool) -> None:
+    """m[a] = max(m[a], x), a NaN kept once seen (numpy's maximum)."""
+    old = m[a]
+    m[a] = x if take and old == old and not x <= old else old
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _crossing(m: np.ndarray, i: int, t: float, holds: bool) -> None:
-    """The last crossing at m[i .. i + 2] (seen, pending, instant after) after sample t."""
-    if holds:
-        m[i] = 1.0
-        m[i + 1] = 1.0
-    elif m[i + 1] != 0.0:
-        m[i + 1] = 0.0
-        m[i + 2] = t
+def _crossing(m: np.ndarray, a: int, st: int, t: float, holds: bool, take: bool) -> None:
+    """The last crossing at m[a], m[a + st], m[a + 2 st] (seen, pending, instant after)
+    after sample t."""
+    seen, pending, after = m[a], m[a + st], m[a + 2 * st]
+    m[a] = 1.0 if take and holds else seen
+    m[a + st] = (1.0 if holds else 0.0) if take else pending
+    m[a + 2 * st] = t if take and not holds and pending != 0.0 else after
 
 
 @njit(cache=True, error_model="numpy", inline="always")
 def _angle_deg(c: float) -> float:
-    """acos(c) in degrees, c clipped to [-1, 1] first (a NaN kept)."""
-    if c > 1.0:
-        c = 1.0
-    elif c < -1.0:
-        c = -1.0
-    return math.acos(c) * _DEG
+    """acos(c) in degrees (:func:`slungload.trig.acos`), c clipped to [-1, 1] first (a
+    NaN kept)."""
+    c = 1.0 if c > 1.0 else (-1.0 if c < -1.0 else c)
+    return acos(c) * _DEG
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def accumulate(m: np.ndarray, o: int, st: int, take: bool, t: float, p: tuple, pd: tuple,
+               cos4: tuple, load: tuple, U: tuple, tension: float) -> None:
+    """Take one sample into the accumulator at ``m[o + st * S]`` (see the module), if
+    take: the one body of :func:`add_sample` and of the lanes' metrics.
+
+    Parameters
+    ----------
+    m : ndarray
+        Holds the accumulator (:func:`new_sums`' entries at ``o + st * S``), updated.
+    o, st : int
+        Where its first entry is, and the stride between entries.
+    take : bool
+        Whether the sample is taken (False: m as it was).
+    t : float
+        The sample's time (s).
+    p, pd : tuple of 3 float
+        The quadrotor's position and the desired one (m).
+    cos4 : tuple of 4 float
+        ``cos`` of alpha, beta, phi and theta (unitless).
+    load : tuple of 3 float
+        The load's position (m).
+    U : tuple of 4 float
+        The delivered command (N, N m).
+    tension : float
+        The cable's tension (N).
+    """
+    ex, ey, ez = p[0] - pd[0], p[1] - pd[1], p[2] - pd[2]
+    e2 = ex * ex + ey * ey + ez * ez
+    err = math.sqrt(e2)
+    sw = _angle_deg(cos4[0] * cos4[1])
+    tilt = _angle_deg(cos4[2] * cos4[3])
+    dx, dy = load[0] - pd[0], load[1] - pd[1]
+    dz = load[2] - (pd[2] - m[o + st * S_CABLE])
+    du = U[0] - m[o + st * S_HOVER]
+    _sum(m, o + st * S_ERR, o + st * (S_ERR + 1), e2, take)
+    _sum(m, o + st * S_SWING, o + st * (S_SWING + 1), sw * sw, take)
+    _sum(m, o + st * S_LOAD, o + st * (S_LOAD + 1), dx * dx + dy * dy + dz * dz, take)
+    _sum(m, o + st * S_THRUST, o + st * (S_THRUST + 1), du * du, take)
+    _sum(m, o + st * S_TORQUE, o + st * (S_TORQUE + 1),
+         U[1] * U[1] + U[2] * U[2] + U[3] * U[3], take)
+    n = m[o + st * S_N]
+    m[o + st * S_N] = n + 1.0 if take else n
+    _max(m, o + st * S_MAX_ERR, err, take)
+    _max(m, o + st * S_MAX_SWING, sw, take)
+    _max(m, o + st * S_MAX_TILT, tilt, take)
+    low = m[o + st * S_MIN_TENSION]
+    m[o + st * S_MIN_TENSION] = (tension if take and low == low and not tension >= low
+                                 else low)
+    fe, te = m[o + st * S_FINAL_ERR], m[o + st * S_T_END]
+    m[o + st * S_FINAL_ERR] = err if take else fe
+    m[o + st * S_T_END] = t if take else te
+    rest = take and t >= m[o + st * S_REST_FROM]
+    seen = m[o + st * S_SEEN_REST]
+    m[o + st * S_SEEN_REST] = 1.0 if rest else seen
+    _max(m, o + st * S_MAX_REST, sw, rest)
+    settled = take and t >= m[o + st * S_SETTLED_FROM]
+    seen = m[o + st * S_SEEN_SETTLED]
+    m[o + st * S_SEEN_SETTLED] = 1.0 if settled else seen
+    _max(m, o + st * S_MAX_SETTLED, sw, settled)
+    _crossing(m, o + st * S_REACH, st, t, err >= m[o + st * S_TOL], take)
+    _crossing(m, o + st * S_UNSETTLED, st, t,
+              t >= m[o + st * S_CALM_FROM] and sw >= SETTLED_SWING_DEG, take)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -165,37 +233,10 @@ def add_sample(m: np.ndarray, t: float, y: np.ndarray, ref: np.ndarray, rp: int,
     lx, ly, lz : float
         The load's position (m).
     """
-    ex, ey, ez = y[X] - ref[rp], y[Y] - ref[rp + 1], y[Z] - ref[rp + 2]
-    e2 = ex * ex + ey * ey + ez * ez
-    err = math.sqrt(e2)
-    ca = sincos(y[ALPHA])[1]
-    cb = sincos(y[BETA])[1]
-    sw = _angle_deg(ca * cb)
-    tilt = _angle_deg(sincos(y[PHI])[1] * sincos(y[THETA])[1])
-    dx, dy = lx - ref[rp], ly - ref[rp + 1]
-    dz = lz - (ref[rp + 2] - m[S_CABLE])
-    du = U[up] - m[S_HOVER]
-    _sum(m, S_ERR, e2)
-    _sum(m, S_SWING, sw * sw)
-    _sum(m, S_LOAD, dx * dx + dy * dy + dz * dz)
-    _sum(m, S_THRUST, du * du)
-    _sum(m, S_TORQUE, U[up + 1] * U[up + 1] + U[up + 2] * U[up + 2] + U[up + 3] * U[up + 3])
-    m[S_N] += 1.0
-    _max(m, S_MAX_ERR, err)
-    _max(m, S_MAX_SWING, sw)
-    _max(m, S_MAX_TILT, tilt)
-    if m[S_MIN_TENSION] == m[S_MIN_TENSION] and not tension >= m[S_MIN_TENSION]:
-        m[S_MIN_TENSION] = tension
-    m[S_FINAL_ERR] = err
-    m[S_T_END] = t
-    if t >= m[S_REST_FROM]:
-        m[S_SEEN_REST] = 1.0
-        _max(m, S_MAX_REST, sw)
-    if t >= m[S_SETTLED_FROM]:
-        m[S_SEEN_SETTLED] = 1.0
-        _max(m, S_MAX_SETTLED, sw)
-    _crossing(m, S_REACH, t, err >= m[S_TOL])
-    _crossing(m, S_UNSETTLED, t, t >= m[S_CALM_FROM] and sw >= SETTLED_SWING_DEG)
+    accumulate(m, 0, 1, True, t, (y[X], y[Y], y[Z]), (ref[rp], ref[rp + 1], ref[rp + 2]),
+               (sincos(y[ALPHA])[1], sincos(y[BETA])[1], sincos(y[PHI])[1],
+                sincos(y[THETA])[1]), (lx, ly, lz),
+               (U[up], U[up + 1], U[up + 2], U[up + 3]), tension)
 
 
 @njit(cache=True, error_model="numpy")

@@ -28,6 +28,8 @@ agree bit for bit, and ``sin(-x) = -sin(x)``, ``cos(-x) = cos(x)``, ``sin(0) = 0
 selected, one division, its polynomial; within 1 ulp of the C library's (correctly
 rounded) ``atan`` over every range, odd, exact at 0, +-1 and the infinities
 (``tests/test_trig.py``). The MBA's set-points use it (:mod:`slungload.control.model_based`).
+:func:`acos`, fdlibm's arccosine so written, gives the metrics' swing and tilt angles
+(:mod:`slungload.metrics`), which the batched loop gathers over its lanes.
 
 On the 2-core Intel VM of ``benchmarks/`` an inlined :func:`sincos` of a small angle costs
 about 4 ns against 8 ns for the C library's ``sin`` and ``cos`` of the same angle.
@@ -39,7 +41,7 @@ import math
 
 from numba import njit
 
-__all__ = ["sincos", "sincos_medium", "atan", "MEDIUM"]
+__all__ = ["sincos", "sincos_medium", "atan", "acos", "MEDIUM"]
 
 #: Largest ``|x|`` (rad) for which the branch-free reduction keeps its accuracy:
 #: 2^19 pi/2, within musl's medium range with room to spare.
@@ -217,3 +219,64 @@ def atan(x: float) -> float:
     big = -big if x < 0.0 else big
     out = small if near else big
     return x if ax < _TINY_ATAN else out
+
+
+# fdlibm's arccosine (e_acos.c): pi and pi/2 (high and low part), and the coefficients of
+# its rational approximation R(z) = p(z) / q(z) of (asin(sqrt z) - sqrt z) / sqrt z
+_PI = 3.14159265358979311600e+00
+_PIO2_HI = 1.57079632679489655800e+00
+_PIO2_LO = 6.12323399573676603587e-17
+_PS0 = 1.66666666666666657415e-01
+_PS1 = -3.25565818622400915405e-01
+_PS2 = 2.01212532134862925881e-01
+_PS3 = -4.00555345006794114027e-02
+_PS4 = 7.91534994289814532176e-04
+_PS5 = 3.47933107596021167570e-05
+_QS1 = -2.40339491173441421878e+00
+_QS2 = 2.02094576023350569471e+00
+_QS3 = -6.88283971605453293030e-01
+_QS4 = 7.70381505559019352791e-02
+_SPLIT = 134217729.0  # 2^27 + 1: Veltkamp's splitting of a double into two halves
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def acos(x: float) -> float:
+    """The arccosine, with no call and no branch: a loop over runs vectorises it.
+
+    fdlibm's algorithm: for ``|x| < 0.5``, ``pi/2 - (x + x R(x^2))``; beyond,
+    ``acos(x) = 2 asin(sqrt z)`` with ``z = (1 - |x|) / 2`` (``pi`` minus it for
+    ``x < 0``), ``R`` a rational minimax approximation. For ``x > 0.5`` the square root
+    is carried as a head ``d`` and a correction ``(z - d^2) / (sqrt z + d)``: fdlibm
+    takes d as ``sqrt z`` with its low 32 bits cleared, this function as its upper half
+    by Veltkamp's splitting (bit operations do not vectorise); either makes ``d^2``
+    exact. Every case is computed and one kept.
+
+    Parameters
+    ----------
+    x : float
+        The cosine, in [-1, 1].
+
+    Returns
+    -------
+    float
+        ``acos(x)`` (rad), in [0, pi], within 1 ulp of the C library's
+        (``tests/test_trig.py``); exactly 0 at 1, pi/2 (rounded) at 0, pi (rounded) at -1;
+        NaN beyond [-1, 1] and for NaN.
+    """
+    ax = abs(x)
+    small = ax < 0.5
+    z = x * x if small else (1.0 - ax) * 0.5
+    p = z * (_PS0 + z * (_PS1 + z * (_PS2 + z * (_PS3 + z * (_PS4 + z * _PS5)))))
+    q = 1.0 + z * (_QS1 + z * (_QS2 + z * (_QS3 + z * _QS4)))
+    r = p / q
+    s = math.sqrt(z)
+    v = s * _SPLIT
+    d = v - (v - s)  # s's upper 26 bits: d * d is exact
+    e = s + d
+    c = (z - d * d) / (e if e > 0.0 else 1.0)  # (no 0 / 0 at x = 1, whatever the caller's
+    # error model: that case is set apart below)
+    near_zero = _PIO2_HI - (x - (_PIO2_LO - x * r))
+    negative = _PI - 2.0 * (s + (r * s - _PIO2_LO))
+    positive = 2.0 * (d + (r * s + c))
+    out = near_zero if small else (negative if x < 0.0 else positive)
+    return 0.0 if x == 1.0 else out

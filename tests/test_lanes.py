@@ -230,3 +230,45 @@ def test_a_batch_that_fails_gives_each_run_an_answer(monkeypatch):
     monkeypatch.setattr(sl.SimResult, "metrics", no_metrics)
     got = dict(run_scenarios(calls[:2], metrics=True))  # too few for lanes: flown alone
     assert sorted(got) == [0, 1] and all(isinstance(r, ArithmeticError) for r in got.values())
+
+
+def test_the_vector_screening_passes_only_states_the_exact_checks_pass():
+    """The lanes screen their states with the branch-free sine (slungload.trig) and a
+    margin; a state it passes must pass the C library's checks too, and only states
+    near a limit, non-finite or with a large angle are left to the exact check."""
+    from slungload.sim import lanes
+    from slungload.trig import MEDIUM
+
+    L, lim = LANES, math.sin(math.radians(85.0))
+    edge = math.asin(lim)
+    rng = np.random.default_rng(8)
+    B = np.zeros(lanes._ROWS * L)
+    passed = near = 0
+    for trial in range(400):
+        y = rng.normal(0.0, 0.1, (L, 16))
+        ulps = rng.integers(-3000, 3000, L)
+        ang = edge + ulps * np.spacing(edge)
+        which = rng.integers(0, 3, L)  # the pitch near its limit, alpha, or neither
+        y[which == 0, THETA] = ang[which == 0] * rng.choice([-1, 1], (which == 0).sum())
+        y[which == 1, ALPHA] = ang[which == 1] * rng.choice([-1, 1], (which == 1).sum())
+        y[0, trial % 16] = [math.inf, -math.inf, math.nan][trial % 3]
+        y[1, PSI] = MEDIUM * 1.01 if trial % 2 else 3.0
+        y[2, ALPHA] = MEDIUM * 1.5 + math.pi if trial % 2 else 0.1  # sin small, angle not
+        big = np.where(rng.random(L) < 0.05, MEDIUM * 1.01, 0.5)
+        for j in range(16):
+            B[j * L:(j + 1) * L] = y[:, j]
+        B[lanes._BIG * L:(lanes._BIG + 1) * L] = big
+        lanes._screen(B, lim * (1.0 - lanes._SURE), lim * (1.0 - lanes._SURE))
+        flag = B[lanes._FL * L:(lanes._FL + 1) * L]
+        for i in range(L):
+            exact = (np.isfinite(y[i]).all() and big[i] <= MEDIUM
+                     and abs(math.sin(y[i, THETA])) < lim and abs(math.sin(y[i, ALPHA])) < lim)
+            if flag[i]:
+                assert exact, (trial, i, y[i])
+                passed += 1
+            elif exact:  # left to the exact check: only near a limit, or a large angle
+                near += 1
+                assert (abs(abs(y[i, THETA]) - edge) < 1e-9 or abs(abs(y[i, ALPHA]) - edge)
+                        < 1e-9 or np.abs(y[i, 3:8]).max() > MEDIUM), (trial, i, y[i])
+    assert passed > 3000 and near > 100
+    assert B[lanes._FL * L] == 0.0  # (lane 0 holds a non-finite entry in every trial)

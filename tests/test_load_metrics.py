@@ -143,3 +143,63 @@ def test_the_extremes_keep_a_nan_as_numpy_does() -> None:
                 np.zeros((3, 3)))
     assert math.isnan(m[S_MAX_ERR]) and math.isnan(m[S_MIN_TENSION])
     assert np.isnan(np.maximum(1.0, np.array([math.nan, 2.0]).max()))  # numpy's own rule
+
+
+def test_a_sample_not_taken_changes_nothing_and_a_strided_accumulator_is_a_flat_one() -> None:
+    """The lanes keep each run's accumulator as rows of their buffer and take a sample
+    only where one waits (a select, not a branch): samples given with take=False must
+    leave it as it was, and one read at a stride must hold what add_sample gathers."""
+    from numba import njit
+
+    from slungload.metrics import (
+        N_SUMS,
+        S_ERR,
+        S_MIN_TENSION,
+        S_REACH,
+        S_SEEN_SETTLED,
+        accumulate,
+        add_sample,
+        new_sums,
+    )
+    from slungload.trig import sincos
+
+    @njit(cache=True, error_model="numpy")
+    def strided(m, lanes, lane, take, t, y, ref, U, T, load):
+        for j in range(t.size):
+            accumulate(m, lane, lanes, take[j], t[j], (y[j, 0], y[j, 1], y[j, 2]),
+                       (ref[j, 0], ref[j, 1], ref[j, 2]),
+                       (sincos(y[j, 6])[1], sincos(y[j, 7])[1], sincos(y[j, 3])[1],
+                        sincos(y[j, 4])[1]), (load[j, 0], load[j, 1], load[j, 2]),
+                       (U[j, 0], U[j, 1], U[j, 2], U[j, 3]), T[j])
+
+    @njit(cache=True, error_model="numpy")
+    def flat(m, take, t, y, ref, U, T, load):
+        for j in range(t.size):
+            if take[j]:
+                add_sample(m, t[j], y[j], ref[j], 0, U[j], 0, T[j], load[j, 0], load[j, 1],
+                           load[j, 2])
+
+    rng = np.random.default_rng(4)
+    n, lanes, lane = 4000, 5, 3
+    t = np.arange(n) * 0.01  # 40 s: the rest and calm windows (from 20 s) are crossed
+    y = rng.normal(0.0, 0.05, (n, 16))
+    y[:, 6] = 0.03 * np.sin(0.7 * t)  # a swing that passes the settled threshold
+    ref, U = rng.normal(0.0, 0.05, (n, 12)), rng.normal(0.0, 1.0, (n, 4))
+    T, load = rng.uniform(-1.0, 5.0, n), rng.normal(0.0, 1.0, (n, 3))
+    T[100] = math.nan  # a NaN kept once seen
+    take = rng.random(n) < 0.6
+    take[100] = True
+    m0 = new_sums(0.05, 20.0, 5.0, 0.0, 1.0, 4.0)
+    want = m0.copy()
+    flat(want, take, t, y, ref, U, T, load)
+    rows = np.full(N_SUMS * lanes, -7.0)  # the other lanes' entries: never touched
+    rows[lane::lanes] = m0
+    strided(rows, lanes, lane, take, t, y, ref, U, T, load)
+    np.testing.assert_array_equal(rows[lane::lanes], want)
+    others = np.delete(rows.reshape(N_SUMS, lanes), lane, axis=1)
+    assert (others == -7.0).all()
+    assert want[S_ERR] != m0[S_ERR] and math.isnan(want[S_MIN_TENSION])  # (they were)
+    assert want[S_REACH + 2] > 0.0 and want[S_SEEN_SETTLED] == 1.0
+    none = rows.copy()
+    strided(none, lanes, lane, np.zeros(n, dtype=np.bool_), t, y, ref, U, T, load)
+    np.testing.assert_array_equal(none, rows)

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from numba import njit
 
-from slungload.trig import MEDIUM, atan, sincos, sincos_medium
+from slungload.trig import MEDIUM, acos, atan, sincos, sincos_medium
 
 
 @njit(cache=True)
@@ -106,3 +106,42 @@ def test_atan_at_its_reduction_boundaries_and_special_values():
 def test_atan_is_odd():
     x = np.random.default_rng(3).uniform(0.0, 50.0, 100_000)
     np.testing.assert_array_equal(_atans(-x), -_atans(x))
+
+
+@njit(cache=True)
+def _acoses(x: np.ndarray) -> np.ndarray:
+    out = np.empty_like(x)
+    for i in range(x.size):
+        out[i] = acos(x[i])
+    return out
+
+
+@pytest.mark.parametrize("lo, hi", [(-1.0, 1.0), (-0.5, 0.5), (0.5, 1.0), (-1.0, -0.5),
+                                    (1.0 - 1e-8, 1.0), (-1.0, -1.0 + 1e-8), (-1e-9, 1e-9)])
+def test_acos_within_one_ulp_of_the_c_library(lo, hi):
+    x = np.random.default_rng(5).uniform(lo, hi, 1_000_000)
+    got = _acoses(x)
+    want = np.array([math.acos(v) for v in x])
+    # fdlibm's bound is under one ulp of the exact value; glibc's is correctly rounded
+    assert _ulps(got, want).max() <= 1.0
+    assert np.mean(got == want) > 0.8
+
+
+def test_acos_at_its_case_boundaries_and_special_values():
+    edges = np.array([0.5, 1.0, 2.0**-57, 2.0**-28])
+    x = np.concatenate([np.nextafter(edges, 0.0), edges[:3], np.nextafter(edges, np.inf)[:3]])
+    x = np.concatenate([x, -x])
+    x = x[np.abs(x) <= 1.0]
+    want = np.array([math.acos(v) for v in x])
+    assert _ulps(_acoses(x), want).max() <= 1.0
+    special = np.array([1.0, -1.0, 0.0, -0.0, 1.0 + 2.0**-52, -1.0 - 2.0**-52, 2.0, np.inf,
+                        -np.inf, np.nan])
+    got = _acoses(special)
+    assert got[0] == 0.0 and got[1] == math.pi and got[2] == got[3] == math.pi / 2
+    assert np.isnan(got[4:]).all()  # beyond [-1, 1]
+
+
+def test_acos_is_the_supplement_of_itself_at_minus_x():
+    # acos(-x) = pi - acos(x): within the roundings of the subtraction
+    x = np.random.default_rng(9).uniform(0.0, 1.0, 100_000)
+    np.testing.assert_allclose(_acoses(-x), math.pi - _acoses(x), rtol=0, atol=4.5e-16)

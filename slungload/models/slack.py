@@ -77,10 +77,11 @@ from slungload.params import (
     I_ML,
     I_R,
 )
+from slungload.trig import sincos
 
 __all__ = ["N_FREE", "LOAD_X", "LOAD_V", "free_derivative", "sphere_derivative",
            "onto_sphere", "leave_sphere", "chart", "separation", "jerk", "taut_load",
-           "cable_end"]
+           "cable_end", "load_position_sc"]
 
 #: First index of the load's position and of its velocity in the free state.
 LOAD_X = N_STATE
@@ -226,6 +227,30 @@ def onto_sphere(c: np.ndarray, p: np.ndarray) -> None:
 
 
 @njit(cache=True, error_model="numpy", inline="always")
+def load_position_sc(x: float, y: float, z: float, r: float, nx: float, ny: float,
+                     nz: float) -> tuple:
+    """The load's position ``p - r n`` on a taut cable, from scalars (the one formula:
+    :func:`cable_end`, and the lanes' metrics in :mod:`slungload.sim.lanes`).
+
+    Parameters
+    ----------
+    x, y, z : float
+        The quadrotor's position (m).
+    r : float
+        Cable length (m).
+    nx, ny, nz : float
+        The cable's unit direction from the load to the quadrotor
+        (:func:`slungload.frames.cable_direction_sc`).
+
+    Returns
+    -------
+    tuple of 3 float
+        The load's position (m), world frame.
+    """
+    return x - r * nx, y - r * ny, z - r * nz
+
+
+@njit(cache=True, error_model="numpy", inline="always")
 def cable_end(y: np.ndarray, r: float, r_dot: float, v: int, out: np.ndarray) -> None:
     """The load's position ``p - r n`` and velocity ``v - r_dot n - r n_dot``.
 
@@ -243,14 +268,12 @@ def cable_end(y: np.ndarray, r: float, r_dot: float, v: int, out: np.ndarray) ->
     out : ndarray, shape (>= 6,)
         Output: position (m) and velocity (m/s), world frame.
     """
-    ca, sa = math.cos(y[ALPHA]), math.sin(y[ALPHA])
-    cb, sb = math.cos(y[BETA]), math.sin(y[BETA])
+    sa, ca = sincos(y[ALPHA])
+    sb, cb = sincos(y[BETA])
     nx, ny, nz = cable_direction_sc(ca, sa, cb, sb)
     Jn = cable_jacobian_sc(ca, sa, cb, sb)
     ad, bd = y[v + ALPHA], y[v + BETA]
-    out[0] = y[X] - r * nx
-    out[1] = y[Y] - r * ny
-    out[2] = y[Z] - r * nz
+    out[0], out[1], out[2] = load_position_sc(y[X], y[Y], y[Z], r, nx, ny, nz)
     out[3] = y[v] - r_dot * nx - r * (Jn[0] * ad + Jn[3] * bd)
     out[4] = y[v + 1] - r_dot * ny - r * (Jn[1] * ad + Jn[4] * bd)
     out[5] = y[v + 2] - r_dot * nz - r * (Jn[2] * ad + Jn[5] * bd)

@@ -7,7 +7,13 @@ derivatives and the RK4 stages, over all the lanes in loops the compiler turns i
 instructions (the lanes are the columns of one buffer; the sine, cosine and arctangent are
 :mod:`slungload.trig`'s, arithmetic only). The MBA is flown so (:func:`_mba_stage`, the
 lane form of :func:`slungload.control.model_based.mba_core`); the other compiled
-controllers lane after lane, as scalar code.
+controllers lane after lane, as scalar code. The bookkeeping is vector code too: each
+period's checks are screened over all lanes (:func:`_screen`, the branch-free sine with a
+margin, :data:`_SURE`; a lane near a limit is checked exactly, with the C library's), the
+state and memory of the period's start are saved as rows (:func:`_advance`), and a study's
+metrics are gathered as rows of the buffer (:func:`_take`, the one body of
+:func:`slungload.metrics.add_sample`), so that the scalar code left is a few lines per
+lane: a lane leaving, the reference's row, a record.
 
 **The same floats as a run flown alone.** Each lane performs the operations
 :func:`slungload.sim.loop.run_compiled` performs, in the same order: the same controller
@@ -45,11 +51,12 @@ from numba import njit
 from slungload.control.model_based import G_ACCEL_LIMIT, G_MAX_TILT, mba_core
 from slungload.environment.base import ZERO_ROW
 from slungload.events import EVENT_NONE
-from slungload.metrics import N_SUMS, MetricsAccumulator, add_sample
+from slungload.frames import cable_direction_sc
+from slungload.metrics import N_SUMS, MetricsAccumulator, accumulate
 from slungload.models.newton_euler import ne_accel, ne_params
-from slungload.models.slack import taut_load
-from slungload.models.state import ALPHA, BETA, N_STATE, PHI, PSI, THETA
-from slungload.params import I_CDL, I_KL2, I_R, N_PARAM_ARRAY
+from slungload.models.slack import load_position_sc
+from slungload.models.state import ALPHA, BETA, N_STATE, PHI, PSI, THETA, X, Y, Z
+from slungload.params import I_CDL, I_KL2, N_PARAM_ARRAY
 from slungload.results import SimResult
 from slungload.rotors import saturate_tuple
 from slungload.sim._dispatch import CONTROLLER_NAMES, controller_update
@@ -77,13 +84,22 @@ _L = LANES
 MIN_LANES = 16
 
 # the buffer's rows: state, delivered command, three RK4 stages, the model's parameters,
-# the tension, the largest angle of the period; and for the MBA flown as a vector
-# (_mba_stage): the reference sample, the gains and the tangent of the tilt limit, the
-# controller's model, its memory, its command, whether the lane form held, the plant's
-# parameter array (for the rotor limits)
+# the tension, the largest angle of the period; for the MBA flown as a vector
+# (_mba_stage): the reference sample (gathered for every controller), the gains and the
+# tangent of the tilt limit, the controller's model, its memory, its command, whether the
+# lane form held, the plant's parameter array (for the rotor limits); and the lanes'
+# bookkeeping: the state and the MBA's memory at the period's start, the tension of the
+# sample waiting for the metrics and whether one is, a flag (_screen, _post), the
+# metrics' accumulator (slungload.metrics, its entries as rows)
 _Y, _U, _K1, _K2, _K3, _P, _T, _BIG = 0, 16, 20, 36, 52, 68, 79, 80
 _REF, _G, _TAN, _PM, _MEM, _UC, _OK, _PP = 81, 93, 110, 111, 127, 133, 137, 138
-_ROWS = 154
+_YS, _CS, _TP, _PEND, _FL, _M = 154, 170, 176, 177, 178, 179
+_ROWS = _M + N_SUMS
+_R_ROW = _P + 2  # the cable length, ne_params' third
+#: Below ``lim (1 - _SURE)`` a sine of :func:`~slungload.trig.sincos_medium` is surely
+#: below lim in the C library's too (they differ by an ulp at most): the vector screening
+#: of the singularities (:func:`_screen`); a lane near a limit is checked exactly.
+_SURE = 1e-12
 _NEWTON_EULER = 0  # the model's code in the dispatch
 _MBA = CONTROLLER_NAMES.index("mba")  # the controller flown as a vector
 # the MBA's gains (read as 16 + 1 rows in _mba_stage), a parameter array, its memory
@@ -305,6 +321,86 @@ def _mba_stage(B: np.ndarray, dt: float) -> None:
         B[_OK * _L + i] = 1.0 if ok else 0.0
 
 
+@njit(cache=True, error_model="numpy")
+def _screen(B: np.ndarray, lim_theta: float, lim_alpha: float) -> None:
+    """Whether each lane's state is surely plain, into its flag row (1.0 if so): finite,
+    its angles and the period's largest within :data:`~slungload.trig.MEDIUM`, and
+    ``|sin theta|``, ``|sin alpha|`` below the limits given (the caller's, lowered by
+    :data:`_SURE`). A lane not surely plain is checked exactly, lane by lane."""
+    B = borrowed(B)
+    for i in range(_L):
+        y = _col16(B, _Y, i)
+        # 0 exactly if every entry is finite (0 * inf and 0 * NaN are NaN)
+        z = (0.0 * y[0] + 0.0 * y[1] + 0.0 * y[2] + 0.0 * y[3] + 0.0 * y[4] + 0.0 * y[5]
+             + 0.0 * y[6] + 0.0 * y[7] + 0.0 * y[8] + 0.0 * y[9] + 0.0 * y[10]
+             + 0.0 * y[11] + 0.0 * y[12] + 0.0 * y[13] + 0.0 * y[14] + 0.0 * y[15])
+        th, al = y[THETA], y[ALPHA]
+        ok = ((z == 0.0) & (B[_BIG * _L + i] <= MEDIUM) & (abs(th) <= MEDIUM)
+              & (abs(al) <= MEDIUM) & (abs(sincos_medium(th)[0]) < lim_theta)
+              & (abs(sincos_medium(al)[0]) < lim_alpha))
+        B[_FL * _L + i] = 1.0 if ok else 0.0
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _take(B: np.ndarray, t: float) -> None:
+    """Each lane's waiting sample, of instant t (s), into its metrics' rows
+    (:func:`slungload.metrics.accumulate`), as a record's would be: its state at the
+    period's start, the reference and the delivered command of that instant, its
+    tension, the load where :func:`~slungload.sim.loop.fill_chart_loads` puts it. A
+    lane with none waiting is left as it was."""
+    for i in range(_L):
+        ys = _col16(B, _YS, i)
+        sa, ca = sincos_medium(ys[ALPHA])
+        sb, cb = sincos_medium(ys[BETA])
+        n = cable_direction_sc(ca, sa, cb, sb)
+        accumulate(B, _M * _L + i, _L, B[_PEND * _L + i] != 0.0, t, (ys[X], ys[Y], ys[Z]),
+                   (B[(_REF + R_POS) * _L + i], B[(_REF + R_POS + 1) * _L + i],
+                    B[(_REF + R_POS + 2) * _L + i]),
+                   (ca, cb, sincos_medium(ys[PHI])[1], sincos_medium(ys[THETA])[1]),
+                   load_position_sc(ys[X], ys[Y], ys[Z], B[_R_ROW * _L + i], n[0], n[1], n[2]),
+                   (B[_U * _L + i], B[(_U + 1) * _L + i], B[(_U + 2) * _L + i],
+                    B[(_U + 3) * _L + i]), B[_TP * _L + i])
+        B[_PEND * _L + i] = 0.0
+
+
+@njit(cache=True, error_model="numpy")
+def _take_stage(B: np.ndarray, t: float) -> None:
+    """:func:`_take` alone (the run's last instant)."""
+    B = borrowed(B)
+    _take(B, t)
+
+
+@njit(cache=True, error_model="numpy")
+def _advance(B: np.ndarray, t: float, metrics: bool) -> None:
+    """A period begins: the samples waiting since instant t (s) taken if metrics
+    (:func:`_take`), then every lane's state and MBA memory saved as the period's start,
+    its largest angle reset."""
+    B = borrowed(B)
+    if metrics:
+        _take(B, t)
+    for i in range(_L):
+        for j in range(N_STATE):
+            B[(_YS + j) * _L + i] = B[(_Y + j) * _L + i]
+        for j in range(_N_MEM):
+            B[(_CS + j) * _L + i] = B[(_MEM + j) * _L + i]
+        B[_BIG * _L + i] = 0.0
+
+
+@njit(cache=True, error_model="numpy")
+def _post(B: np.ndarray) -> None:
+    """After the first stage: each lane's flag row 1.0 if its period can go on as a lane
+    (its tension finite and not negative, its angles within
+    :data:`~slungload.trig.MEDIUM`, the MBA's lane form held), and its tension kept for
+    the metrics."""
+    B = borrowed(B)
+    for i in range(_L):
+        T = B[_T * _L + i]
+        bad = ((T - T != 0.0) | (T < 0.0) | (B[_BIG * _L + i] > MEDIUM)
+               | (B[_OK * _L + i] == 0.0))
+        B[_FL * _L + i] = 0.0 if bad else 1.0
+        B[_TP * _L + i] = T
+
+
 @njit(cache=True, error_model="numpy", inline="always")
 def _plain_state(y: np.ndarray, lim_theta: float) -> bool:
     """Whether :func:`~slungload.sim.kernels.check_state` with no limit on alpha finds
@@ -318,30 +414,26 @@ def _plain_state(y: np.ndarray, lim_theta: float) -> bool:
 
 @njit(cache=True, error_model="numpy", inline="always")
 def _leave(i: int, k: int, restore_y: bool, recorded: bool, B: np.ndarray,
-           cstate: np.ndarray, ysave: np.ndarray, csave: np.ndarray, hand: np.ndarray,
-           active: np.ndarray, nrec: np.ndarray) -> None:
-    """Lane i leaves the batch at instant k: its state (if restore_y; otherwise it is the
-    period's start already, saved) and its controller's memory as they were then, and
-    instant k's sample undone if it was recorded (the loop of one run records it again;
-    one waiting for the metrics is never taken, the lane being out)."""
-    if not restore_y:
-        for j in range(N_STATE):
-            ysave[i, j] = B[j * _L + i]
+           cstate: np.ndarray, ysave: np.ndarray, csave: np.ndarray, vector: bool,
+           sums: np.ndarray, metrics: bool, hand: np.ndarray, active: np.ndarray,
+           nrec: np.ndarray) -> None:
+    """Lane i leaves the batch at instant k: its state (the period's start if restore_y,
+    else its state now, the period not begun) and its controller's memory as they were
+    then into ysave and cstate, its metrics so far into sums, and instant k's sample undone
+    if it was recorded (the loop of one run records it again; one waiting for the metrics
+    is never taken, the lane being out)."""
+    r = _YS if restore_y else _Y
+    for j in range(N_STATE):
+        ysave[i, j] = B[(r + j) * _L + i]
     for j in range(cstate.shape[1]):
-        cstate[i, j] = csave[i, j]
+        cstate[i, j] = B[(_CS + j) * _L + i] if vector else csave[i, j]
+    if metrics:
+        for j in range(N_SUMS):
+            sums[i, j] = B[(_M + j) * _L + i]
     if recorded:
         nrec[i] -= 1
     hand[i] = k
     active[i] = False
-
-
-@njit(cache=True, error_model="numpy", inline="always")
-def _take(m: np.ndarray, k: int, dt: float, y: np.ndarray, ref: np.ndarray, U: np.ndarray,
-          T: float, r: float, load: np.ndarray) -> None:
-    """Instant k's sample into the metrics' accumulator m, as the record's would be: the
-    load where :func:`~slungload.sim.loop.fill_chart_loads` puts it."""
-    taut_load(y, r, load)
-    add_sample(m, k * dt, y, ref, R_POS, U, 0, T, load[0], load[1], load[2])
 
 
 @njit(cache=True, error_model="numpy")
@@ -352,14 +444,14 @@ def _run_lanes(B: np.ndarray, n: int, P: np.ndarray, gains: np.ndarray, cstate: 
                csave: np.ndarray, hand: np.ndarray, nrec: np.ndarray) -> None:
     """Fly lanes 0 .. n-1 of the buffer B (see the module): their records into rec (the
     index, state, command, delivered command, tension and mode, each a tuple of the
-    lanes' arrays) if keep, else their samples into the metrics' accumulators sums
-    (:func:`slungload.metrics.add_sample`, a row per lane); each lane's number of samples
-    into nrec, and where one left the batch, the instant into hand (-1 for a lane flown
-    to the end) with its state into ysave and its controller's memory into cstate.
+    lanes' arrays) if keep, else their samples into the metrics' rows of B, which start
+    as and end in sums (a row per lane); each lane's number of samples into nrec, and
+    where one left the batch, the instant into hand (-1 for a lane flown to the end) with
+    its state into ysave and its controller's memory into cstate.
 
-    Without a record, instant k's sample waits until the period after it is flown plain
-    (pend holds its instant, or -1): a lane that leaves during that period leaves it to
-    the loop of one run, which takes it again."""
+    Without a record, instant k's sample waits until the period after it is found plain
+    (the pending row), and is taken as that period begins (:func:`_advance`): a lane that
+    leaves before leaves it to the loop of one run, which takes it again."""
     P, gains, cstate, pm, refs = borrowed(P), borrowed(gains), borrowed(cstate), \
         borrowed(pm), borrowed(refs)
     rec_k, rec_y, rec_Uc, rec_Ua, rec_T, rec_mode = (
@@ -368,120 +460,119 @@ def _run_lanes(B: np.ndarray, n: int, P: np.ndarray, gains: np.ndarray, cstate: 
     ysave, csave, hand, nrec = borrowed(ysave), borrowed(csave), borrowed(hand), \
         borrowed(nrec)
     sums = borrowed(sums)
-    pend = np.full(_L, -1, dtype=np.int64)  # the instant of a lane's sample not yet taken
-    pend_T = np.empty(_L)  # ... and its tension
-    Ul = np.empty((_L, 4))  # each lane's delivered command at this instant
-    load = np.empty(6)
     h = dt / nsub
     yc = np.empty(N_STATE)
     Uc = np.empty(4)
     Ua = np.empty(4)
     vector = kind == _MBA
+    metrics = not keep
+    sure_theta, sure_alpha = lim_theta * (1.0 - _SURE), lim_alpha * (1.0 - _SURE)
     active = np.zeros(_L, dtype=np.bool_)
-    sin_alpha = np.zeros(_L)  # |sin alpha| of each lane's state at this instant
     for i in range(n):
         active[i] = True
         hand[i] = -1
         nrec[i] = 0
     for k in range(n_steps + 1):
-        # lane by lane: the checks of the period that ended, the controller, the rotors
+        # the checks of the period that ended: over all lanes, then exactly for a lane
+        # not surely plain
+        if k > 0:
+            _screen(B, sure_theta, sure_alpha)
         left = 0
         for i in range(n):
             if not active[i]:
                 continue
+            if k == 0 or B[_FL * _L + i] == 0.0:
+                for j in range(N_STATE):
+                    yc[j] = B[j * _L + i]
+                if k == 0:
+                    if check_state(yc, lim_theta, lim_alpha) != EVENT_NONE:
+                        _leave(i, 0, False, False, B, cstate, ysave, csave, vector, sums,
+                               metrics, hand, active, nrec)
+                        continue
+                elif (B[_BIG * _L + i] > MEDIUM or abs(math.sin(yc[ALPHA])) >= lim_alpha
+                      or not _plain_state(yc, lim_theta)):
+                    # (the period that ended reached a state off the chart, or one with
+                    # an event: the loop of one run flies that period again, and records
+                    # its first instant again)
+                    _leave(i, k - 1, True, (k - 1) % every == 0, B, cstate, ysave, csave,
+                           vector, sums, metrics, hand, active, nrec)
+                    continue
+            left += 1
+        if left == 0:
+            return
+        _advance(B, (k - 1) * dt, metrics)
+        # lane by lane: the reference's row, and a controller not flown as a vector
+        for i in range(n):
+            if not active[i]:
+                continue
+            ref = refs[ref_of[i], k]
+            for j in range(ref.shape[0]):
+                B[(_REF + j) * _L + i] = ref[j]
+            if vector:
+                continue
             for j in range(N_STATE):
                 yc[j] = B[j * _L + i]
-            sin_alpha[i] = abs(math.sin(yc[ALPHA]))
-            if k == 0:
-                if check_state(yc, lim_theta, lim_alpha) != EVENT_NONE:
-                    _leave(i, 0, False, False, B, cstate, ysave, csave, hand, active, nrec)
-                    continue
-            elif (B[_BIG * _L + i] > MEDIUM or sin_alpha[i] >= lim_alpha
-                  or not _plain_state(yc, lim_theta)):
-                # (the period that ended reached a state off the chart, or one with an
-                # event: the loop of one run flies that period again, and records its
-                # first instant again)
-                _leave(i, k - 1, True, (k - 1) % every == 0, B, cstate, ysave, csave, hand,
-                       active, nrec)
-                continue
-            if pend[i] >= 0:  # the period after it was plain: the sample is the run's
-                _take(sums[i], pend[i], dt, ysave[i], refs[ref_of[i], pend[i]], Ul[i],
-                      pend_T[i], P[i, I_R], load)
-                pend[i] = -1
-            for j in range(N_STATE):
-                ysave[i, j] = yc[j]
-            B[_BIG * _L + i] = 0.0
-            left += 1
-            if vector:  # the controller below, over all lanes
-                for j in range(_N_MEM):
-                    csave[i, j] = B[(_MEM + j) * _L + i]
-                ref = refs[ref_of[i], k]
-                for j in range(ref.shape[0]):
-                    B[(_REF + j) * _L + i] = ref[j]
-                continue
             for j in range(cstate.shape[1]):
                 csave[i, j] = cstate[i, j]
-            controller_update(kind, k * dt, yc, refs[ref_of[i], k], gains[i], cstate[i],
-                              pm[i], dt, Uc)
+            controller_update(kind, k * dt, yc, ref, gains[i], cstate[i], pm[i], dt, Uc)
             saturate_into(Uc, P[i], Ua)
             for j in range(4):
                 B[(_UC + j) * _L + i] = Uc[j]
                 B[(_U + j) * _L + i] = Ua[j]
-        if left == 0:
-            return
         if vector:
             _mba_stage(B, dt)
         _first_stage(B)
-        # lane by lane: the tension, the chart, the record
+        _post(B)
+        # lane by lane: a lane whose period cannot go on leaves; the record
+        sample = k % every == 0 or k == n_steps
         for i in range(n):
             if not active[i]:
                 continue
-            T = B[_T * _L + i]
-            if (not math.isfinite(T) or T < 0.0 or sin_alpha[i] >= lim_alpha
-                    or B[_BIG * _L + i] > MEDIUM or B[_OK * _L + i] == 0.0):
-                _leave(i, k, True, False, B, cstate, ysave, csave, hand, active, nrec)
+            if B[_FL * _L + i] == 0.0:
+                _leave(i, k, True, False, B, cstate, ysave, csave, vector, sums, metrics,
+                       hand, active, nrec)
                 continue
-            for j in range(4):
-                Ul[i, j] = B[(_U + j) * _L + i]
-            if k % every == 0 or k == n_steps:
+            if sample:
                 j = nrec[i]
                 if keep:
                     out_y, out_Uc, out_Ua = rec_y[i], rec_Uc[i], rec_Ua[i]
                     rec_k[i][j] = k
                     for m in range(N_STATE):
-                        out_y[j, m] = ysave[i, m]
+                        out_y[j, m] = B[(_YS + m) * _L + i]
                     for m in range(4):
                         out_Uc[j, m] = B[(_UC + m) * _L + i]
                         out_Ua[j, m] = B[(_U + m) * _L + i]
-                    rec_T[i][j] = T
+                    rec_T[i][j] = B[_TP * _L + i]
                     rec_mode[i][j] = MODE_CHART
                 else:
-                    pend[i] = k
-                    pend_T[i] = T
+                    B[_PEND * _L + i] = 1.0
                 nrec[i] = j + 1
-            if k == n_steps:
-                if pend[i] >= 0:
-                    _take(sums[i], k, dt, ysave[i], refs[ref_of[i], k], Ul[i], T, P[i, I_R],
-                          load)
-                if vector:  # the memory the run ends with, as a run flown alone leaves it
-                    for j in range(_N_MEM):
-                        cstate[i, j] = B[(_MEM + j) * _L + i]
-                active[i] = False
-        if k == n_steps:
+            if k == n_steps and vector:  # the memory the run ends with, as alone
+                for j in range(_N_MEM):
+                    cstate[i, j] = B[(_MEM + j) * _L + i]
+        if k == n_steps:  # the last samples taken at once; the lanes flown to the end
+            if metrics:
+                _take_stage(B, k * dt)
+            for i in range(n):
+                if active[i]:
+                    if metrics:
+                        for j in range(N_SUMS):
+                            sums[i, j] = B[(_M + j) * _L + i]
+                    active[i] = False
             return
         _other_stages(B, h)
         recorded = k % every == 0  # (instant k, not the last: undone by a leave below)
         for _ in range(1, nsub):
             for i in range(n):
                 if active[i] and abs(math.sin(B[ALPHA * _L + i])) >= lim_alpha:
-                    _leave(i, k, True, recorded, B, cstate, ysave, csave, hand, active,
-                           nrec)
+                    _leave(i, k, True, recorded, B, cstate, ysave, csave, vector, sums,
+                           metrics, hand, active, nrec)
             _first_stage(B)
             if hybrid:
                 for i in range(n):
                     if active[i] and B[_T * _L + i] < 0.0:
-                        _leave(i, k, True, recorded, B, cstate, ysave, csave, hand,
-                               active, nrec)
+                        _leave(i, k, True, recorded, B, cstate, ysave, csave, vector, sums,
+                               metrics, hand, active, nrec)
             _other_stages(B, h)
 
 
@@ -573,6 +664,9 @@ def fly_lanes(flights: list[Flight], inputs: list[tuple] | None = None,
     accs = [MetricsAccumulator() for _ in flights] if not record else []
     sums = (np.array([a.start(f) for a, f in zip(accs, flights, strict=True)]) if accs
             else np.empty((1, N_SUMS)))
+    if accs:  # the accumulators as the buffer's rows (the unused lanes: lane 0's)
+        for i in range(_L):
+            B[(_M + np.arange(N_SUMS)) * _L + i] = sums[i if i < n else 0]
     ysave, csave = np.empty((n, N_STATE)), cstate.copy()
     hand, nrec = np.empty(n, dtype=np.int64), np.empty(n, dtype=np.int64)
     _run_lanes(B, n, P, gains, cstate, pm, np.stack(refs), ref_of, kind, dt, n_steps, nsub,
