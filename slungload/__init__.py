@@ -11,8 +11,10 @@ The public names::
 __version__ = "0.1.0"
 
 from slungload._compile_cache import configure as _configure_cache  # noqa: E402
+from slungload._vector_width import configure as _configure_width  # noqa: E402
 
 _configure_cache()  # before any compiled function is defined
+_configure_width()  # (idem: numba reads its target's features once)
 
 from slungload import environment, shaping, sweep, trajectories  # noqa: E402
 from slungload.control.base import Controller, ReferenceSample  # noqa: E402
