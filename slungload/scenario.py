@@ -599,6 +599,9 @@ def run_scenario(
     return res
 
 
+_RUN_SCENARIO = inspect.signature(run_scenario)  # (made once: a study binds at every run)
+
+
 #: Runs :func:`run_scenarios` keeps waiting for others like them, at most.
 PENDING = 2 * LANES
 
@@ -637,7 +640,7 @@ def run_scenarios(calls: Iterable[dict], metrics: bool = False,
     for i, call in enumerate(calls):
         try:
             try:
-                bound = inspect.signature(run_scenario).bind(**call)
+                bound = _RUN_SCENARIO.bind(**call)
             except TypeError:
                 run_scenario(**call)  # raises run_scenario's own TypeError, at once
                 raise
@@ -750,7 +753,7 @@ def scenario_flight(*args: Any, **kwargs: Any) -> tuple[Flight, dict]:
     ScenarioError, ValueError
         On bad input, naming it.
     """
-    bound = inspect.signature(run_scenario).bind(*args, **kwargs)
+    bound = _RUN_SCENARIO.bind(*args, **kwargs)
     bound.apply_defaults()
     named = dict(bound.arguments)
     flight, info, _ = _scenario_flight(named.pop("scenario"), named.pop("controller"),

@@ -281,6 +281,9 @@ def simulate(
     return flight.run()
 
 
+_SIMULATE = inspect.signature(simulate)  # (made once: a study binds at every run)
+
+
 def prepare_flight(*args: Any, **kwargs: Any) -> Flight:
     """A run's inputs checked, ready to fly whole or window after window.
 
@@ -310,7 +313,7 @@ def prepare_flight(*args: Any, **kwargs: Any) -> Flight:
     TypeError
         For an argument :func:`simulate` does not take.
     """
-    bound = inspect.signature(simulate).bind(*args, **kwargs)
+    bound = _SIMULATE.bind(*args, **kwargs)
     bound.apply_defaults()
     named = dict(bound.arguments)
     return _prepare(named.pop("model"), named.pop("controller"), named.pop("reference"),
