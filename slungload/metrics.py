@@ -4,7 +4,8 @@
 run flown window after window (:class:`slungload.sim.flight.Flight`) feeds it each
 window's samples as they come, so that its metrics need no more memory than a window; the
 lanes of a study (:mod:`slungload.sim.lanes`) feed it each instant as it is flown, with no
-record at all. All three go through one compiled function, :func:`add_sample`, so a run's
+record at all. All three go through one compiled function, :func:`accumulate` (through
+:func:`add_sample` for a run's array, as rows of a buffer for the lanes), so a run's
 metrics are the same bit for bit however it was flown and cut. Every metric is a sum, an
 extreme, a last value or the time of a last crossing, so it is gathered as the samples
 come:

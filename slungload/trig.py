@@ -1,5 +1,5 @@
-"""Sine, cosine and arctangent written out, so that compiled loops over many runs can
-vectorise them.
+"""Sine, cosine, arctangent and arccosine written out, so that compiled loops over many
+runs can vectorise them.
 
 The C library's ``sin`` and ``cos`` are calls, and a call stops the compiler from turning
 a loop over runs into vector instructions. :func:`sincos_medium` computes both with
@@ -254,7 +254,7 @@ def acos(x: float) -> float:
     Parameters
     ----------
     x : float
-        The cosine, in [-1, 1].
+        The cosine (unitless), in [-1, 1].
 
     Returns
     -------

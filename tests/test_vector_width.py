@@ -31,32 +31,43 @@ print(json.dumps({"features": config.CPU_FEATURES, "zmm": "zmm" in asm}))
 """
 
 
-def _probe(**env: str) -> dict:
-    e = {k: v for k, v in os.environ.items()
-         if k not in ("NUMBA_CPU_FEATURES", "SLUNGLOAD_CPU_FEATURES",
-                      "SLUNGLOAD_VECTOR_WIDTH")}
+_OURS = ("NUMBA_CPU_FEATURES", "NUMBA_CPU_NAME", "SLUNGLOAD_CPU_FEATURES",
+         "SLUNGLOAD_VECTOR_WIDTH")
+
+
+def _probe(*flags: str, **env: str) -> tuple[dict, str]:
+    """The probe's report in a fresh process, and what it wrote to stderr."""
+    e = {k: v for k, v in os.environ.items() if k not in _OURS}
     e.update(env)
-    out = subprocess.run([sys.executable, "-c", _PROBE], env=e, capture_output=True,
+    out = subprocess.run([sys.executable, *flags, "-c", _PROBE], env=e, capture_output=True,
                          text=True, check=True)
-    return json.loads(out.stdout.strip().splitlines()[-1])
+    return json.loads(out.stdout.strip().splitlines()[-1]), out.stderr
+
+
+WIDE = f"{get_host_cpu_features()},-prefer-256-bit"
 
 
 @pytest.mark.skipif(not AVX512, reason="the processor has no AVX-512")
 def test_512_bit_vectors_on_a_processor_with_avx512():
-    got = _probe()
-    assert got["features"].endswith(",-prefer-256-bit") and got["zmm"]
+    got, _ = _probe()
+    assert got == {"features": WIDE, "zmm": True}
 
 
 def test_the_users_choice_is_kept():
-    assert _probe(SLUNGLOAD_VECTOR_WIDTH="256") == {"features": None, "zmm": False}
+    assert _probe(SLUNGLOAD_VECTOR_WIDTH="256")[0]["features"] is None
     own = get_host_cpu_features()  # numba's variable, set by the user: left as it is
-    got = _probe(NUMBA_CPU_FEATURES=own)
-    assert got["features"] == own and not got["zmm"]
+    assert _probe(NUMBA_CPU_FEATURES=own)[0]["features"] == own
+    assert _probe(NUMBA_CPU_FEATURES="")[0]["features"] == ""
+    assert _probe(NUMBA_CPU_NAME="generic")[0]["features"] == ""  # numba's, for generic
+
+
+def test_a_setting_inherited_from_a_parent_is_chosen_afresh():
+    # (as a worker started on another machine with its parent's environment would be)
+    got, _ = _probe(NUMBA_CPU_FEATURES="+sse2", SLUNGLOAD_CPU_FEATURES="+sse2")
+    assert got["features"] == (WIDE if AVX512 else None)
 
 
 def test_a_bad_width_warns_and_takes_the_default():
-    e = {k: v for k, v in os.environ.items() if k != "NUMBA_CPU_FEATURES"}
-    e["SLUNGLOAD_VECTOR_WIDTH"] = "1024"
-    out = subprocess.run([sys.executable, "-W", "always", "-c", "import slungload"], env=e,
-                         capture_output=True, text=True, check=True)
-    assert "SLUNGLOAD_VECTOR_WIDTH='1024': allowed are 256 and 512" in out.stderr
+    got, err = _probe("-W", "always", SLUNGLOAD_VECTOR_WIDTH="1024")
+    assert "SLUNGLOAD_VECTOR_WIDTH='1024': allowed are 256 and 512" in err
+    assert got["features"] == (WIDE if AVX512 else None)

@@ -1,18 +1,19 @@
 """Many runs flown at once: the runs are the lanes of one compiled loop.
 
-A study flies thousands of runs that differ only in their numbers (the plant's masses,
-the gains, the reference). :func:`fly_lanes` flies up to :data:`LANES` of them together:
-at each control instant, the controller and the rotor limits, then the model's
-derivatives and the RK4 stages, over all the lanes in loops the compiler turns into vector
-instructions (the lanes are the columns of one buffer; the sine, cosine and arctangent are
-:mod:`slungload.trig`'s, arithmetic only). The MBA is flown so (:func:`_mba_stage`, the
-lane form of :func:`slungload.control.model_based.mba_core`); the other compiled
-controllers lane after lane, as scalar code. The bookkeeping is vector code too: each
-period's checks are screened over all lanes (:func:`_screen`, the branch-free sine with a
-margin, :data:`_SURE`; a lane near a limit is checked exactly, with the C library's), the
-state and memory of the period's start are saved as rows (:func:`_advance`), and a study's
-metrics are gathered as rows of the buffer (:func:`_take`, the one body of
-:func:`slungload.metrics.add_sample`), so that the scalar code left is a few lines per
+A study flies thousands of runs that differ only in their numbers (the plant's masses, the
+gains, the reference). :func:`fly_lanes` flies up to :data:`LANES` of them together: at
+each control instant, the controller and the rotor limits, then the model's derivatives
+and the RK4 stages, over all the lanes in loops the compiler turns into vector
+instructions (the lanes are the columns of one buffer; the sine, cosine, arctangent and
+arccosine are :mod:`slungload.trig`'s, arithmetic only). The MBA is flown so
+(:func:`_mba_stage`, the lane form of :func:`slungload.control.model_based.mba_core`); the
+other compiled controllers lane after lane, as scalar code. The bookkeeping is vector code
+too: each period's checks are screened over all lanes (:func:`_screen`, the branch-free
+sine with a margin, :data:`_SURE`; a lane near a limit is checked exactly, with the C
+library's), the state and memory of the period's start are saved as rows
+(:func:`_advance`), and a study's metrics are gathered as rows of the buffer
+(:func:`_take`, through :func:`slungload.metrics.accumulate`, the one body of
+:func:`~slungload.metrics.add_sample`), so that the scalar code left is a few lines per
 lane: a lane leaving, the reference's row, a record.
 
 **The same floats as a run flown alone.** Each lane performs the operations
@@ -97,8 +98,9 @@ _YS, _CS, _TP, _PEND, _FL, _M = 154, 170, 176, 177, 178, 179
 _ROWS = _M + N_SUMS
 _R_ROW = _P + 2  # the cable length, ne_params' third
 #: Below ``lim (1 - _SURE)`` a sine of :func:`~slungload.trig.sincos_medium` is surely
-#: below lim in the C library's too (they differ by an ulp at most): the vector screening
-#: of the singularities (:func:`_screen`); a lane near a limit is checked exactly.
+#: below lim in the C library's too (for ``|x| <=`` :data:`~slungload.trig.MEDIUM` they
+#: differ by an ulp at most; 1e-12 is thousands of ulps): the vector screening of the
+#: singularities (:func:`_screen`); a lane near a limit is checked exactly.
 _SURE = 1e-12
 _NEWTON_EULER = 0  # the model's code in the dispatch
 _MBA = CONTROLLER_NAMES.index("mba")  # the controller flown as a vector
@@ -324,8 +326,8 @@ def _mba_stage(B: np.ndarray, dt: float) -> None:
 @njit(cache=True, error_model="numpy")
 def _screen(B: np.ndarray, lim_theta: float, lim_alpha: float) -> None:
     """Whether each lane's state is surely plain, into its flag row (1.0 if so): finite,
-    its angles and the period's largest within :data:`~slungload.trig.MEDIUM`, and
-    ``|sin theta|``, ``|sin alpha|`` below the limits given (the caller's, lowered by
+    theta, alpha and the period's largest angle within :data:`~slungload.trig.MEDIUM`,
+    and ``|sin theta|``, ``|sin alpha|`` below the limits given (the caller's, lowered by
     :data:`_SURE`). A lane not surely plain is checked exactly, lane by lane."""
     B = borrowed(B)
     for i in range(_L):
@@ -430,6 +432,7 @@ def _leave(i: int, k: int, restore_y: bool, recorded: bool, B: np.ndarray,
     if metrics:
         for j in range(N_SUMS):
             sums[i, j] = B[(_M + j) * _L + i]
+    B[_PEND * _L + i] = 0.0
     if recorded:
         nrec[i] -= 1
     hand[i] = k
@@ -449,9 +452,9 @@ def _run_lanes(B: np.ndarray, n: int, P: np.ndarray, gains: np.ndarray, cstate: 
     where one left the batch, the instant into hand (-1 for a lane flown to the end) with
     its state into ysave and its controller's memory into cstate.
 
-    Without a record, instant k's sample waits until the period after it is found plain
-    (the pending row), and is taken as that period begins (:func:`_advance`): a lane that
-    leaves before leaves it to the loop of one run, which takes it again."""
+    Without a record, instant k's sample waits (the pending row) until period k has been
+    flown and found plain, and is taken as period k + 1 begins (:func:`_advance`): a lane
+    that leaves before leaves it to the loop of one run, which takes it again."""
     P, gains, cstate, pm, refs = borrowed(P), borrowed(gains), borrowed(cstate), \
         borrowed(pm), borrowed(refs)
     rec_k, rec_y, rec_Uc, rec_Ua, rec_T, rec_mode = (
@@ -653,6 +656,7 @@ def fly_lanes(flights: list[Flight], inputs: list[tuple] | None = None,
             B[_TAN * _L + i] = math.tan(c.gains[G_MAX_TILT])  # as mba_update computes it
             B[(_PM + np.arange(_N_PARAMS)) * _L + i] = c.model_params[:_N_PARAMS]
             B[(_MEM + np.arange(_N_MEM)) * _L + i] = c.state
+            B[(_CS + np.arange(_N_MEM)) * _L + i] = c.state  # (a lane leaving at once)
             B[(_PP + np.arange(_N_PARAMS)) * _L + i] = f.p[:_N_PARAMS]
     # each run's own record (window_inputs made it): arrays of a few MB, which the
     # allocator recycles from run to run, where one block for the batch would be mapped
