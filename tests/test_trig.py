@@ -69,12 +69,20 @@ def test_large_and_non_finite_arguments():
     assert np.isnan(s).all() and np.isnan(c).all()
 
 
-@njit(cache=True)
-def _atans(x: np.ndarray) -> np.ndarray:
+@njit(cache=True, error_model="numpy")
+def _each(x: np.ndarray, arccosine: bool) -> np.ndarray:
     out = np.empty_like(x)
     for i in range(x.size):
-        out[i] = atan(x[i])
+        out[i] = acos(x[i]) if arccosine else atan(x[i])
     return out
+
+
+def _atans(x: np.ndarray) -> np.ndarray:
+    return _each(x, False)
+
+
+def _acoses(x: np.ndarray) -> np.ndarray:
+    return _each(x, True)
 
 
 @pytest.mark.parametrize("half_width", [1e-300, 1e-8, 0.5, 1.3, 3.0, 100.0, 1e20, 1e300])
@@ -106,14 +114,6 @@ def test_atan_at_its_reduction_boundaries_and_special_values():
 def test_atan_is_odd():
     x = np.random.default_rng(3).uniform(0.0, 50.0, 100_000)
     np.testing.assert_array_equal(_atans(-x), -_atans(x))
-
-
-@njit(cache=True)
-def _acoses(x: np.ndarray) -> np.ndarray:
-    out = np.empty_like(x)
-    for i in range(x.size):
-        out[i] = acos(x[i])
-    return out
 
 
 @pytest.mark.parametrize("lo, hi", [(-1.0, 1.0), (-0.5, 0.5), (0.5, 1.0), (-1.0, -0.5),
