@@ -153,12 +153,16 @@ def sincos(x: float) -> tuple:
     return sincos_medium(x)
 
 
+# pi/2 as a high and a low part (fdlibm's pio2_hi, pio2_lo: the arctangent's and the
+# arccosine's)
+_PIO2_HI = 1.57079632679489655800e+00
+_PIO2_LO = 6.12323399573676603587e-17
 # fdlibm's arctangent (s_atan.c): atan(0.5), atan(1), atan(1.5) and atan(inf) = pi/2 as
 # high and low parts, ...
 _ATAN_HI = (4.63647609000806093515e-01, 7.85398163397448278999e-01,
-            9.82793723247329054082e-01, 1.57079632679489655800e+00)
+            9.82793723247329054082e-01, _PIO2_HI)
 _ATAN_LO = (2.26987774529616870924e-17, 3.06161699786838301793e-17,
-            1.39033110312309984516e-17, 6.12323399573676603587e-17)
+            1.39033110312309984516e-17, _PIO2_LO)
 # ... and its minimax coefficients of (atan(x) - x) / x^3 in x^2 on [-7/16, 7/16]
 _AT0 = 3.33333333333329318027e-01
 _AT1 = -1.99999999998764832476e-01
@@ -221,11 +225,9 @@ def atan(x: float) -> float:
     return x if ax < _TINY_ATAN else out
 
 
-# fdlibm's arccosine (e_acos.c): pi and pi/2 (high and low part), and the coefficients of
-# its rational approximation R(z) = p(z) / q(z) of (asin(sqrt z) - sqrt z) / sqrt z
+# fdlibm's arccosine (e_acos.c): pi (and pi/2, above), and the coefficients of its
+# rational approximation R(z) = p(z) / q(z) of (asin(sqrt z) - sqrt z) / sqrt z
 _PI = 3.14159265358979311600e+00
-_PIO2_HI = 1.57079632679489655800e+00
-_PIO2_LO = 6.12323399573676603587e-17
 _PS0 = 1.66666666666666657415e-01
 _PS1 = -3.25565818622400915405e-01
 _PS2 = 2.01212532134862925881e-01
