@@ -639,25 +639,24 @@ def fly_lanes(flights: list[Flight], inputs: list[tuple] | None = None,
         ref_of[i] = seen[key]
     ref_of[n:] = 0
     comps = [f.form[1] for f in flights]
-    pad = [flights[0]] * (_L - n)  # the unused lanes fly lane 0's numbers, unread
+    # (the unused lanes fly lane 0's numbers, unread)
+    pad, pad_comps = [flights[0]] * (_L - n), [comps[0]] * (_L - n)
     B = np.zeros(_ROWS * _L)
-    for i, f in enumerate(flights + pad):
+    B[_OK * _L:(_OK + 1) * _L] = 1.0
+    for i, (f, c) in enumerate(zip(flights + pad, comps + pad_comps, strict=True)):
         B[np.arange(N_STATE) * _L + i] = f.y0
         B[(_P + np.arange(11)) * _L + i] = ne_params_array(f.p)
-    P = np.array([f.p for f in flights])
-    gains = np.array([c.gains for c in comps])
-    cstate = np.array([c.state for c in comps])
-    pm = np.array([c.model_params for c in comps])
-    B[_OK * _L:(_OK + 1) * _L] = 1.0
-    if kind == _MBA:
-        for i, (f, c) in enumerate(zip(flights + pad, comps + [comps[0]] * (_L - n),
-                                       strict=True)):
+        if kind == _MBA:
             B[(_G + np.arange(_N_GAINS)) * _L + i] = c.gains
             B[_TAN * _L + i] = math.tan(c.gains[G_MAX_TILT])  # as mba_update computes it
             B[(_PM + np.arange(_N_PARAMS)) * _L + i] = c.model_params[:_N_PARAMS]
             B[(_MEM + np.arange(_N_MEM)) * _L + i] = c.state
             B[(_CS + np.arange(_N_MEM)) * _L + i] = c.state  # (a lane leaving at once)
             B[(_PP + np.arange(_N_PARAMS)) * _L + i] = f.p[:_N_PARAMS]
+    P = np.array([f.p for f in flights])
+    gains = np.array([c.gains for c in comps])
+    cstate = np.array([c.state for c in comps])
+    pm = np.array([c.model_params for c in comps])
     # each run's own record (window_inputs made it): arrays of a few MB, which the
     # allocator recycles from run to run, where one block for the batch would be mapped
     # afresh each time (about 3 ms of page faults per run); the unused lanes are given
