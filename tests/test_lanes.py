@@ -14,6 +14,7 @@ from slungload.environment.registry import make_disturbance
 from slungload.models.state import ALPHA, PSI, THETA
 from slungload.scenario import run_scenario, run_scenarios, scenario_flight
 from slungload.sim import prepare_flight
+from slungload.sim.kernels import SURE
 from slungload.sim.lanes import LANES, MIN_LANES, fly_lanes, lane_key, lane_ready
 from slungload.sweep.runs import run_chunk, run_one, run_specs
 from slungload.sweep.spec import load_study
@@ -258,7 +259,7 @@ def test_the_vector_screening_passes_only_states_the_exact_checks_pass():
         for j in range(16):
             B[j * L:(j + 1) * L] = y[:, j]
         B[lanes._BIG * L:(lanes._BIG + 1) * L] = big
-        lanes._screen(B, lim * (1.0 - lanes._SURE), lim * (1.0 - lanes._SURE))
+        lanes._screen(B, lim * (1.0 - SURE), lim * (1.0 - SURE))
         flag = B[lanes._FL * L:(lanes._FL + 1) * L]
         for i in range(L):
             exact = (np.isfinite(y[i]).all() and big[i] <= MEDIUM

@@ -197,11 +197,24 @@ def ne_accel(trig: tuple, rates: tuple, u: tuple, d: tuple, pp: tuple,
     tuple of 9 float
         ``ax, ay, az`` (m/s^2), ``phi_ddot, theta_ddot, psi_ddot, alpha_ddot, beta_ddot``
         (rad/s^2) and the cable tension (N; negative means the cable could not stay taut).
+
+    Notes
+    -----
+    The masses, the cable length and ``cos^2 alpha`` divide as products with their
+    reciprocals, each computed once: four divisions, none on the chain of dependent
+    operations from the angles to the accelerations, in place of fourteen, eleven of them
+    on it. That chain sets what an RK4 step costs (its stages depend on each other). A
+    product with a reciprocal is within about an ulp of the quotient, so the
+    accelerations are the formulas' to the last bit or two; the Lagrange model, derived
+    apart, agrees with them as before (``tests/test_newton_euler.py``).
     """
     m, mL, r, g, kl, kl2, cdl, Jx, Jy, Jz, kr = pp
     sf, cf, st, ct, sp, cp, sa, ca, sb, cb = trig
     vx, vy, vz, phid, thetad, psid, alphad, betad = rates
     U1, U2, U3, U4 = u[0], u[1], u[2], u[3]
+    # the divisors' reciprocals, each one division off the chain of dependent operations
+    # that sets the kernel's latency (its products are within an ulp of the quotients)
+    im, imL, ir, icc = 1.0 / m, 1.0 / mL, 1.0 / r, 1.0 / (ca * ca)
 
     # --- translation: non-cable force on the quadrotor
     # (drag on the airspeed, v - wind, and the external force of the environment's row)
@@ -237,24 +250,24 @@ def ne_accel(trig: tuple, rates: tuple, u: tuple, d: tuple, pp: tuple,
     # n . (a - a_L) = -r n . n_ddot = r |n_dot|^2, with m a = F - T n and
     # m_L a_L = T n + G - m_L g e3:
     # (written so that a calm row, G = 0, gives the calm formula's floats bit for bit)
-    T = mu * (nx * Fx / m + ny * Fy / m + nz * (Fz / m + g) + r * nd2
-              - (nx * Gx + ny * Gy + nz * Gz) / mL)
+    T = mu * (nx * Fx * im + ny * Fy * im + nz * (Fz * im + g) + r * nd2
+              - (nx * Gx + ny * Gy + nz * Gz) * imL)
 
-    ax = (Fx - T * nx) / m
-    ay = (Fy - T * ny) / m
-    az = (Fz - T * nz) / m
-    aLx = (T * nx + Gx) / mL
-    aLy = (T * ny + Gy) / mL
-    aLz = (T * nz + Gz) / mL - g
+    ax = (Fx - T * nx) * im
+    ay = (Fy - T * ny) * im
+    az = (Fz - T * nz) * im
+    aLx = (T * nx + Gx) * imL
+    aLy = (T * ny + Gy) * imL
+    aLz = (T * nz + Gz) * imL - g
 
     # --- cable angles: r n_ddot = a - a_L, n_ddot = Jn [add, bdd] + h
     h = cable_curvature_sc(ca, sa, cb, sb, alphad, betad)
-    ex = (ax - aLx) / r - h[0]
-    ey = (ay - aLy) / r - h[1]
-    ez = (az - aLz) / r - h[2]
+    ex = (ax - aLx) * ir - h[0]
+    ey = (ay - aLy) * ir - h[1]
+    ez = (az - aLz) * ir - h[2]
     # the tangent vectors are orthogonal, |dn/dalpha| = 1, |dn/dbeta| = cos(alpha)
     alphadd = Jn[0] * ex + Jn[1] * ey + Jn[2] * ez
-    betadd = (Jn[3] * ex + Jn[4] * ey + Jn[5] * ez) / (ca * ca)
+    betadd = (Jn[3] * ex + Jn[4] * ey + Jn[5] * ez) * icc
 
     # --- rotation: Euler's equation in the body frame
     phidd, thetadd, psidd = attitude_accelerations(cf, sf, ct, st, phid, thetad, psid,

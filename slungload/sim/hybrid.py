@@ -56,7 +56,7 @@ from slungload.models.slack import (
 from slungload.models.state import ALPHA, N_STATE
 from slungload.params import I_G, I_R
 from slungload.sim._dispatch import model_derivative
-from slungload.sim.kernels import rk4_combine, rk4_stage, rk4_step
+from slungload.sim.kernels import rk4_combine, rk4_stage, rk4_step, sin_reaches
 
 __all__ = ["CABLE_MODELS", "CABLE_TAUT", "CABLE_HYBRID", "SWITCH_LOG", "MODE_CHART",
            "MODE_SLACK", "MODE_SPHERE", "H_MODE", "H_SLACK_TIME", "H_SWITCHES", "H_PHASES",
@@ -361,7 +361,7 @@ def hold_hybrid(model: int, t: float, y: np.ndarray, c: np.ndarray, Ua: np.ndarr
         segments += 1
         mode = hyb[0][H_MODE]
         if mode == MODE_CHART:
-            if chart_free and abs(math.sin(y[ALPHA])) >= lim_alpha and more:
+            if chart_free and sin_reaches(y[ALPHA], lim_alpha) and more:
                 leave_sphere(c, p[I_R])
                 hyb[0][H_MODE] = MODE_SPHERE
                 ready = False

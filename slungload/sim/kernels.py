@@ -19,9 +19,45 @@ from slungload.events import EV_CABLE, EV_NONFINITE, EV_PITCH, EV_SLACK, EVENT_N
 from slungload.models.state import ALPHA, THETA
 from slungload.rotors import saturate_tuple
 from slungload.sim._dispatch import model_derivative
+from slungload.trig import sincos
 
-__all__ = ["check_state", "saturate_into", "actuate", "rk4_stage", "rk4_combine", "rk4_step",
-           "hold", "work_arrays"]
+__all__ = ["SURE", "sin_reaches", "check_state", "saturate_into", "actuate", "rk4_stage",
+           "rk4_combine", "rk4_step", "hold", "work_arrays"]
+
+
+#: Below ``lim (1 - SURE)`` a sine of :func:`slungload.trig.sincos` is surely below lim in
+#: the C library's too (for ``|x| <=`` :data:`~slungload.trig.MEDIUM` they differ by an
+#: ulp at most, beyond it they are the same; 1e-12 is thousands of ulps): the events' tests
+#: of a singularity take the call only near their limit (:func:`sin_reaches`, and the
+#: batched loop's screening, :mod:`slungload.sim.lanes`).
+SURE = 1e-12
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def sin_reaches(x: float, lim: float) -> bool:
+    """Whether ``|sin x| >= lim`` with the C library's sine: the test of every event and
+    mode switch at a coordinate singularity.
+
+    The branch-free sine (:func:`slungload.trig.sincos`, about 4 ns against a call's 8)
+    answers for an angle whose sine is below ``lim (1 - SURE)`` (:data:`SURE`); only an
+    angle that near the limit, or beyond it, takes the C library's, so the answer is the
+    C library's in every case.
+
+    Parameters
+    ----------
+    x : float
+        An angle (rad).
+    lim : float
+        The threshold (unitless, > 0).
+
+    Returns
+    -------
+    bool
+        False for a NaN angle, as ``abs(math.sin(x)) >= lim`` is.
+    """
+    if abs(sincos(x)[0]) < lim * (1.0 - SURE):
+        return False
+    return abs(math.sin(x)) >= lim
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -44,9 +80,9 @@ def check_state(y: np.ndarray, lim_theta: float, lim_alpha: float) -> int:
     for i in range(y.shape[0]):
         if not math.isfinite(y[i]):
             return EV_NONFINITE
-    if abs(math.sin(y[THETA])) >= lim_theta:
+    if sin_reaches(y[THETA], lim_theta):
         return EV_PITCH
-    if abs(math.sin(y[ALPHA])) >= lim_alpha:
+    if sin_reaches(y[ALPHA], lim_alpha):
         return EV_CABLE
     return EVENT_NONE
 

@@ -9,8 +9,8 @@ arccosine are :mod:`slungload.trig`'s, arithmetic only). The MBA is flown so
 (:func:`_mba_stage`, the lane form of :func:`slungload.control.model_based.mba_core`); the
 other compiled controllers lane after lane, as scalar code. The bookkeeping is vector code
 too: each period's checks are screened over all lanes (:func:`_screen`, the branch-free
-sine with a margin, :data:`_SURE`; a lane near a limit is checked exactly, with the C
-library's), the state and memory of the period's start are saved as rows
+sine with a margin, :data:`slungload.sim.kernels.SURE`; a lane near a limit is checked
+exactly, with the C library's), the state and memory of the period's start are saved as rows
 (:func:`_advance`), and a study's metrics are gathered as rows of the buffer
 (:func:`_take`, through :func:`slungload.metrics.accumulate`, the one body of
 :func:`~slungload.metrics.add_sample`), so that the scalar code left is a few lines per
@@ -64,7 +64,7 @@ from slungload.sim._dispatch import CONTROLLER_NAMES, controller_update
 from slungload.sim.borrow import borrowed
 from slungload.sim.flight import Flight, empty_record
 from slungload.sim.hybrid import CABLE_HYBRID, MODE_CHART
-from slungload.sim.kernels import check_state, saturate_into
+from slungload.sim.kernels import SURE, check_state, saturate_into, sin_reaches
 from slungload.sim.limits import check_memory
 from slungload.sim.loop import run_compiled
 from slungload.trajectories.base import R_POS
@@ -97,11 +97,6 @@ _REF, _G, _TAN, _PM, _MEM, _UC, _OK, _PP = 81, 93, 110, 111, 127, 133, 137, 138
 _YS, _CS, _TP, _PEND, _FL, _M = 154, 170, 176, 177, 178, 179
 _ROWS = _M + N_SUMS
 _R_ROW = _P + 2  # the cable length, ne_params' third
-#: Below ``lim (1 - _SURE)`` a sine of :func:`~slungload.trig.sincos_medium` is surely
-#: below lim in the C library's too (for ``|x| <=`` :data:`~slungload.trig.MEDIUM` they
-#: differ by an ulp at most; 1e-12 is thousands of ulps): the vector screening of the
-#: singularities (:func:`_screen`); a lane near a limit is checked exactly.
-_SURE = 1e-12
 _NEWTON_EULER = 0  # the model's code in the dispatch
 _MBA = CONTROLLER_NAMES.index("mba")  # the controller flown as a vector
 # the MBA's gains (read as 16 + 1 rows in _mba_stage), a parameter array, its memory
@@ -328,7 +323,8 @@ def _screen(B: np.ndarray, lim_theta: float, lim_alpha: float) -> None:
     """Whether each lane's state is surely plain, into its flag row (1.0 if so): finite,
     theta, alpha and the period's largest angle within :data:`~slungload.trig.MEDIUM`,
     and ``|sin theta|``, ``|sin alpha|`` below the limits given (the caller's, lowered by
-    :data:`_SURE`). A lane not surely plain is checked exactly, lane by lane."""
+    :data:`~slungload.sim.kernels.SURE`). A lane not surely plain is checked exactly, lane
+    by lane."""
     B = borrowed(B)
     for i in range(_L):
         y = _col16(B, _Y, i)
@@ -411,7 +407,7 @@ def _plain_state(y: np.ndarray, lim_theta: float) -> bool:
     for j in range(N_STATE):
         if not math.isfinite(y[j]):
             return False
-    return abs(math.sin(y[THETA])) < lim_theta
+    return not sin_reaches(y[THETA], lim_theta)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -469,7 +465,7 @@ def _run_lanes(B: np.ndarray, n: int, P: np.ndarray, gains: np.ndarray, cstate: 
     Ua = np.empty(4)
     vector = kind == _MBA
     metrics = not keep
-    sure_theta, sure_alpha = lim_theta * (1.0 - _SURE), lim_alpha * (1.0 - _SURE)
+    sure_theta, sure_alpha = lim_theta * (1.0 - SURE), lim_alpha * (1.0 - SURE)
     active = np.zeros(_L, dtype=np.bool_)
     for i in range(n):
         active[i] = True
@@ -492,7 +488,7 @@ def _run_lanes(B: np.ndarray, n: int, P: np.ndarray, gains: np.ndarray, cstate: 
                         _leave(i, 0, False, False, B, cstate, ysave, csave, vector, sums,
                                metrics, hand, active, nrec)
                         continue
-                elif (B[_BIG * _L + i] > MEDIUM or abs(math.sin(yc[ALPHA])) >= lim_alpha
+                elif (B[_BIG * _L + i] > MEDIUM or sin_reaches(yc[ALPHA], lim_alpha)
                       or not _plain_state(yc, lim_theta)):
                     # (the period that ended reached a state off the chart, or one with
                     # an event: the loop of one run flies that period again, and records
@@ -567,7 +563,7 @@ def _run_lanes(B: np.ndarray, n: int, P: np.ndarray, gains: np.ndarray, cstate: 
         recorded = k % every == 0  # (instant k, not the last: undone by a leave below)
         for _ in range(1, nsub):
             for i in range(n):
-                if active[i] and abs(math.sin(B[ALPHA * _L + i])) >= lim_alpha:
+                if active[i] and sin_reaches(B[ALPHA * _L + i], lim_alpha):
                     _leave(i, k, True, recorded, B, cstate, ysave, csave, vector, sums,
                            metrics, hand, active, nrec)
             _first_stage(B)

@@ -57,7 +57,7 @@ from slungload.sim.hybrid import (
     hold_hybrid,
     sphere_tension,
 )
-from slungload.sim.kernels import actuate, check_state, saturate_into, work_arrays
+from slungload.sim.kernels import actuate, check_state, saturate_into, sin_reaches, work_arrays
 
 __all__ = ["run_compiled", "run_python", "finish_period", "controller_view", "fill_chart_loads",
            "loop_arrays"]
@@ -251,7 +251,7 @@ def finish_period(model: int, k: int, k0: int, n_steps: int, every: int, dt: flo
         if ev == EVENT_NONE and wset[W_MODE] != W_NONE and not y[R] >= MIN_LENGTH:
             ev = EV_LENGTH  # the winch hauled the load up to the quadrotor
         return ev, j, k + 1
-    if hyb[0][H_MODE] == MODE_CHART and abs(math.sin(y[ALPHA])) >= lim_alpha:
+    if hyb[0][H_MODE] == MODE_CHART and sin_reaches(y[ALPHA], lim_alpha):
         leave_sphere(c, p[I_R])  # near the chart's singularity: off it, from the next period
         hyb[0][H_MODE] = MODE_SPHERE
     if hyb[0][H_MODE] != MODE_CHART:  # off the chart: the load's state is checked too
