@@ -145,3 +145,27 @@ def test_acos_is_the_supplement_of_itself_at_minus_x():
     # acos(-x) = pi - acos(x): within the roundings of the subtraction
     x = np.random.default_rng(9).uniform(0.0, 1.0, 100_000)
     np.testing.assert_allclose(_acoses(-x), math.pi - _acoses(x), rtol=0, atol=4.5e-16)
+
+
+def test_sin_reaches_answers_as_the_c_librarys_sine_does():
+    """sin_reaches(x, lim) is ``|sin x| >= lim`` with the C library's sine, also where the
+    branch-free sine is an ulp on the other side of the limit (there only the call can
+    answer: a screen without its margin SURE would fail here)."""
+    from slungload.sim.kernels import sin_reaches
+
+    rng = np.random.default_rng(11)
+    xs = rng.uniform(0.2, 1.5, 200_000)
+    split = [x for x in xs if sincos(x)[0] != math.sin(x)]
+    assert len(split) > 1000  # about one argument in ten differs by an ulp
+    for x in split[:2000]:
+        a, b = abs(sincos(x)[0]), abs(math.sin(x))
+        for lim in (a, b):  # one of the two sines reaches it, the other not
+            assert sin_reaches(x, lim) == (b >= lim)
+            assert sin_reaches(-x, lim) == (b >= lim)
+    # near the simulator's default limit, far from it, beyond MEDIUM, NaN
+    lim = math.cos(math.radians(5.0))
+    x0 = math.asin(lim)
+    near = x0 + rng.integers(-5000, 5000, 5000) * np.spacing(x0)
+    for x in [*near, math.pi - x0, 0.0, 1e-300, MEDIUM * 4.0 + 1.3, math.nan]:
+        for lm in (lim, 0.5, 2.0):
+            assert sin_reaches(x, lm) == (abs(math.sin(x)) >= lm)
