@@ -156,7 +156,9 @@ def test_sin_reaches_answers_as_the_c_librarys_sine_does():
     rng = np.random.default_rng(11)
     xs = rng.uniform(0.2, 1.5, 200_000)
     split = [x for x in xs if sincos(x)[0] != math.sin(x)]
-    assert len(split) > 1000  # about one argument in ten differs by an ulp
+    if len(split) < 1000:  # glibc's sine differs by an ulp in about one argument in ten
+        pytest.skip(f"this C library's sine differs from trig.sincos at {len(split)} of "
+                    "200,000 arguments only")
     for x in split[:2000]:
         a, b = abs(sincos(x)[0]), abs(math.sin(x))
         for lim in (a, b):  # one of the two sines reaches it, the other not
@@ -169,3 +171,6 @@ def test_sin_reaches_answers_as_the_c_librarys_sine_does():
     for x in [*near, math.pi - x0, 0.0, 1e-300, MEDIUM * 4.0 + 1.3, math.nan]:
         for lm in (lim, 0.5, 2.0):
             assert sin_reaches(x, lm) == (abs(math.sin(x)) >= lm)
+    for lm in (lim, 1.0):  # the sine of inf is NaN: no limit reached
+        assert not sin_reaches(math.inf, lm) and not sin_reaches(-math.inf, lm)
+    assert sin_reaches(math.pi / 2.0, 1.0)  # sin(pi/2) rounds to 1 exactly

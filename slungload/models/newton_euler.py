@@ -201,10 +201,11 @@ def ne_accel(trig: tuple, rates: tuple, u: tuple, d: tuple, pp: tuple,
     Notes
     -----
     The masses, the cable length and ``cos^2 alpha`` divide as products with their
-    reciprocals, each computed once: four divisions, none on the chain of dependent
-    operations from the angles to the accelerations, in place of fourteen, eleven of them
-    on it. That chain sets what an RK4 step costs (its stages depend on each other). A
-    product with a reciprocal is within about an ulp of the quotient, so the
+    reciprocals, each computed once: four divisions beside the chain of dependent
+    operations from the cable's angles through the tension to the accelerations, in
+    place of fourteen on it. That chain sets what an RK4 step costs (its stages depend
+    on each other). A product with a reciprocal is within about 1.5 ulp of the
+    quotient, so the
     accelerations are the formulas' to the last bit or two; the Lagrange model, derived
     apart, agrees with them as before (``tests/test_newton_euler.py``).
     """
@@ -212,8 +213,8 @@ def ne_accel(trig: tuple, rates: tuple, u: tuple, d: tuple, pp: tuple,
     sf, cf, st, ct, sp, cp, sa, ca, sb, cb = trig
     vx, vy, vz, phid, thetad, psid, alphad, betad = rates
     U1, U2, U3, U4 = u[0], u[1], u[2], u[3]
-    # the divisors' reciprocals, each one division off the chain of dependent operations
-    # that sets the kernel's latency (its products are within an ulp of the quotients)
+    # the divisors' reciprocals, each one division beside the chain of dependent operations
+    # that sets the kernel's latency (its products are within 1.5 ulp of the quotients)
     im, imL, ir, icc = 1.0 / m, 1.0 / mL, 1.0 / r, 1.0 / (ca * ca)
 
     # --- translation: non-cable force on the quadrotor
