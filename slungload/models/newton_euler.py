@@ -205,16 +205,15 @@ def ne_accel(trig: tuple, rates: tuple, u: tuple, d: tuple, pp: tuple,
     operations from the cable's angles through the tension to the accelerations, in
     place of fourteen on it. That chain sets what an RK4 step costs (its stages depend
     on each other). A product with a reciprocal is within about 1.5 ulp of the
-    quotient, so the
-    accelerations are the formulas' to the last bit or two; the Lagrange model, derived
-    apart, agrees with them as before (``tests/test_newton_euler.py``).
+    quotient, so the accelerations are the formulas' to the last bit or two; the
+    Lagrange model, derived apart, agrees with them as before
+    (``tests/test_newton_euler.py``).
     """
     m, mL, r, g, kl, kl2, cdl, Jx, Jy, Jz, kr = pp
     sf, cf, st, ct, sp, cp, sa, ca, sb, cb = trig
     vx, vy, vz, phid, thetad, psid, alphad, betad = rates
     U1, U2, U3, U4 = u[0], u[1], u[2], u[3]
-    # the divisors' reciprocals, each one division beside the chain of dependent operations
-    # that sets the kernel's latency (its products are within 1.5 ulp of the quotients)
+    # the divisors' reciprocals, beside the chain of dependent operations (see Notes)
     im, imL, ir, icc = 1.0 / m, 1.0 / mL, 1.0 / r, 1.0 / (ca * ca)
 
     # --- translation: non-cable force on the quadrotor
