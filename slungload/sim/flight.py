@@ -19,6 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from slungload import buffers
 from slungload import validation as check
 from slungload.control.base import Controller, ReferenceSample
 from slungload.environment.base import N_D, Disturbance, zero_rows
@@ -31,6 +32,7 @@ from slungload.sim.hybrid import H_PHASES, H_SLACK_TIME, H_SWITCHES, MODE_SLACK,
 from slungload.sim.limits import MAX_POSITION, check_memory
 from slungload.sim.loop import fill_chart_loads, loop_arrays, run_compiled, run_python
 from slungload.trajectories import Trajectory
+from slungload.trajectories.base import REF_WIDTH
 
 __all__ = ["Flight", "WINDOW", "empty_record"]
 
@@ -71,9 +73,9 @@ def empty_record(n_out: int, n_state: int) -> tuple:
     tuple of 7 ndarray
         Index, state, command, delivered command, tension, load, cable mode.
     """
-    return (np.empty(n_out, dtype=np.int64), np.empty((n_out, n_state)),
-            np.empty((n_out, 4)), np.empty((n_out, 4)), np.empty(n_out),
-            np.empty((n_out, 6)), np.empty(n_out, dtype=np.int8))
+    return (buffers.empty(n_out, np.int64), buffers.empty((n_out, n_state)),
+            buffers.empty((n_out, 4)), buffers.empty((n_out, 4)), buffers.empty(n_out),
+            buffers.empty((n_out, 6)), buffers.empty(n_out, np.int8))
 
 
 @dataclass
@@ -274,10 +276,12 @@ class Flight:
             For a reference that leaves the flat world, or disturbance rows that are not
             finite.
         """
-        t = np.arange(k_first, k_last + 1) * self.dt
+        t = np.multiply(np.arange(k_first, k_last + 1), self.dt,
+                        out=buffers.empty(k_last + 1 - k_first))
         if packed is None:
             ref = self.reference.evaluate(t)
-            ref_packed = np.ascontiguousarray(ref.packed())
+            ref_packed = (ref.block if ref.block is not None and ref.block.flags.writeable
+                          else ref.packed(out=buffers.empty((t.size, REF_WIDTH))))
             _check_positions(t, ref.pos)
         else:
             ref_packed = packed

@@ -64,11 +64,12 @@ How to register one
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
+from slungload import buffers
 from slungload import validation as check
 from slungload.params import ParamError
 
@@ -98,6 +99,10 @@ class Reference:
         Desired quadrotor position (m), velocity (m/s) and acceleration (m/s^2), world frame.
     yaw, yaw_rate, yaw_acc : ndarray, shape (N,)
         Desired yaw (rad) and its first two derivatives (rad/s, rad/s^2).
+    block : ndarray, shape (N, 12), optional
+        The packed array (:meth:`packed`'s columns) whose columns the six arrays above
+        are, when they are (a trajectory that fills :func:`_blank` in place): the
+        simulator then flies it without packing a copy. None otherwise.
     """
 
     t: np.ndarray
@@ -107,19 +112,40 @@ class Reference:
     yaw: np.ndarray
     yaw_rate: np.ndarray
     yaw_acc: np.ndarray
+    block: np.ndarray | None = field(default=None, repr=False, compare=False)
 
-    def packed(self) -> np.ndarray:
-        """All columns in one array.
+    def packed(self, out: np.ndarray | None = None) -> np.ndarray:
+        """All columns in one array (a new one, or ``out``).
+
+        Parameters
+        ----------
+        out : ndarray, shape (N, 12), optional
+            A float64 array to write them into (it is returned).
 
         Returns
         -------
         ndarray, shape (N, 12)
             Columns pos (m), vel (m/s), acc (m/s^2), yaw (rad), yaw_rate (rad/s) and
             yaw_acc (rad/s^2), in that order (:data:`REF_WIDTH` columns).
+
+        Raises
+        ------
+        ValueError
+            If ``out`` is not a float64 array of shape (N, 12).
         """
-        return np.column_stack(
-            [self.pos, self.vel, self.acc, self.yaw, self.yaw_rate, self.yaw_acc]
-        )
+        n = self.t.shape[0]
+        if out is None:
+            out = np.empty((n, REF_WIDTH))
+        elif out.shape != (n, REF_WIDTH) or out.dtype != np.float64:
+            raise ValueError(f"out: expected a float64 array of shape ({n}, {REF_WIDTH}), "
+                             f"got {out.dtype} {out.shape}")
+        out[:, R_POS:R_POS + 3] = self.pos
+        out[:, R_VEL:R_VEL + 3] = self.vel
+        out[:, R_ACC:R_ACC + 3] = self.acc
+        out[:, R_YAW] = self.yaw
+        out[:, R_YAW_RATE] = self.yaw_rate
+        out[:, R_YAW_ACC] = self.yaw_acc
+        return out
 
     @classmethod
     def from_packed(cls, t: np.ndarray, a: np.ndarray) -> Reference:
@@ -224,6 +250,21 @@ def _reference(
         yaw_rate=zeros.copy() if yaw_rate is None else yaw_rate,
         yaw_acc=zeros.copy() if yaw_acc is None else yaw_acc,
     )
+
+
+def _blank(t: np.ndarray) -> Reference:
+    """A :class:`Reference` of zeros at the times ``t`` (s), for a trajectory to fill in place.
+
+    Its six sampled arrays are the columns of one packed array (its ``block``), taken
+    from :mod:`slungload.buffers`: a trajectory that writes its samples into them
+    spares the simulator the copy that packing them would take (3.8 MB for 40 s at
+    1 kHz), and spares the samples a round of fresh memory.
+    """
+    block = buffers.empty((t.shape[0], REF_WIDTH))
+    block[...] = 0.0
+    return Reference(t=t, pos=block[:, R_POS:R_POS + 3], vel=block[:, R_VEL:R_VEL + 3],
+                     acc=block[:, R_ACC:R_ACC + 3], yaw=block[:, R_YAW],
+                     yaw_rate=block[:, R_YAW_RATE], yaw_acc=block[:, R_YAW_ACC], block=block)
 
 
 def _moving(t: np.ndarray, t_start: float, t_end: float) -> np.ndarray:

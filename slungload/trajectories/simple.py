@@ -19,6 +19,7 @@ from slungload import validation as check
 from slungload.trajectories.base import (
     Reference,
     TrajectoryError,
+    _blank,
     _Described,
     _moving,
     _reference,
@@ -221,21 +222,18 @@ class Circle(_Described):
                           duration=self.duration, phase=self.phase)
 
     def _evaluate(self, t: np.ndarray) -> Reference:
-        n = t.shape[0]
         r, w = self.radius, self.omega
         th = w * np.clip(t, 0.0, self.duration) + self.phase
         c, s = np.cos(th), np.sin(th)
         moving = _moving(t, 0.0, self.duration)
-        pos = np.empty((n, 3))
-        pos[:, 0] = self.center[0] + r * c
-        pos[:, 1] = self.center[1] + r * s
-        pos[:, 2] = self.center[2]
-        vel = np.zeros((n, 3))
-        vel[:, 0] = np.where(moving, -r * w * s, 0.0)
-        vel[:, 1] = np.where(moving, r * w * c, 0.0)
-        acc = np.zeros((n, 3))
-        acc[:, 0] = np.where(moving, -r * w * w * c, 0.0)
-        acc[:, 1] = np.where(moving, -r * w * w * s, 0.0)
-        return _reference(t, pos, vel, acc)
+        ref = _blank(t)  # filled in place: the simulator flies it without a copy
+        ref.pos[:, 0] = self.center[0] + r * c
+        ref.pos[:, 1] = self.center[1] + r * s
+        ref.pos[:, 2] = self.center[2]
+        ref.vel[:, 0] = np.where(moving, -r * w * s, 0.0)
+        ref.vel[:, 1] = np.where(moving, r * w * c, 0.0)
+        ref.acc[:, 0] = np.where(moving, -r * w * w * c, 0.0)
+        ref.acc[:, 1] = np.where(moving, -r * w * w * s, 0.0)
+        return ref
 
 
