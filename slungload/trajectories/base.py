@@ -19,7 +19,11 @@ which adds a ``repr`` built from the constructor arguments). The module
    ``pos``, ``vel`` and ``acc`` of shape (N, 3) and ``yaw``, ``yaw_rate`` and
    ``yaw_acc`` of shape (N,), finite float arrays, newly allocated (not views of the
    trajectory's own attributes). :func:`_reference` fills absent yaw columns with
-   zeros. Work on the whole array with numpy; no Python loop over the samples.
+   zeros. Work on the whole array with numpy; no Python loop over the samples. A
+   trajectory may instead fill :func:`_blank` in place (``ref.pos[:, 0] = ...``): its
+   arrays are the columns of one packed array, from reused memory
+   (:mod:`slungload.buffers`), which the simulator then flies without copying
+   (:class:`~slungload.trajectories.simple.Circle` does).
 2. Keep the columns consistent: ``vel`` is the time derivative of ``pos`` and ``acc`` that
    of ``vel``, ``yaw_rate`` that of ``yaw`` and ``yaw_acc`` that of ``yaw_rate``, wherever
    they are differentiable. Where the velocity steps (at a corner, or at a start from rest
