@@ -11,7 +11,8 @@ in one, then in the other, the order swapped every round, so that a drift of the
 machine's speed hits both alike. Unlike ``bench_ab.py``, which loads both trees into one
 process, each tree here has the C library's heap to itself: what one tree allocates and
 frees does not change what the other's memory costs. Each flight's minor page faults
-(``getrusage``) are counted too: a fault costs 2 to 3 us on the VMs these benchmarks ran on.
+(``getrusage``) are counted too (what they cost: ``benchmarks/README.md``, "Memory reused
+from one flight to the next").
 
 Each tree compiles into its own cache: ``NUMBA_CACHE_DIR`` if set, suffixed ``-this`` and
 ``-other``, else temporary folders (then the first start compiles, a few minutes).

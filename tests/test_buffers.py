@@ -7,6 +7,7 @@ it, and its reference too when the trajectory fills a packed block in place.
 
 from __future__ import annotations
 
+import dataclasses
 import threading
 
 import numpy as np
@@ -73,15 +74,26 @@ def test_small_arrays_are_plain_numpy():
     assert a.base is None and buffers.held_bytes() == 0
 
 
-def test_what_the_pool_remembers_is_bounded():
-    size = buffers.POOL_BYTES // 8
-    alive = [buffers.empty(size // 8) for _ in range(20)]  # 20 blocks of an eighth, all held
+def test_what_the_pool_remembers_is_bounded(monkeypatch):
+    monkeypatch.setattr(buffers, "POOL_BYTES", 4 * 2**20)
+    alive = [buffers.empty(2**20 // 8) for _ in range(20)]  # 20 blocks of 1 MiB, all held
     assert buffers.held_bytes() <= buffers.POOL_BYTES
-    for a in alive:  # the blocks the pool forgot are still their holders' own
-        a[:] = 1.0
-    assert all(float(a.sum()) == a.size for a in alive)
-    huge = buffers.empty(buffers.POOL_BYTES // 4)  # a block larger than the bound: alone
+    for i, a in enumerate(alive):  # the blocks the pool forgot are still their holders' own
+        a[:] = float(i)
+    assert all((a == float(i)).all() for i, a in enumerate(alive))
+    huge = buffers.empty(buffers.POOL_BYTES)  # a block as large as the bound: alone
     assert buffers.held_bytes() == huge.nbytes
+
+
+def test_object_arrays_and_read_only_blocks_are_not_taken():
+    a = buffers.empty(N, object)  # numpy's own: the pool holds numbers only
+    assert a.base is None and a[0] is None
+    b = buffers.empty(N)
+    where = _address(b)
+    b.base.setflags(write=False)  # someone made the block itself read-only
+    del b
+    c = buffers.empty(N)
+    assert _address(c) != where and c.flags.writeable
 
 
 def test_threads_never_share_a_block():
@@ -114,6 +126,35 @@ def test_packed_into_out_is_packed_and_checks_out():
         ref.packed(out=np.empty((t.size, 11)))
 
 
+def test_packed_refuses_arrays_of_the_wrong_shape():
+    t = np.linspace(0.0, 1.0, 5)
+    ref = Circle().evaluate(t)
+    bad = dataclasses.replace(ref, yaw=np.zeros(1))
+    with pytest.raises(ValueError, match=r"^reference: yaw has shape \(1,\), expected \(5,\)"):
+        bad.packed()
+    with pytest.raises(ValueError, match=r"^reference: pos has shape \(3,\), expected \(5, 3\)"):
+        dataclasses.replace(ref, pos=np.zeros(3)).packed()
+
+
+def test_a_block_is_flown_only_while_the_arrays_are_its_columns():
+    t = np.arange(1000) * 1e-3
+    ref = Circle().evaluate(t)
+    assert ref.packed_view() is ref.block
+    moved = dataclasses.replace(ref, pos=ref.pos + 1.0)  # replace() drops the block
+    assert moved.block is None and moved.packed_view() is None
+    swapped = Reference.from_packed(t, ref.block)  # the same columns, no block: packed
+    assert swapped.packed_view() is None
+    object.__setattr__(swapped, "block", ref.block)
+    assert swapped.packed_view() is ref.block
+    wrong = Reference(t=t, pos=ref.vel, vel=ref.pos, acc=ref.acc, yaw=ref.yaw,
+                      yaw_rate=ref.yaw_rate, yaw_acc=ref.yaw_acc)
+    object.__setattr__(wrong, "block", ref.block)  # a block whose columns are not these
+    assert wrong.packed_view() is None
+    short = Reference.from_packed(t[:10], ref.block[:10])
+    object.__setattr__(short, "block", ref.block)  # of another length
+    assert short.packed_view() is None
+
+
 def test_a_circle_fills_its_packed_block_in_place():
     t = np.arange(40_001) * 1e-3
     ref = Circle().evaluate(t)
@@ -139,3 +180,18 @@ def test_results_kept_alive_never_share_memory_and_dropped_ones_are_reused():
     third = sl.simulate(p, [p.hover_thrust, 0.0, 0.0, 0.0], Circle(), 20.0)
     assert _address(third.state) == where  # the dropped result's memory, given again
     assert np.array_equal(third.state, state)
+
+
+def test_runs_flown_as_lanes_share_no_memory_with_each_other():
+    from slungload.scenario import run_scenarios
+    from slungload.sim.lanes import MIN_LANES
+
+    calls = [dict(scenario="circle", duration=3.0, params=sl.Params.sadr2014(m_load=m))
+             for m in np.linspace(0.2, 0.4, MIN_LANES)]
+    got = [res for _, res in sorted(run_scenarios(calls), key=lambda x: x[0])]
+    for a, b in zip(got, got[1:], strict=False):
+        for name in ("t", "state", "reference", "load"):
+            assert not np.shares_memory(getattr(a, name), getattr(b, name)), name
+    assert all(np.array_equal(g.reference, got[0].reference) for g in got)
+    alone = sl.run_scenario(**calls[-1])
+    assert np.array_equal(got[-1].state, alone.state)

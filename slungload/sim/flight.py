@@ -280,8 +280,9 @@ class Flight:
                         out=buffers.empty(k_last + 1 - k_first))
         if packed is None:
             ref = self.reference.evaluate(t)
-            ref_packed = (ref.block if ref.block is not None and ref.block.flags.writeable
-                          else ref.packed(out=buffers.empty((t.size, REF_WIDTH))))
+            ref_packed = ref.packed_view()  # a trajectory that filled _blank: no copy
+            if ref_packed is None or not ref_packed.flags.writeable:
+                ref_packed = ref.packed(out=buffers.empty((t.size, REF_WIDTH)))
             _check_positions(t, ref.pos)
         else:
             ref_packed = packed

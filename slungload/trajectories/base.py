@@ -103,10 +103,13 @@ class Reference:
         Desired quadrotor position (m), velocity (m/s) and acceleration (m/s^2), world frame.
     yaw, yaw_rate, yaw_acc : ndarray, shape (N,)
         Desired yaw (rad) and its first two derivatives (rad/s, rad/s^2).
-    block : ndarray, shape (N, 12), optional
-        The packed array (:meth:`packed`'s columns) whose columns the six arrays above
-        are, when they are (a trajectory that fills :func:`_blank` in place): the
-        simulator then flies it without packing a copy. None otherwise.
+
+    Attributes
+    ----------
+    block : ndarray, shape (N, 12) or None
+        The packed array whose columns the six arrays above are, when :func:`_blank`
+        made them so (not a constructor argument: ``dataclasses.replace`` drops it);
+        :meth:`packed_view` gives it once it has checked that they still are.
     """
 
     t: np.ndarray
@@ -116,7 +119,45 @@ class Reference:
     yaw: np.ndarray
     yaw_rate: np.ndarray
     yaw_acc: np.ndarray
-    block: np.ndarray | None = field(default=None, repr=False, compare=False)
+    block: np.ndarray | None = field(default=None, init=False, repr=False, compare=False)
+
+    def _shapes_checked(self) -> int:
+        """N, once every array has its shape: (N,) or (N, 3), N from ``t``."""
+        n = self.t.shape[0]
+        for name in ("pos", "vel", "acc", "yaw", "yaw_rate", "yaw_acc"):
+            want = (n, 3) if name in ("pos", "vel", "acc") else (n,)
+            got = np.shape(getattr(self, name))
+            if got != want:
+                raise ValueError(f"reference: {name} has shape {got}, expected {want} "
+                                 f"(the {n} times of t)")
+        return n
+
+    def packed_view(self) -> np.ndarray | None:
+        """The packed array this reference's arrays are the columns of, shared, not copied.
+
+        Returns
+        -------
+        ndarray, shape (N, 12) or None
+            :attr:`block`, if there is one and the six arrays are still its columns in
+            :meth:`packed`'s order (float64, C-ordered, each where its columns are);
+            None otherwise (then :meth:`packed` makes the array).
+        """
+        b = self.block
+        n = self.t.shape[0]
+        if (b is None or b.dtype != np.float64 or b.shape != (n, REF_WIDTH)
+                or not b.flags.c_contiguous):
+            return None
+        start = b.__array_interface__["data"][0]
+        row = REF_WIDTH * b.itemsize
+        for a, col, width in ((self.pos, R_POS, 3), (self.vel, R_VEL, 3),
+                              (self.acc, R_ACC, 3), (self.yaw, R_YAW, 0),
+                              (self.yaw_rate, R_YAW_RATE, 0), (self.yaw_acc, R_YAW_ACC, 0)):
+            shape, strides = ((n, width), (row, b.itemsize)) if width else ((n,), (row,))
+            if (not isinstance(a, np.ndarray) or a.dtype != np.float64 or a.shape != shape
+                    or a.strides != strides
+                    or a.__array_interface__["data"][0] != start + col * b.itemsize):
+                return None
+        return b
 
     def packed(self, out: np.ndarray | None = None) -> np.ndarray:
         """All columns in one array (a new one, or ``out``).
@@ -135,9 +176,10 @@ class Reference:
         Raises
         ------
         ValueError
-            If ``out`` is not a float64 array of shape (N, 12).
+            If ``out`` is not a float64 array of shape (N, 12), or an array of this
+            reference has not its shape ((N, 3) or (N,), N the number of times).
         """
-        n = self.t.shape[0]
+        n = self._shapes_checked()
         if out is None:
             out = np.empty((n, REF_WIDTH))
         elif out.shape != (n, REF_WIDTH) or out.dtype != np.float64:
@@ -168,8 +210,9 @@ class Reference:
             Its arrays are views of ``a`` converted to float.
         """
         a = np.asarray(a, dtype=float)
-        return cls(t=np.asarray(t, dtype=float), pos=a[:, 0:3], vel=a[:, 3:6], acc=a[:, 6:9],
-                   yaw=a[:, 9], yaw_rate=a[:, 10], yaw_acc=a[:, 11])
+        return cls(t=np.asarray(t, dtype=float), pos=a[:, R_POS:R_POS + 3],
+                   vel=a[:, R_VEL:R_VEL + 3], acc=a[:, R_ACC:R_ACC + 3], yaw=a[:, R_YAW],
+                   yaw_rate=a[:, R_YAW_RATE], yaw_acc=a[:, R_YAW_ACC])
 
 
 class Trajectory:
@@ -266,9 +309,9 @@ def _blank(t: np.ndarray) -> Reference:
     """
     block = buffers.empty((t.shape[0], REF_WIDTH))
     block[...] = 0.0
-    return Reference(t=t, pos=block[:, R_POS:R_POS + 3], vel=block[:, R_VEL:R_VEL + 3],
-                     acc=block[:, R_ACC:R_ACC + 3], yaw=block[:, R_YAW],
-                     yaw_rate=block[:, R_YAW_RATE], yaw_acc=block[:, R_YAW_ACC], block=block)
+    ref = Reference.from_packed(t, block)
+    object.__setattr__(ref, "block", block)  # (frozen; not a constructor argument)
+    return ref
 
 
 def _moving(t: np.ndarray, t_start: float, t_end: float) -> np.ndarray:
