@@ -16,6 +16,7 @@ from slungload.trajectories import (
     Linear,
     LineCurveLine,
     LineSegment,
+    MinimumSnap,
     PiecewisePath,
     Reference,
     Square,
@@ -583,3 +584,26 @@ def test_a_remembered_trajectory_keeps_within_bounds_and_across_threads() -> Non
     with ThreadPoolExecutor(4) as pool:
         got = list(pool.map(lambda x: shared.evaluate(x).pos, times))
     assert all(np.array_equal(a, b) for a, b in zip(got, want, strict=True))
+
+
+@pytest.mark.parametrize("make", [
+    lambda: Square(corners=[[0, 0], [3, 0], [3, 3], [0, 3]], z=3.0, speed=0.5, hold=15.0),
+    lambda: LineCurveLine(),
+    lambda: Waypoints([[0, 0, 3], [3, 0, 3], [3, 3, 3.5], [0, 0, 3]], [0, 6, 12, 18]),
+    lambda: MinimumSnap([[0, 0, 3], [3, 0, 3], [3, 3, 3.5], [0, 0, 3]], [0, 6, 12, 18],
+                        yaw=[0.0, 0.5, 1.0, 1.5]),
+])
+def test_a_trajectory_filled_chunk_by_chunk_is_the_same_at_every_sample(make):
+    """The grid is sampled CHUNK instants at a time: each sample is the one the trajectory
+    gives at its time alone, float for float, at the chunks' seams too."""
+    from slungload.trajectories.base import CHUNK
+
+    tr = make()
+    rng = np.random.default_rng(7)
+    t = rng.uniform(-2.0, tr.rest_time + 5.0, 2 * CHUNK + 321)  # any order, both ends
+    whole = tr.evaluate(t).packed()
+    assert whole.shape == (t.size, 12) and np.all(np.isfinite(whole))
+    picks = np.unique(np.concatenate([[0, CHUNK - 1, CHUNK, 2 * CHUNK - 1, 2 * CHUNK,
+                                       t.size - 1], rng.integers(0, t.size, 40)]))
+    for i in picks:
+        assert np.array_equal(tr.evaluate(t[i]).packed()[0], whole[i]), i

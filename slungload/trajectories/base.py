@@ -23,7 +23,9 @@ which adds a ``repr`` built from the constructor arguments). The module
    trajectory may instead fill :func:`_blank` in place (``ref.pos[:, 0] = ...``): its
    arrays are the columns of one packed array, from reused memory
    (:mod:`slungload.buffers`), which the simulator then flies without copying
-   (:class:`~slungload.trajectories.simple.Circle` does).
+   (:class:`~slungload.trajectories.simple.Circle` does). One whose temporaries are many
+   fills it :data:`CHUNK` instants at a time (the piecewise paths and the waypoint splines
+   do); its samples must then be sample by sample, so that the chunks give the whole.
 2. Keep the columns consistent: ``vel`` is the time derivative of ``pos`` and ``acc`` that
    of ``vel``, ``yaw_rate`` that of ``yaw`` and ``yaw_acc`` that of ``yaw_rate``, wherever
    they are differentiable. Where the velocity steps (at a corner, or at a start from rest
@@ -78,7 +80,7 @@ from slungload import validation as check
 from slungload.params import ParamError
 
 __all__ = ["Reference", "Trajectory", "TrajectoryError", "REF_WIDTH", "R_POS", "R_VEL", "R_ACC",
-           "R_YAW", "R_YAW_RATE", "R_YAW_ACC"]
+           "R_YAW", "R_YAW_RATE", "R_YAW_ACC", "CHUNK"]
 
 #: Columns of the packed reference array: pos(3), vel(3), acc(3), yaw, yaw_rate, yaw_acc.
 REF_WIDTH = 12
@@ -297,6 +299,12 @@ def _reference(
         yaw_rate=zeros.copy() if yaw_rate is None else yaw_rate,
         yaw_acc=zeros.copy() if yaw_acc is None else yaw_acc,
     )
+
+
+#: Instants a trajectory may sample at a time when it fills :func:`_blank` chunk by chunk:
+#: its temporaries of 4096 x 3 floats (96 KiB) stay under glibc's mmap threshold, in the
+#: heap it reuses, where the whole grid's would be fresh memory (and page faults) each time.
+CHUNK = 4096
 
 
 def _blank(t: np.ndarray) -> Reference:

@@ -23,7 +23,14 @@ from typing import Any
 import numpy as np
 
 from slungload import validation as check
-from slungload.trajectories.base import Reference, TrajectoryError, _Described, _moving, _reference
+from slungload.trajectories.base import (
+    CHUNK,
+    Reference,
+    TrajectoryError,
+    _blank,
+    _Described,
+    _moving,
+)
 
 __all__ = ["Waypoints", "MinimumSnap"]
 
@@ -144,24 +151,28 @@ class Waypoints(_Described):
         return np.where(moving[:, None], self._spline_pos(tc, order), 0.0)
 
     def _evaluate(self, t: np.ndarray) -> Reference:
+        ref = _blank(t)  # filled in place, a chunk of instants at a time
+        for a in range(0, t.shape[0], CHUNK):
+            self._fill(t[a:a + CHUNK], ref, slice(a, a + CHUNK))
+        return ref
+
+    def _fill(self, t: np.ndarray, ref: Reference, rows: slice) -> None:
+        """The samples at the times t (s) into the rows ``rows`` of ref's arrays; sample
+        by sample, so that chunks of the times give the samples of the whole."""
         t0, t1 = float(self.times[0]), self.rest_time
         tc = np.clip(t, t0, t1)
         moving = _moving(t, t0, t1)
         spl = self._spline_pos
-        pos = spl(tc)
-        vel = np.where(moving[:, None], spl(tc, 1), 0.0)
-        acc = np.where(moving[:, None], spl(tc, 2), 0.0)
+        ref.pos[rows] = spl(tc)
+        ref.vel[rows] = np.where(moving[:, None], spl(tc, 1), 0.0)
+        ref.acc[rows] = np.where(moving[:, None], spl(tc, 2), 0.0)
         if self._yaw_spline is None:
-            n = t.shape[0]
-            yaw = np.full(n, self._yaw_const)
-            return _reference(t, pos, vel, acc, yaw=yaw)
+            ref.yaw[rows] = self._yaw_const
+            return
         ys = self._yaw_spline
-        return _reference(
-            t, pos, vel, acc,
-            yaw=ys(tc),
-            yaw_rate=np.where(moving, ys(tc, 1), 0.0),
-            yaw_acc=np.where(moving, ys(tc, 2), 0.0),
-        )
+        ref.yaw[rows] = ys(tc)
+        ref.yaw_rate[rows] = np.where(moving, ys(tc, 1), 0.0)
+        ref.yaw_acc[rows] = np.where(moving, ys(tc, 2), 0.0)
 
 
 
