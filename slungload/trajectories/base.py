@@ -24,8 +24,9 @@ which adds a ``repr`` built from the constructor arguments). The module
    arrays are the columns of one packed array, from reused memory
    (:mod:`slungload.buffers`), which the simulator then flies without copying
    (:class:`~slungload.trajectories.simple.Circle` does). One whose temporaries are many
-   fills it :data:`CHUNK` instants at a time (the piecewise paths and the waypoint splines
-   do); its samples must then be sample by sample, so that the chunks give the whole.
+   fills it :data:`CHUNK` instants at a time with :func:`_chunked` (the piecewise paths and
+   the waypoint splines do); its samples must then be sample by sample, so that the
+   chunks give the whole.
 2. Keep the columns consistent: ``vel`` is the time derivative of ``pos`` and ``acc`` that
    of ``vel``, ``yaw_rate`` that of ``yaw`` and ``yaw_acc`` that of ``yaw_rate``, wherever
    they are differentiable. Where the velocity steps (at a corner, or at a start from rest
@@ -70,6 +71,7 @@ How to register one
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -301,9 +303,10 @@ def _reference(
     )
 
 
-#: Instants a trajectory may sample at a time when it fills :func:`_blank` chunk by chunk:
-#: its temporaries of 4096 x 3 floats (96 KiB) stay under glibc's mmap threshold, in the
-#: heap it reuses, where the whole grid's would be fresh memory (and page faults) each time.
+#: Instants a trajectory samples at a time when it fills :func:`_blank` chunk by chunk
+#: (:func:`_chunked`): its temporaries of 4096 x 3 floats (96 KiB) stay under glibc's mmap
+#: threshold, in the heap it reuses, where the whole grid's would be fresh memory (and
+#: page faults) each time.
 CHUNK = 4096
 
 
@@ -319,6 +322,19 @@ def _blank(t: np.ndarray) -> Reference:
     block[...] = 0.0
     ref = Reference.from_packed(t, block)
     object.__setattr__(ref, "block", block)  # (frozen; not a constructor argument)
+    return ref
+
+
+def _chunked(t: np.ndarray, fill: Callable[[np.ndarray, Reference, slice], None]) -> Reference:
+    """:func:`_blank` at the times ``t`` (s), filled :data:`CHUNK` instants at a time.
+
+    ``fill(t_chunk, ref, rows)`` writes the samples at the times ``t_chunk`` into the rows
+    ``rows`` of ``ref``'s arrays; it must compute them sample by sample, so that the
+    chunks give the whole grid's samples float for float.
+    """
+    ref = _blank(t)
+    for a in range(0, t.shape[0], CHUNK):
+        fill(t[a:a + CHUNK], ref, slice(a, a + CHUNK))
     return ref
 
 

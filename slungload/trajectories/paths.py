@@ -20,10 +20,9 @@ import numpy as np
 
 from slungload import validation as check
 from slungload.trajectories.base import (
-    CHUNK,
     Reference,
     TrajectoryError,
-    _blank,
+    _chunked,
     _Described,
     _moving,
     _vec3,
@@ -230,17 +229,11 @@ class PiecewisePath(_Described):
         return self._end_point.copy()
 
     def _evaluate(self, t: np.ndarray) -> Reference:
-        ref = _blank(t)  # filled in place, a chunk of instants at a time
-        for a in range(0, t.shape[0], CHUNK):
-            b = a + CHUNK
-            self._fill(t[a:b], ref.pos[a:b], ref.vel[a:b], ref.acc[a:b])
-        return ref
+        return _chunked(t, self._fill)  # filled in place, a chunk of instants at a time
 
-    def _fill(self, t: np.ndarray, pos_out: np.ndarray, vel_out: np.ndarray,
-              acc_out: np.ndarray) -> None:
+    def _fill(self, t: np.ndarray, ref: Reference, rows: slice) -> None:
         """Position (m), velocity (m/s) and acceleration (m/s^2) at the times t (s), into
-        the three arrays of shape (len(t), 3); sample by sample, so that chunks of the
-        times give the samples of the whole."""
+        the rows ``rows`` of ref's arrays, sample by sample (:func:`_chunked`)."""
         n_seg = len(self.segments)
         v = self.speed
         s = v * np.clip(t, 0.0, self.rest_time)
@@ -263,11 +256,11 @@ class PiecewisePath(_Described):
         pos_arc = self._center[idx] + r[:, None] * radial
         tangent_arc = sign[:, None] * np.column_stack([-sa, ca, np.zeros_like(ca)])
 
-        pos_out[:] = np.where(arc[:, None], pos_arc, pos_line)
+        ref.pos[rows] = np.where(arc[:, None], pos_arc, pos_line)
         tangent = np.where(arc[:, None], tangent_arc, d)
         moving = _moving(t, 0.0, self.rest_time)[:, None]
-        vel_out[:] = np.where(moving, v * tangent, 0.0)
-        acc_out[:] = np.where(moving & arc[:, None], -(v * v / r)[:, None] * radial, 0.0)
+        ref.vel[rows] = np.where(moving, v * tangent, 0.0)
+        ref.acc[rows] = np.where(moving & arc[:, None], -(v * v / r)[:, None] * radial, 0.0)
 
 
 class LineCurveLine(PiecewisePath):

@@ -24,10 +24,9 @@ import numpy as np
 
 from slungload import validation as check
 from slungload.trajectories.base import (
-    CHUNK,
     Reference,
     TrajectoryError,
-    _blank,
+    _chunked,
     _Described,
     _moving,
 )
@@ -151,14 +150,11 @@ class Waypoints(_Described):
         return np.where(moving[:, None], self._spline_pos(tc, order), 0.0)
 
     def _evaluate(self, t: np.ndarray) -> Reference:
-        ref = _blank(t)  # filled in place, a chunk of instants at a time
-        for a in range(0, t.shape[0], CHUNK):
-            self._fill(t[a:a + CHUNK], ref, slice(a, a + CHUNK))
-        return ref
+        return _chunked(t, self._fill)  # filled in place, a chunk of instants at a time
 
     def _fill(self, t: np.ndarray, ref: Reference, rows: slice) -> None:
-        """The samples at the times t (s) into the rows ``rows`` of ref's arrays; sample
-        by sample, so that chunks of the times give the samples of the whole."""
+        """The samples at the times t (s) into the rows ``rows`` of ref's arrays, sample
+        by sample (:func:`_chunked`)."""
         t0, t1 = float(self.times[0]), self.rest_time
         tc = np.clip(t, t0, t1)
         moving = _moving(t, t0, t1)
