@@ -89,6 +89,8 @@ REF_WIDTH = 12
 #: First column of each block of the packed reference row (compile-time constants for
 #: compiled controllers): position, velocity, acceleration (3 each), yaw and its rates.
 R_POS, R_VEL, R_ACC, R_YAW, R_YAW_RATE, R_YAW_ACC = 0, 3, 6, 9, 10, 11
+#: The sampled arrays of a :class:`Reference`, in the packed order.
+_COLUMNS = ("pos", "vel", "acc", "yaw", "yaw_rate", "yaw_acc")
 
 
 class TrajectoryError(ParamError):
@@ -128,7 +130,7 @@ class Reference:
     def _shapes_checked(self) -> int:
         """N, once every array has its shape: (N,) or (N, 3), N from ``t``."""
         n = self.t.shape[0]
-        for name in ("pos", "vel", "acc", "yaw", "yaw_rate", "yaw_acc"):
+        for name in _COLUMNS:
             want = (n, 3) if name in ("pos", "vel", "acc") else (n,)
             got = np.shape(getattr(self, name))
             if got != want:
@@ -151,15 +153,10 @@ class Reference:
         if (b is None or b.dtype != np.float64 or b.shape != (n, REF_WIDTH)
                 or not b.flags.c_contiguous):
             return None
-        start = b.__array_interface__["data"][0]
-        row = REF_WIDTH * b.itemsize
-        for a, col, width in ((self.pos, R_POS, 3), (self.vel, R_VEL, 3),
-                              (self.acc, R_ACC, 3), (self.yaw, R_YAW, 0),
-                              (self.yaw_rate, R_YAW_RATE, 0), (self.yaw_acc, R_YAW_ACC, 0)):
-            shape, strides = ((n, width), (row, b.itemsize)) if width else ((n,), (row,))
-            if (not isinstance(a, np.ndarray) or a.dtype != np.float64 or a.shape != shape
-                    or a.strides != strides
-                    or a.__array_interface__["data"][0] != start + col * b.itemsize):
+        cols = Reference.from_packed(self.t, b)  # b's columns, as packed() orders them
+        for name in _COLUMNS:  # the same memory, shape, strides and type
+            if (getattr(getattr(self, name), "__array_interface__", None)
+                    != getattr(cols, name).__array_interface__):
                 return None
         return b
 
