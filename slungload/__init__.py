@@ -10,46 +10,65 @@ The public names::
 
 __version__ = "0.1.0"
 
-from slungload._compile_cache import configure as _configure_cache  # noqa: E402
-from slungload._vector_width import configure as _configure_width  # noqa: E402
-
-_configure_cache()  # before any compiled function is defined
-_configure_width()  # (idem: numba reads its target's features once)
-
-from slungload import environment, shaping, sweep, trajectories  # noqa: E402
-from slungload.control.base import Controller, ReferenceSample  # noqa: E402
-from slungload.control.model_based import MBAGains, ModelBasedController  # noqa: E402
-from slungload.control.open_loop import ConstantCommand, OpenLoopSchedule  # noqa: E402
-from slungload.control.pid import PIDController, PIDGains  # noqa: E402
-from slungload.events import Event  # noqa: E402
-from slungload.models import LagrangeModel, Model, NewtonEulerModel  # noqa: E402
-from slungload.models.winch import LagrangeWinchModel, NewtonEulerWinchModel  # noqa: E402
-from slungload.models.winch_servo import Winch  # noqa: E402
-from slungload.params import ParamError, Params  # noqa: E402
-from slungload.results import SimResult  # noqa: E402
-from slungload.scenario import load_scenario, run_scenario  # noqa: E402
-from slungload.sim import initial_state, simulate  # noqa: E402
-from slungload.trajectories.base import Reference, Trajectory  # noqa: E402
+# The public names, each imported on first use (PEP 562): ``import slungload`` defines no
+# compiled function and so leaves numba's target uninitialised, which lets the command
+# line choose numba's vector width before anything compiles (slungload._vector_width),
+# and loads neither matplotlib nor the simulator until they are needed.
+_NAMES = {
+    "Controller": "slungload.control.base",
+    "ReferenceSample": "slungload.control.base",
+    "MBAGains": "slungload.control.model_based",
+    "ModelBasedController": "slungload.control.model_based",
+    "ConstantCommand": "slungload.control.open_loop",
+    "OpenLoopSchedule": "slungload.control.open_loop",
+    "PIDController": "slungload.control.pid",
+    "PIDGains": "slungload.control.pid",
+    "Event": "slungload.events",
+    "LagrangeModel": "slungload.models",
+    "Model": "slungload.models",
+    "NewtonEulerModel": "slungload.models",
+    "LagrangeWinchModel": "slungload.models.winch",
+    "NewtonEulerWinchModel": "slungload.models.winch",
+    "Winch": "slungload.models.winch_servo",
+    "ParamError": "slungload.params",
+    "Params": "slungload.params",
+    "SimResult": "slungload.results",
+    "load_scenario": "slungload.scenario",
+    "run_scenario": "slungload.scenario",
+    "initial_state": "slungload.sim",
+    "simulate": "slungload.sim",
+    "Reference": "slungload.trajectories.base",
+    "Trajectory": "slungload.trajectories.base",
+    "report_page": "slungload.report.interactive",
+}
+#: Subpackages and modules reached as attributes (``sl.trajectories.Circle()``).
+_MODULES = {"environment": "slungload.environment", "shaping": "slungload.shaping",
+            "sweep": "slungload.sweep", "trajectories": "slungload.trajectories",
+            "plots": "slungload.report.plots"}
 
 
 def __getattr__(name: str) -> object:
-    """``sl.plots`` (:mod:`slungload.report.plots`) and ``sl.report_page``
-    (:func:`slungload.report.interactive.report_page`), imported on first use: matplotlib
-    is not loaded by ``import slungload``."""
-    if name == "plots":
-        from slungload.report import plots
+    """A public name, or a submodule, imported on first use (see ``_NAMES``)."""
+    import importlib
 
-        return plots
-    if name == "report_page":
-        from slungload.report.interactive import report_page
-
-        return report_page
-    raise AttributeError(f"module 'slungload' has no attribute {name!r}")
+    if name in _NAMES:
+        value = getattr(importlib.import_module(_NAMES[name]), name)
+    elif name in _MODULES:
+        value = importlib.import_module(_MODULES[name])
+    else:
+        try:
+            value = importlib.import_module(f"{__name__}.{name}")
+        except ModuleNotFoundError as exc:
+            if exc.name != f"{__name__}.{name}":
+                raise
+            raise AttributeError(f"module 'slungload' has no attribute {name!r}") from None
+    globals()[name] = value
+    return value
 
 
 def __dir__() -> list[str]:
     """The module's names, with those loaded on first use (tab completion shows them)."""
-    return sorted({*globals(), "plots", "report_page"})
+    return sorted({*globals(), *_NAMES, *_MODULES})
 
 
 __all__ = [

@@ -38,9 +38,9 @@ import math
 from typing import Any
 
 import numpy as np
-from numba import njit
 
 from slungload import validation as check
+from slungload._jit import njit
 from slungload.models.state import ALPHA, BETA, PHI, THETA, X, Y, Z
 from slungload.trajectories.base import R_POS
 from slungload.trig import acos, sincos

@@ -10,8 +10,8 @@ saturates; :func:`saturate_inputs` is what the simulator applies to every comman
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from slungload._jit import njit
 from slungload.params import I_ARM, I_KQ, I_KT, I_WMAX, I_WMIN, Params
 from slungload.validation import as_vector
 

@@ -10,8 +10,7 @@ polynomials of the remainder with its tail as a correction, and the quadrant's s
 a loop over runs both cases are computed and one kept, per lane.
 
 :func:`sincos` gives the same values for a scalar kernel, and the C library's beyond
-:data:`MEDIUM`. (Calling the second case rather than inlining it, to keep the kernel's
-code small, made the Newton-Euler derivative slower: 75 ns against 49.) The model kernel
+:data:`MEDIUM`. The model kernel
 the batched loop flies (:mod:`slungload.models.newton_euler`) uses them in every run, batched
 or not, so that a run is the same float for float however it is flown.
 
@@ -21,8 +20,16 @@ lose bits there; its callers check, see :mod:`slungload.sim.lanes`). Against the
 library's (correctly rounded, on glibc) results they differ by one ulp for some arguments
 (none below about 1e-8 rad, about one in ten beyond) and never by more:
 ``tests/test_trig.py`` checks that over 10^6 arguments of each range, that both functions
-agree bit for bit, and ``sin(-x) = -sin(x)``, ``cos(-x) = cos(x)``, ``sin(0) = 0``,
+agree bit for bit, and ``sin(-x) = -sin(x)``, ``cos(-x) = cos(x)``, ``sin(+-0) = +-0``,
 ``cos(0) = 1`` exactly. A non-finite argument gives NaN, as the C library does.
+
+**IEEE arithmetic only.** The reductions and the polynomials' compensated sums rely on
+each operation being rounded as written: under fast-math (reassociation, contraction)
+``(x / (pi/2) + 1.5 2^52) - 1.5 2^52`` is no longer a rounding and
+``sincos_medium(2.0)`` would give a sine of 0. Each function therefore calls
+:func:`slungload._jit.strict`, which refuses to compile it into a caller compiled with
+``fastmath=True``; called, not inlined, they keep their own strict flags
+(:func:`slungload._jit.njit`).
 
 :func:`atan` is fdlibm's arctangent in the same spirit: its five argument reductions
 selected, one division, its polynomial; within 1 ulp of the C library's (correctly
@@ -30,16 +37,13 @@ rounded) ``atan`` over every range, odd, exact at 0, +-1 and the infinities
 (``tests/test_trig.py``). The MBA's set-points use it (:mod:`slungload.control.model_based`).
 :func:`acos`, fdlibm's arccosine so written, gives the metrics' swing and tilt angles
 (:mod:`slungload.metrics`), which the batched loop gathers over its lanes.
-
-On the 2-core Intel VM of ``benchmarks/`` an inlined :func:`sincos` of a small angle costs
-about 4 ns against 8 ns for the C library's ``sin`` and ``cos`` of the same angle.
 """
 
 from __future__ import annotations
 
 import math
 
-from numba import njit
+from slungload._jit import njit, strict
 
 __all__ = ["sincos", "sincos_medium", "atan", "acos", "MEDIUM"]
 
@@ -88,6 +92,7 @@ def sincos_medium(x: float) -> tuple:
     tuple (float, float)
         The sine and the cosine (unitless), within 1 ulp; those of :func:`sincos`.
     """
+    strict()  # refused inside a fast-math caller (its reductions need IEEE rounding)
     # (one body, no helper inlined into it: numba's inlining of each nested function
     # costs compile time at every call site)
     if abs(x) <= _PIO4:  # the polynomials of x itself
@@ -97,7 +102,9 @@ def sincos_medium(x: float) -> tuple:
         rc = z * (_C1 + z * (_C2 + z * _C3)) + z2 * z2 * (_C4 + z * (_C5 + z * _C6))
         hz = 0.5 * z
         w = 1.0 - hz
-        return x + z * x * (_S1 + z * rs), w + (((1.0 - w) - hz) + z * rc)
+        # (the sine has x's sign: -0.0 gives -0.0, which the sum alone would make +0.0)
+        return (math.copysign(x + z * x * (_S1 + z * rs), x),
+                w + (((1.0 - w) - hz) + z * rc))
     # beyond pi/4: reduced by the nearest multiple n of pi/2 first
     fn = (x * _INV_PIO2 + _TO_INT) - _TO_INT
     # x - n pi/2 as y0 + y1, pi/2 taken in three parts
@@ -148,6 +155,7 @@ def sincos(x: float) -> tuple:
     tuple (float, float)
         The sine and the cosine (unitless), within 1 ulp; NaN for a non-finite x.
     """
+    strict()  # refused inside a fast-math caller (its reductions need IEEE rounding)
     if abs(x) > MEDIUM:
         return math.sin(x), math.cos(x)
     return sincos_medium(x)
@@ -201,6 +209,7 @@ def atan(x: float) -> float:
         itself for ``|x| < 2^-29`` (signed zeros kept), ``+-pi/2`` for infinities, NaN
         for NaN.
     """
+    strict()  # refused inside a fast-math caller (its reductions need IEEE rounding)
     ax = abs(x)
     near = ax < 0.4375
     # the reduction: which of fdlibm's five cases (none, 0.5, 1, 1.5, infinity)
@@ -265,6 +274,7 @@ def acos(x: float) -> float:
         (``tests/test_trig.py``); exactly 0 at 1, pi/2 (rounded) at 0, pi (rounded) at -1;
         NaN beyond [-1, 1] and for NaN.
     """
+    strict()  # refused inside a fast-math caller (its reductions need IEEE rounding)
     ax = abs(x)
     small = ax < 0.5
     z = x * x if small else (1.0 - ax) * 0.5

@@ -2,6 +2,10 @@
 
 from __future__ import annotations
 
+import subprocess
+import sys
+import textwrap
+
 import numpy as np
 import pytest
 from numba import njit
@@ -50,3 +54,58 @@ def test_borrowed_keeps_shape_strides_and_layout() -> None:
 def test_borrowed_refuses_what_is_not_an_array() -> None:
     with pytest.raises(TypingError):
         _not_an_array(1.0)
+
+
+# A user's function that lets a borrowed view out of compiled code, its owner dropped:
+# it used to crash the interpreter when printed, or read another flight's numbers.
+_ESCAPE = textwrap.dedent("""
+    import numpy as np
+    from numba import njit
+    from slungload.sim.borrow import borrowed
+
+    @njit
+    def escape(a):
+        return borrowed(a)[:3]
+
+    @njit
+    def inner(a):
+        return borrowed(a)
+
+    @njit
+    def outer(a):
+        return inner(a).sum()
+
+    for f in (escape, outer):
+        try:
+            print(f(np.arange(5.0)))
+        except Exception as exc:
+            print(type(exc).__name__, [l for l in str(exc).splitlines() if "borrowed" in l][0])
+""")
+
+
+def test_a_borrowed_array_cannot_leave_compiled_code():
+    out = subprocess.run([sys.executable, "-c", _ESCAPE], capture_output=True, text=True,
+                         timeout=300)
+    assert out.returncode == 0, out.stderr  # refused, not a crash
+    lines = out.stdout.strip().splitlines()
+    assert len(lines) == 2
+    for line in lines:
+        assert line.startswith("TypingError a borrowed array (slungload.sim.borrow.borrowed) "
+                               "cannot be returned by a compiled function"), line
+
+
+def test_views_of_borrowed_arrays_are_borrowed_too() -> None:
+    from slungload.sim.borrow import BorrowedArray
+
+    @njit
+    def views(a: np.ndarray) -> float:
+        x = borrowed(a)
+        v = x[1:]
+        w = x.T
+        return v.sum() + w.sum()
+
+    a = np.arange(6.0).reshape(2, 3)
+    assert views(a) == a[1:].sum() + a.T.sum()
+    typemap = views.overloads[views.signatures[0]].type_annotation.typemap
+    kinds = {name: ty for name, ty in typemap.items() if name in ("x", "v", "w")}
+    assert len(kinds) == 3 and all(isinstance(ty, BorrowedArray) for ty in kinds.values())

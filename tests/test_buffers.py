@@ -74,26 +74,47 @@ def test_small_arrays_are_plain_numpy():
     assert a.base is None and buffers.held_bytes() == 0
 
 
-def test_what_the_pool_remembers_is_bounded(monkeypatch):
+def test_what_the_pool_keeps_is_bounded(monkeypatch):
     monkeypatch.setattr(buffers, "POOL_BYTES", 4 * 2**20)
     alive = [buffers.empty(2**20 // 8) for _ in range(20)]  # 20 blocks of 1 MiB, all held
-    assert buffers.held_bytes() <= buffers.POOL_BYTES
-    for i, a in enumerate(alive):  # the blocks the pool forgot are still their holders' own
+    assert buffers.held_bytes() == 0  # blocks in use are their holders' alone
+    for i, a in enumerate(alive):
         a[:] = float(i)
     assert all((a == float(i)).all() for i, a in enumerate(alive))
-    huge = buffers.empty(buffers.POOL_BYTES)  # a block as large as the bound: alone
-    assert buffers.held_bytes() == huge.nbytes
+    del alive, a  # all given back: the pool keeps four, the others are freed
+    assert buffers.held_bytes() == buffers.POOL_BYTES
+    again = [buffers.empty(2**20 // 8) for _ in range(4)]
+    assert buffers.held_bytes() == 0 and len({_address(x) for x in again}) == 4
 
 
-def test_object_arrays_and_read_only_blocks_are_not_taken():
+def test_object_arrays_are_numpys_own_and_every_array_is_writable():
     a = buffers.empty(N, object)  # numpy's own: the pool holds numbers only
     assert a.base is None and a[0] is None
     b = buffers.empty(N)
-    where = _address(b)
-    b.base.setflags(write=False)  # someone made the block itself read-only
+    assert b.flags.writeable and b.flags.c_contiguous and b.flags.aligned
+
+
+def test_memory_held_only_through_a_reference_cycle_is_not_given_again():
+    import gc
+
+    class Holder:
+        pass
+
+    h = Holder()
+    h.me, h.array = h, buffers.empty(N)  # a cycle: only the garbage collector frees it
+    h.array[:] = 5.0
+    where = _address(h.array)
+    del h
+    gc.disable()
+    try:
+        b = buffers.empty(N)
+        assert _address(b) != where  # the cycle may still be read by a finalizer
+    finally:
+        gc.enable()
+    gc.collect()  # the cycle is freed: its block is given back, and so is b's
     del b
-    c = buffers.empty(N)
-    assert _address(c) != where and c.flags.writeable
+    c, d = buffers.empty(N), buffers.empty(N)
+    assert where in {_address(c), _address(d)}
 
 
 def test_threads_never_share_a_block():

@@ -50,6 +50,15 @@ def test_exact_values_and_symmetries():
     np.testing.assert_allclose(s * s + c * c, 1.0, rtol=0, atol=4e-16)
 
 
+def test_the_sine_keeps_the_sign_of_zero():
+    x = np.array([0.0, -0.0, 5e-324, -5e-324])
+    for medium in (True, False):
+        s, c = _both(x, medium)
+        assert [math.copysign(1.0, v) for v in s] == [1.0, -1.0, 1.0, -1.0]  # as C's sin
+        np.testing.assert_array_equal(s, x)
+        np.testing.assert_array_equal(c, 1.0)
+
+
 def test_the_quadrants_have_the_right_signs():
     # just past each multiple of pi/2 the signs are those of the four quadrants
     k = np.arange(-8, 9)

@@ -42,9 +42,9 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
 
 from slungload import validation as check
+from slungload._jit import njit
 from slungload.control import registry as controllers
 from slungload.control.base import Controller, ReferenceSample
 from slungload.control.gains import Gains

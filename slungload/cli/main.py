@@ -18,6 +18,7 @@ import signal
 import sys
 import threading
 
+from slungload import _vector_width
 from slungload.validation import MissingExtra
 
 __all__ = ["main", "build_parser", "UsageError", "COMMANDS"]
@@ -84,6 +85,11 @@ def main(argv: list[str] | None = None) -> int:
     int
         The exit status: 0 success, 1 a flight event or a failed check, 2 bad input.
     """
+    try:  # the vector width the user asked for, before any compiled function is defined
+        _vector_width.request()
+    except ValueError as exc:
+        print(f"slungload: error: {exc}", file=sys.stderr)
+        return EXIT_BAD_INPUT
     parser = build_parser()
     args = parser.parse_args(argv)
     previous = None

@@ -51,8 +51,8 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
 
+from slungload._jit import njit
 from slungload.control.gains import GainError
 from slungload.control.model_based import (
     G_KD_POS,

@@ -46,9 +46,9 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg
-from numba import njit
 
 from slungload import validation as check
+from slungload._jit import njit
 from slungload.control.base import CompiledLoopController
 from slungload.control.gains import GainError, Gains
 from slungload.control.model_based import cable_motion, carried_direction, clamp, wrap_angle

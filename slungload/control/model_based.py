@@ -37,8 +37,8 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
 
+from slungload._jit import njit
 from slungload.control.base import CompiledLoopController
 from slungload.control.gains import Gains
 from slungload.frames import (

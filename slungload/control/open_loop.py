@@ -8,8 +8,8 @@ other compiled controller.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from slungload._jit import njit
 from slungload.control.base import CompiledKind, ReferenceSample
 from slungload.validation import as_vector
 

@@ -44,9 +44,9 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
 
 from slungload import validation as check
+from slungload._jit import njit
 from slungload.control.gains import GainError
 from slungload.control.model_based import (
     MBAGains,

@@ -25,8 +25,8 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
 
+from slungload._jit import njit
 from slungload.control.base import CompiledLoopController
 from slungload.control.gains import Gains
 from slungload.models.state import PHI, PHI_DOT, PSI, PSI_DOT, THETA, THETA_DOT, VX, X

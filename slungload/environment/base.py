@@ -61,7 +61,8 @@ from __future__ import annotations
 from collections.abc import Callable
 
 import numpy as np
-from numba import njit
+
+from slungload._jit import njit
 
 __all__ = ["Disturbance", "D_WIND", "D_FORCE_QUADROTOR", "D_FORCE_LOAD", "N_D", "D_NAMES",
            "zero_rows", "row_at", "ZERO_ROW", "control_period"]

@@ -51,10 +51,10 @@ from __future__ import annotations
 import functools
 
 import numpy as np
-from numba import njit
 from scipy.linalg import expm, solve_continuous_lyapunov
 
 from slungload import validation as check
+from slungload._jit import njit
 from slungload.environment.base import D_WIND, N_D, Disturbance, control_period
 
 __all__ = ["Dryden", "DrydenStream", "INTENSITIES", "low_altitude", "dryden_psd"]

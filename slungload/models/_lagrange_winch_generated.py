@@ -12,8 +12,8 @@ Equations of motion: ``M(q) qdd + V(q, qd) + G(q) = B(q) U + D(q, qd) + E(q) d +
 import math
 
 import numpy as np
-from numba import njit
 
+from slungload._jit import njit
 from slungload.params import I_G, I_JX, I_JY, I_JZ, I_KL, I_KR, I_M, I_ML
 
 __all__ = ["mass_matrix", "velocity_terms", "gravity_terms", "input_matrix", "friction_terms", "external_input_matrix", "kinetic_energy", "potential_energy", "cable_input"]

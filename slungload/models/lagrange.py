@@ -18,8 +18,8 @@ that no input can produce.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from slungload._jit import njit
 from slungload.environment.base import D_FORCE_LOAD, D_FORCE_QUADROTOR, D_WIND, N_D
 from slungload.frames import cable_direction, cable_direction_dot
 from slungload.models._lagrange_generated import (

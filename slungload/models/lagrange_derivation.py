@@ -385,7 +385,7 @@ Equations of motion: ``{eq}`` with
 """
 
 {math_import}import numpy as np
-from numba import njit
+from slungload._jit import njit
 
 from slungload.params import {imports}
 

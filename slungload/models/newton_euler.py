@@ -22,8 +22,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
+from slungload._jit import njit
 from slungload.environment.base import D_FORCE_LOAD, D_FORCE_QUADROTOR, D_WIND, ZERO_ROW
 from slungload.frames import (
     body_rate_matrix_dot_sc,

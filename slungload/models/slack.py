@@ -34,8 +34,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
+from slungload._jit import njit
 from slungload.environment.base import D_FORCE_LOAD, D_FORCE_QUADROTOR, D_WIND
 from slungload.frames import (
     cable_chart_rates,

@@ -19,8 +19,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
+from slungload._jit import njit
 from slungload.frames import cable_direction_sc, rotation_sc
 from slungload.models.base import Model
 from slungload.models.newton_euler import attitude_accelerations

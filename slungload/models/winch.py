@@ -37,9 +37,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
 from slungload import validation as check
+from slungload._jit import njit
 from slungload.environment.base import D_FORCE_LOAD, D_FORCE_QUADROTOR, D_WIND, N_D
 from slungload.frames import (
     cable_curvature_sc,

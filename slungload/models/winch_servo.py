@@ -46,9 +46,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
 from slungload import validation as check
+from slungload._jit import njit
 from slungload.models.state import R_DOT, R
 from slungload.models.winch import I_WINCH_FORCE, ne_winch_derivative
 from slungload.params import I_M, I_ML, RANGES

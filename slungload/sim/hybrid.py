@@ -41,8 +41,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
+from slungload._jit import njit
 from slungload.models.slack import (
     N_FREE,
     chart,

@@ -13,8 +13,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
+from slungload._jit import njit
 from slungload.events import EV_CABLE, EV_NONFINITE, EV_PITCH, EV_SLACK, EVENT_NONE
 from slungload.models.state import ALPHA, THETA
 from slungload.rotors import saturate_tuple

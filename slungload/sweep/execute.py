@@ -24,6 +24,7 @@ from typing import Any, TextIO
 
 import numpy as np
 
+from slungload import _vector_width
 from slungload import validation as check
 from slungload.sim.lanes import LANES
 from slungload.sweep.progress import Progress
@@ -50,7 +51,9 @@ def local_pool(workers: int | None = None) -> ProcessPoolExecutor:
     """A process pool on this machine's cores.
 
     Worker processes are forked where the platform allows it (they start at once and
-    share the compiled code already loaded), spawned elsewhere.
+    share the compiled code already loaded), spawned elsewhere; each asks numba for the
+    vector width of ``SLUNGLOAD_VECTOR_WIDTH`` if the user set it
+    (:func:`slungload._vector_width.request`).
 
     Parameters
     ----------
@@ -63,7 +66,9 @@ def local_pool(workers: int | None = None) -> ProcessPoolExecutor:
     """
     n = _workers(workers)
     method = "fork" if "fork" in multiprocessing.get_all_start_methods() else "spawn"
-    return ProcessPoolExecutor(max_workers=n, mp_context=multiprocessing.get_context(method))
+    # a spawned worker asks for the vector width the user set, as the command line does
+    return ProcessPoolExecutor(max_workers=n, mp_context=multiprocessing.get_context(method),
+                               initializer=_vector_width.request)
 
 
 def default_chunk_size(n_runs: int, workers: int) -> int:
