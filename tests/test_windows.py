@@ -324,26 +324,6 @@ def test_a_long_run_keeps_memory_flat(tmp_path):
     assert rows == 100_001  # 100 Hz, and the last sample
 
 
-def test_a_first_flight_says_it_compiles_first(tmp_path, capsys, monkeypatch):
-    sl.simulate(None, "mba", None, 0.1)  # the loop is compiled, so cached, by now
-    from slungload._compile_cache import compiled_before
-
-    assert compiled_before()
-    empty = tmp_path / "cache"
-    empty.mkdir()
-    monkeypatch.setenv("SLUNGLOAD_CACHE_FOLDER", str(empty))
-    assert not compiled_before()  # what a fresh install sees
-    notice = "compiling the simulator for this version of the code"
-    assert main(["run", "hover", "--duration", "1", "--out", str(tmp_path / "a")]) == 0
-    assert notice in capsys.readouterr().err
-    assert main(["run", "hover", "--duration", "1", "--out", str(tmp_path / "b"),
-                 "--quiet"]) == 0
-    assert notice not in capsys.readouterr().err
-    monkeypatch.undo()
-    assert main(["run", "hover", "--duration", "1", "--out", str(tmp_path / "c")]) == 0
-    assert notice not in capsys.readouterr().err
-
-
 def test_metrics_of_windows_whose_last_holds_no_sample():
     """The taut cable goes slack at a window's first instant, before it is recorded: the
     last window holds no sample, and the metrics are still the whole run's."""

@@ -13,7 +13,6 @@ import sys
 from pathlib import Path
 
 from slungload import validation as check
-from slungload._compile_cache import compiled_before
 from slungload.cli.options import as_option, loose
 from slungload.cli.progress import FlightProgress
 from slungload.control.registry import controller_class
@@ -196,9 +195,7 @@ def run(args: argparse.Namespace) -> int:
         controller_params=cparams, gains=gains, duration=args.duration, model=args.model,
         shaper_tuning=args.shaper_tuning or "pendulum", cable=args.cable,
         restitution=args.restitution)
-    if not args.quiet and not compiled_before():
-        print("slungload: compiling the simulator for this version of the code (once; a "
-              "few minutes on a small machine), then flying", file=sys.stderr, flush=True)
+    # (a first flight that compiles says so itself: slungload.sim.compiling)
     # flown window after window: the files and the metrics grow with it, memory stays flat
     acc = MetricsAccumulator()
     progress = FlightProgress(flight.duration, enabled=not args.quiet)

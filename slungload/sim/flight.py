@@ -28,6 +28,7 @@ from slungload.models.base import Model
 from slungload.models.winch_servo import Winch
 from slungload.params import Params
 from slungload.results import SimResult
+from slungload.sim.compiling import noticed
 from slungload.sim.hybrid import H_PHASES, H_SLACK_TIME, H_SWITCHES, MODE_SLACK, SWITCH_LOG
 from slungload.sim.limits import MAX_POSITION, check_memory
 from slungload.sim.loop import fill_chart_loads, loop_arrays, run_compiled, run_python
@@ -323,17 +324,19 @@ class Flight:
         _, ref_packed, d, wref, outs = inputs
         if self.form is not None:
             code, comp = self.form
-            n_rec, ev, k_end = run_compiled(
+            with noticed():
+                n_rec, ev, k_end = run_compiled(
                 self.model_code, self.y0, self.p, dt, self.n_steps, k_first, k_last,
-                self.substeps, code, comp.gains, comp.state, comp.model_params, ref_packed,
-                d, self.lim, self.lim, self.cable_code, self.restitution, wref, self.wset,
-                self.hyb, self.every, outs, self._scratch)
+                    self.substeps, code, comp.gains, comp.state, comp.model_params,
+                    ref_packed, d, self.lim, self.lim, self.cable_code, self.restitution,
+                    wref, self.wset, self.hyb, self.every, outs, self._scratch)
         else:
-            n_rec, ev, k_end = run_python(
-                self._command(ref_packed, k_first), self.model_code, self.y0, self.p, dt,
-                self.n_steps, k_first, k_last, self.substeps, d, self.lim, self.cable_code,
-                self.restitution, wref, self.wset, self.hyb, self.every, outs,
-                self._scratch)
+            with noticed():
+                n_rec, ev, k_end = run_python(
+                    self._command(ref_packed, k_first), self.model_code, self.y0, self.p,
+                    dt, self.n_steps, k_first, k_last, self.substeps, d, self.lim,
+                    self.cable_code, self.restitution, wref, self.wset, self.hyb,
+                    self.every, outs, self._scratch)
         return self.flown(inputs, k_first, k_last, n_rec, ev, k_end)
 
     def _rows(self, k_first: int, k_last: int) -> np.ndarray:

@@ -47,8 +47,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+from numba import literally
 
+from slungload._jit import njit
 from slungload.control.model_based import G_ACCEL_LIMIT, G_MAX_TILT, mba_core
 from slungload.environment.base import ZERO_ROW
 from slungload.events import EVENT_NONE
@@ -62,6 +63,7 @@ from slungload.results import SimResult
 from slungload.rotors import saturate_tuple
 from slungload.sim._dispatch import CONTROLLER_NAMES, controller_update
 from slungload.sim.borrow import borrowed
+from slungload.sim.compiling import noticed
 from slungload.sim.flight import Flight, empty_record
 from slungload.sim.hybrid import CABLE_HYBRID, MODE_CHART
 from slungload.sim.kernels import SURE, check_state, saturate_into, sin_reaches
@@ -451,6 +453,7 @@ def _run_lanes(B: np.ndarray, n: int, P: np.ndarray, gains: np.ndarray, cstate: 
     Without a record, instant k's sample waits (the pending row) until period k has been
     flown and found plain, and is taken as period k + 1 begins (:func:`_advance`): a lane
     that leaves before leaves it to the loop of one run, which takes it again."""
+    literally(kind)  # compiled for this controller only (slungload.sim._dispatch)
     P, gains, cstate, pm, refs = borrowed(P), borrowed(gains), borrowed(cstate), \
         borrowed(pm), borrowed(refs)
     rec_k, rec_y, rec_Uc, rec_Ua, rec_T, rec_mode = (
@@ -668,9 +671,10 @@ def fly_lanes(flights: list[Flight], inputs: list[tuple] | None = None,
             B[(_M + np.arange(N_SUMS)) * _L + i] = sums[i if i < n else 0]
     ysave, csave = np.empty((n, N_STATE)), cstate.copy()
     hand, nrec = np.empty(n, dtype=np.int64), np.empty(n, dtype=np.int64)
-    _run_lanes(B, n, P, gains, cstate, pm, np.stack(refs), ref_of, kind, dt, n_steps, nsub,
-               every, lim, lim, first.cable_code == CABLE_HYBRID, record, rec, sums, ysave,
-               csave, hand, nrec)
+    with noticed("the simulator's lanes"):
+        _run_lanes(B, n, P, gains, cstate, pm, np.stack(refs), ref_of, kind, dt, n_steps, nsub,
+                   every, lim, lim, first.cable_code == CABLE_HYBRID, record, rec, sums, ysave,
+                   csave, hand, nrec)
     results: list = []
     for i, (f, comp, inp) in enumerate(zip(flights, comps, inputs, strict=True)):
         comp.state[:] = cstate[i]

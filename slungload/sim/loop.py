@@ -36,8 +36,9 @@ import math
 from collections.abc import Callable
 
 import numpy as np
-from numba import njit
+from numba import literally
 
+from slungload._jit import njit
 from slungload.environment.base import row_at
 from slungload.events import EV_LENGTH, EV_NONFINITE, EV_SLACK, EVENT_NONE
 from slungload.models.slack import LOAD_X, N_FREE, leave_sphere, taut_load
@@ -269,7 +270,9 @@ def run_compiled(model: int, y0: np.ndarray, p: np.ndarray, dt: float, n_steps: 
     controller.
 
     Every array it is given is used :func:`~slungload.sim.borrow.borrowed`, without
-    reference counting, which the caller's holding them for the call makes safe.
+    reference counting, which the caller's holding them for the call makes safe. It is
+    compiled once for each pair of model and controller codes it is called with (both
+    taken as compile-time constants), so that a flight compiles only its own kernels.
 
     Parameters
     ----------
@@ -320,6 +323,8 @@ def run_compiled(model: int, y0: np.ndarray, p: np.ndarray, dt: float, n_steps: 
         Number of samples recorded in the window, the event code (0 for none) and the
         instant at which the run ended (``k_last`` if the window was flown through).
     """
+    literally(model)  # compiled for this model and this controller only (a specialisation
+    literally(kind)   # per pair, cached apart: slungload.sim._dispatch)
     p, gains, cstate, pm, ref, d = (borrowed(p), borrowed(gains), borrowed(cstate),
                                     borrowed(pm), borrowed(ref), borrowed(d))
     wref, wset, hyb, outs = borrowed(wref), borrowed(wset), borrowed(hyb), borrowed(outs)
