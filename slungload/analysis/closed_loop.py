@@ -38,6 +38,7 @@ The modes of that map are in :mod:`slungload.analysis.modes`.
 from __future__ import annotations
 
 import copy
+import functools
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
@@ -115,6 +116,21 @@ def closed_loop_step(model: int, x: np.ndarray, t: float, ref: np.ndarray, kind:
         x_next[i] = y[i]
     for i in range(nc):
         x_next[N_STATE + i] = c[c_index[i]]
+
+
+@functools.cache
+def _step_for(model: int, kind: int) -> Callable:
+    """:func:`closed_loop_step` compiled for one model and one controller, their codes
+    constants: the linearisation compiles only their kernels (cached, per pair)."""
+
+    @njit(cache=True, error_model="numpy")
+    def step(x: np.ndarray, ref: np.ndarray, gains: np.ndarray, cstate0: np.ndarray,
+             c_index: np.ndarray, pm: np.ndarray, p: np.ndarray, dt: float, nsub: int,
+             x_next: np.ndarray) -> None:
+        closed_loop_step(model, x, 0.0, ref, kind, gains, cstate0, c_index, pm, p, dt, nsub,
+                         x_next)
+
+    return step
 
 
 @dataclass
@@ -211,10 +227,12 @@ def hover_map(params: Params, controller: str | Controller | object,
         gains_a = np.ascontiguousarray(comp.gains, dtype=float)
         pm = np.ascontiguousarray(comp.model_params, dtype=float)
 
+        step = _step_for(mcode, kind)
+
         def fn(x: np.ndarray) -> np.ndarray:
             out = np.empty(x.shape[0])
-            closed_loop_step(mcode, np.ascontiguousarray(x, dtype=float), 0.0, ref, kind,
-                             gains_a, c0, c_index, pm, p, dt, nsub, out)
+            step(np.ascontiguousarray(x, dtype=float), ref, gains_a, c0, c_index, pm, p, dt,
+                 nsub, out)
             return out
 
         x0 = np.concatenate([y0, np.zeros(c_index.shape[0])])

@@ -25,6 +25,7 @@ __all__ = ["generate_source", "main", "DEFAULT_OUT", "require_current"]
 #: Where the generated module lives.
 DEFAULT_OUT = Path(__file__).with_name("_dispatch.py")
 _JIT = '@njit(cache=True, error_model="numpy", inline="always")'
+_CALL = '@njit(cache=True, error_model="numpy")'
 
 
 def generate_source() -> str:
@@ -56,8 +57,9 @@ def generate_source() -> str:
         ":func:`model_derivative` and :func:`controller_update` choose the kernel by its code",
         "when compiling, where the code is a compile-time constant (the compiled loop asks",
         "for its model's and controller's codes as literals: ``numba.literally``), so that a",
-        "flight compiles only the kernels it flies; a code known only when flying falls back",
-        "to a switch over every kernel.",
+        "flight compiles only the kernels it flies, each behind a call of its own that is",
+        "compiled and cached once for every loop that flies it; a code known only when",
+        "flying falls back to a switch over every kernel.",
         '"""',
         "",
         "import math",
@@ -75,8 +77,22 @@ def generate_source() -> str:
         f"MODEL_NAMES = {tuple(n for n, _ in models)!r}",
         "#: Compiled controller names by code.",
         f"CONTROLLER_NAMES = {tuple(n for n, _ in controllers)!r}",
-        "_MODELS = (" + ", ".join(f"_model_{i}" for i in range(n_models)) + ",)",
-        "_CONTROLLERS = (" + ", ".join(f"_controller_{i}" for i in range(n_controllers)) + ",)",
+        "",
+        "",
+    ]
+    # each kernel behind a call of its own, compiled and cached once for every pair of
+    # model and controller that flies it
+    for i, (name, _) in enumerate(models):
+        lines += [_CALL, f"def _model_{i}_call(t, y, u, d, p, dy):  # {name}",
+                  f"    return _model_{i}(t, y, u, d, p, dy)", "", ""]
+    for i, (name, _) in enumerate(controllers):
+        lines += [_CALL, f"def _controller_{i}_call(t, y, ref, gains, cstate, pm, dt, U):"
+                  f"  # {name}",
+                  f"    _controller_{i}(t, y, ref, gains, cstate, pm, dt, U)", "", ""]
+    lines += [
+        "_MODELS = (" + ", ".join(f"_model_{i}_call" for i in range(n_models)) + ",)",
+        "_CONTROLLERS = (" + ", ".join(f"_controller_{i}_call"
+                                       for i in range(n_controllers)) + ",)",
         "",
         "",
         _JIT,
@@ -126,7 +142,7 @@ def generate_source() -> str:
         '    raise TypeError("model_derivative is called from compiled code")',
         "",
         "",
-        '@overload(model_derivative, prefer_literal=True)',
+        '@overload(model_derivative, prefer_literal=True, inline="always")',
         "def _model_derivative(model, t, y, u, d, p, dy):",
         '    kernel = _chosen(model, _MODELS, "model")',
         "    if kernel is None:",
@@ -144,7 +160,7 @@ def generate_source() -> str:
         '    raise TypeError("controller_update is called from compiled code")',
         "",
         "",
-        '@overload(controller_update, prefer_literal=True)',
+        '@overload(controller_update, prefer_literal=True, inline="always")',
         "def _controller_update(kind, t, y, ref, gains, cstate, pm, dt, U):",
         '    kernel = _chosen(kind, _CONTROLLERS, "compiled controller")',
         "    if kernel is None:",

@@ -151,6 +151,10 @@ class Flight:
         self._streams = [x.stream(self.dt) for x in self.disturbances]
         self._next = 0  # the first instant not flown yet
         self._over = False
+        #: The code of the event that ended the run (:mod:`slungload.events`; 0 for none).
+        self.event_code = EVENT_NONE
+        #: The instant the carried state belongs to (the event's, if one ended the run).
+        self.k_reached = 0
 
     @property
     def duration(self) -> float:
@@ -315,6 +319,8 @@ class Flight:
         t, ref_packed, _, _, outs = inputs
         self._next = k_last + 1
         self._over = ev != EVENT_NONE or k_last == self.n_steps
+        self.event_code = int(ev)
+        self.k_reached = int(k_end) if ev != EVENT_NONE else min(k_last + 1, self.n_steps)
         return self._result(t, ref_packed, k_first, outs, n_rec, ev, k_end)
 
     def _fly(self, k_first: int, k_last: int) -> SimResult:

@@ -41,6 +41,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numba.core import types
+from numba.extending import overload
 
 from slungload._jit import njit
 from slungload.models.slack import (
@@ -132,13 +134,25 @@ def _taut_mode(c: np.ndarray, lim_alpha: float) -> float:
     return MODE_SPHERE if abs(math.sin(c[ALPHA])) >= lim_alpha else MODE_CHART
 
 
-@njit(cache=True, error_model="numpy", inline="always")
 def _free_derivative(taut: bool, t: float, c: np.ndarray, u: tuple, d: tuple,
                      p: np.ndarray, dc: np.ndarray) -> None:
-    if taut:
-        sphere_derivative(t, c, u, d, p, dc)
-    else:
-        free_derivative(t, c, u, d, p, dc)
+    """The free state's derivative into dc: taut off the chart, or slack (compiled code
+    only: an overload, which compiles only the one a literal ``taut`` names)."""
+    raise TypeError("_free_derivative is called from compiled code")
+
+
+@overload(_free_derivative, prefer_literal=True)
+def _free_derivative_compiled(taut, t, c, u, d, p, dc):
+    if isinstance(taut, types.BooleanLiteral):
+        kernel = sphere_derivative if taut.literal_value else free_derivative
+        return lambda taut, t, c, u, d, p, dc: kernel(t, c, u, d, p, dc)
+
+    def either(taut, t, c, u, d, p, dc):
+        if taut:
+            sphere_derivative(t, c, u, d, p, dc)
+        else:
+            free_derivative(t, c, u, d, p, dc)
+    return either
 
 
 @njit(cache=True, error_model="numpy")

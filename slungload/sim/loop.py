@@ -32,6 +32,7 @@ controller always sees the 8-DOF state ``[q, q_dot]`` of the taut cable
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Callable
 
@@ -350,6 +351,23 @@ def run_compiled(model: int, y0: np.ndarray, p: np.ndarray, dt: float, n_steps: 
     return j, EVENT_NONE, k_last
 
 
+@functools.cache
+def _python_period(model: int) -> Callable:
+    """:func:`finish_period` compiled for one model, its code a constant: a flight with a
+    controller in Python compiles its own model's kernel only (cached, per model)."""
+
+    @njit(cache=True, error_model="numpy")
+    def period(k: int, k0: int, n_steps: int, every: int, dt: float, nsub: int,
+               y: np.ndarray, c: np.ndarray, Uc: np.ndarray, d: tuple, p: np.ndarray,
+               Ua: np.ndarray, work: tuple, lim_theta: float, lim_alpha: float, cable: int,
+               e: float, wref: np.ndarray, wset: np.ndarray, hyb: tuple, j: int,
+               outs: tuple) -> tuple:
+        return finish_period(model, k, k0, n_steps, every, dt, nsub, y, c, Uc, d, p, Ua,
+                             work, lim_theta, lim_alpha, cable, e, wref, wset, hyb, j, outs)
+
+    return period
+
+
 def run_python(command: Callable[[int, float, np.ndarray], np.ndarray], model: int,
                y0: np.ndarray, p: np.ndarray, dt: float, n_steps: int, k_first: int,
                k_last: int, nsub: int, d: np.ndarray, lim: float, cable: int, e: float,
@@ -382,6 +400,7 @@ def run_python(command: Callable[[int, float, np.ndarray], np.ndarray], model: i
     y = c[:n]
     work = scratch[1:7]
     Ua = scratch[8]
+    period = _python_period(model)
     j = 0
     if k_first == 0:
         c[:n] = y0
@@ -394,9 +413,9 @@ def run_python(command: Callable[[int, float, np.ndarray], np.ndarray], model: i
         Uc = np.ascontiguousarray(command(k, k * dt, yc), dtype=float)
         if not np.all(np.isfinite(Uc)):
             return j, EV_NONFINITE, k
-        ev, j, k_ev = finish_period(model, k, k_first, n_steps, every, dt, nsub, y, c, Uc,
-                                    row_at(d, k - k_first), p, Ua, work, lim, lim, cable, e,
-                                    wref, wset, hyb, j, outs)
+        ev, j, k_ev = period(k, k_first, n_steps, every, dt, nsub, y, c, Uc,
+                             row_at(d, k - k_first), p, Ua, work, lim, lim, cable, e, wref,
+                             wset, hyb, j, outs)
         if ev != EVENT_NONE:
             return j, ev, k_ev
     return j, EVENT_NONE, k_last
