@@ -83,14 +83,14 @@ _USER = textwrap.dedent("""
     import json, os, sys
     import numba, numpy as np
     from numba.core import config
-    config.BOUNDSCHECK = 1          # set in Python after numba's import: must stay
-    config.DISABLE_JIT = 0
+    config.FULL_TRACEBACKS = 1      # set in Python after numba's import: must stay
+    config.COLOR_SCHEME = "light_bg"
     before_env = dict(os.environ)
-    names = ["THREADING_LAYER", "BOUNDSCHECK", "CACHE_DIR", "CPU_NAME", "CPU_FEATURES",
-             "DEBUG_CACHE", "OPT", "DISABLE_JIT", "CACHE_LOCATOR_CLASSES"]
-    before = {n: getattr(config, n) for n in names}
+    names = ["THREADING_LAYER", "FULL_TRACEBACKS", "COLOR_SCHEME", "CACHE_DIR", "CPU_NAME",
+             "CPU_FEATURES", "BOUNDSCHECK", "OPT", "DISABLE_JIT", "CACHE_LOCATOR_CLASSES"]
+    before = {n: getattr(config, n, None) for n in names}
     import slungload as sl
-    after_import = {n: getattr(config, n) for n in names}
+    after_import = {n: getattr(config, n, None) for n in names}
     res = sl.run_scenario("hover", duration=0.2)
     df = sl.sweep.run({"sweep": {"scenario": "hover"},
                        "factors": {"duration": {"values": [0.1, 0.2]}}}, workers=1)
@@ -100,7 +100,7 @@ _USER = textwrap.dedent("""
         return 2.0 * x
 
     users_own(1.5)
-    after = {n: getattr(config, n) for n in names}
+    after = {n: getattr(config, n, None) for n in names}
     print(json.dumps({"before": before, "after_import": after_import, "after": after,
                       "env_same": dict(os.environ) == before_env,
                       "users_cache": users_own.stats.cache_path,
@@ -114,14 +114,18 @@ def test_nothing_in_the_users_process_changes(tmp_path):
     users_cache = tmp_path / "users-numba-cache"
     env = {k: v for k, v in os.environ.items()
            if not k.startswith("NUMBA_") and k != "SLUNGLOAD_VECTOR_WIDTH"}
-    env.update(NUMBA_THREADING_LAYER="workqueue", NUMBA_CACHE_DIR=str(users_cache),
-               NUMBA_OPT="2")
+    # (settings that leave the machine code as it is: what compiles here is cached for all)
+    env.update(NUMBA_THREADING_LAYER="workqueue", NUMBA_CACHE_DIR=str(users_cache))
+    from slungload import _jit
+
+    env["SLUNGLOAD_CACHE_DIR"] = str(_jit.cache_folder().parent)  # the package's, warm
     out = subprocess.run([sys.executable, str(script)], env=env, capture_output=True,
                          text=True, check=True, cwd=tmp_path)
     got = json.loads(out.stdout.strip().splitlines()[-1])
     assert got["flew"] and got["rows"] == 2
     assert got["before"]["THREADING_LAYER"] == "workqueue"
-    assert got["before"]["BOUNDSCHECK"] == 1 and got["before"]["OPT"] == 2
+    assert got["before"]["FULL_TRACEBACKS"] == 1
+    assert got["before"]["COLOR_SCHEME"] == "light_bg"
     assert got["after_import"] == got["before"]
     assert got["after"] == got["before"]
     assert got["env_same"]
