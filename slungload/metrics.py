@@ -12,14 +12,13 @@ come:
 
 - the RMS values are ``sqrt(S / N)`` of the sums of squares ``S`` over the ``N`` samples;
   each sum is compensated (Neumaier's variant of Kahan's summation), so it is the exact
-  sum to about one rounding whatever the run's length (numpy's pairwise sum, used until
-  this module was compiled, errs by up to about ``log2(N)`` roundings: the RMS values moved
-  in the last bits, by at most 3e-16 relative over a study of 1000 squares);
+  sum to about one rounding whatever the run's length (numpy's pairwise sum errs by up to
+  about ``log2(N)`` roundings);
 - the extremes keep a NaN, as numpy's ``max`` does; a NaN or an infinity is reported as
   None (JSON has neither). The swing and tilt are this module's (below), not numpy's
-  ``arccos`` of numpy's ``cos``: their extremes moved by up to 7e-15 relative when it was
-  compiled (an arccosine near zero magnifies an ulp of its argument), and need not equal
-  the largest of :attr:`~slungload.SimResult.swing_deg` bit for bit;
+  ``arccos`` of numpy's ``cos``: their extremes may differ from the largest of
+  :attr:`~slungload.SimResult.swing_deg` in the last bits (an arccosine near zero
+  magnifies an ulp of its argument);
 - the times after a last crossing (``reach_time_s``, ``swing_settle_time_s``) are the
   instant of the sample that follows the last one where the condition held.
 

@@ -3,7 +3,7 @@
 The paper's Table 2 gives masses, arm length, cable length, inertia, the rotor coefficients
 C_T and C_Q and the friction factors. It is silent on the air density and the propeller
 radius, which eq. 1 needs; the values chosen here (and why) are documented on
-:meth:`Params.sadr2014` and in the README.
+:meth:`Params.sadr2014` and in ``docs/paper.md``.
 """
 
 from __future__ import annotations

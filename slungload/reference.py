@@ -1,5 +1,5 @@
-"""Kept for compatibility: :class:`Reference` and :class:`Trajectory` now live in
-:mod:`slungload.trajectories.base`.
+"""A re-export, for imports that name this module: :class:`Reference` and
+:class:`Trajectory` live in :mod:`slungload.trajectories.base`.
 
 ``from slungload.reference import Reference, Trajectory, REF_WIDTH`` keeps working; new
 code imports them from :mod:`slungload.trajectories`.

@@ -162,7 +162,7 @@ def test_hover_and_takeoff_closed_loop(scenario, controller):
 
 
 def test_paper_mba_gains_fly_badly():
-    """Evidence for the README: Table 1's MBA gains lose the load on the circle."""
+    """Evidence for docs/paper.md: Table 1's MBA gains lose the load on the circle."""
     res = run_scenario("circle", controller="mba", gains="paper")
     tuned = run_scenario("circle", controller="mba")
     assert (not res.completed) or res.metrics()["max_swing_deg"] > 5 * tuned.metrics()[

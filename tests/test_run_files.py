@@ -35,7 +35,7 @@ from slungload.run_files import RunFiles, read_run, write_trajectory
 from slungload.scenario import load_scenario, run_scenario
 
 RATE = 1000.0  # Hz, the built-in scenarios' control rate
-RADIUS, OMEGA = 2.0, 0.2  # m, rad/s: the circle scenario (README, choice 11)
+RADIUS, OMEGA = 2.0, 0.2  # m, rad/s: the circle scenario (docs/paper.md, choice 11)
 #: The columns before this change, in their order: outside checks read them by position.
 ORIGINAL = ("t", "x", "y", "z", "phi", "theta", "psi", "alpha", "beta", "x_dot", "y_dot",
             "z_dot", "phi_dot", "theta_dot", "psi_dot", "alpha_dot", "beta_dot", "x_ref",

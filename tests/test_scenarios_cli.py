@@ -378,7 +378,7 @@ duration = 2.0
 
 [controller]
 kind = "pid"
-gains = "paper"  # Table 1's PID gains go slack at 0.73 s on this path (README)
+gains = "paper"  # Table 1's PID gains go slack at 0.73 s on this path (docs/paper.md)
 
 [cable]
 model = "taut"  # the paper's cable: a slack one ends the run

@@ -2,11 +2,11 @@
 
 The report (``slungload/report/interactive.py``) draws with plotly.js's ``gl3d`` partial
 bundle (the core, the 2D ``scatter`` trace and the 3D traces, ``scatter3d`` among them):
-1.75 MB against the full bundle's 4.8 MB, and in headless Chromium it parses in 0.85 s
-against 1.75 s, which takes the square's page from 3.1 s to open to 2.3 s
-(``benchmarks/bench_report.py``). It ships in ``slungload/report/assets/`` with its
-licence (MIT) and a record of where it came from (``plotly-gl3d.json``: the npm package,
-its version, the registry's sha512 of the tarball and the file's sha256).
+about a third of the full bundle's size, so that a page is smaller and opens sooner
+(``docs/performance.md``, measured by ``benchmarks/bench_report.py``). It ships in
+``slungload/report/assets/`` with its licence (MIT) and a record of where it came from
+(``plotly-gl3d.json``: the npm package, its version, the registry's sha512 of the tarball
+and the file's sha256).
 
 Usage (from the repository root)::
 

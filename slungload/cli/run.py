@@ -55,9 +55,8 @@ _MAX_NAME = 120
 #: its metrics bit for bit those of ``run_scenario(...).metrics()``; a longer run is flown
 #: window after window of :data:`WINDOW` periods in flat memory, its metrics gathered
 #: window by window (:mod:`slungload.metrics`: the same bit for bit).
-#: Measured peak resident memory of ``run circle --duration 5000`` on a 2-core Xeon:
-#: 209 MB with windows of 5,000 periods, 221 MB with 20,000, 287 MB with 100,000; a short
-#: run alone takes about 180 MB (numpy, numba and the compiled loop).
+#: A window of 20,000 periods keeps a long run's peak memory close to that of a short run,
+#: whose own is mostly numpy, numba and the compiled loop (``docs/performance.md``).
 WHOLE = 60_000
 #: Control periods per window of a longer run (20 s at 1 kHz).
 WINDOW = 20_000

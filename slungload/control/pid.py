@@ -153,7 +153,7 @@ class PIDGains(Gains):
     TRIPLES = ("kp_pos", "ki_pos", "kd_pos", "kp_att", "ki_att", "kd_att")
     PRESETS = {
         "tuned": {},
-        # Table 1's PID gains; they fly only as a torque PID (README, choice 10)
+        # Table 1's PID gains; they fly only as a torque PID (docs/paper.md, choice 10)
         "paper": dict(kp_pos=(50.0, 50.0, 40.0), ki_pos=(8.0, 8.0, 20.0),
                       kd_pos=(8.0, 8.0, 14.0), kp_att=80.0, ki_att=10.0,
                       kd_att=(8.0, 8.0, 6.0), torque_scaled=False),

@@ -37,13 +37,11 @@ window after window (:class:`DrydenStream`) and get the same realisation as when
 sampled whole.
 
 A flight calls no BLAS: OpenBLAS starts its threads for a call and leaves them spinning
-for a while after it, on another core. Measured on a 2-core machine, with the
-discretisation computed in every flight, a pool of two processes flew windy circles 0.88
-to 0.99 times as fast as one process (1.71 to 1.96 times with OpenBLAS held to one
-thread). So each component's sampled filter is kept for the next turbulence with the same
+for a while after it, on another core, where they take the time of the other processes of
+a pool. So each component's sampled filter is kept for the next turbulence with the same
 parameters (:func:`_sampled_filter`), the increments are summed in the compiled recursion
-and the heading is turned column by column, not by numpy's matrix product (that change
-alone measured no faster; it leaves no BLAS call in a flight).
+and the heading is turned column by column, not by numpy's matrix product, which would
+call BLAS.
 """
 
 from __future__ import annotations
@@ -166,9 +164,8 @@ def _sampled_filter(sigma: float, scale_length: float, airspeed: float, longitud
     and C; read-only, and kept for the next turbulence with the same parameters.
 
     A run does not call scipy's linear algebra for a turbulence it has met before: beside
-    its own cost, each call wakes OpenBLAS's threads, which then spin on the other core
-    for a while (measured: the same windy circle 81.5 ms with a call per flight, 62.7 ms
-    without; a pool of two processes 0.99 and 1.79 times as fast as one).
+    its own cost, each call wakes OpenBLAS's threads, which then spin on another core for
+    a while and slow the other processes of a pool (``docs/performance.md``).
     """
     a, b, c = _filter(sigma, scale_length, airspeed, longitudinal)
     out = (*_discrete(a, b, dt), c)

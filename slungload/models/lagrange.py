@@ -119,10 +119,9 @@ def lagrange_derivative(t: float, y: np.ndarray, u: tuple, d: tuple,
     """State derivative ``[qd, qdd]`` of the Lagrange model, written into ``dy`` (the kernel).
 
     The calling convention of every model kernel (:mod:`slungload.models.base`). Compiled
-    once and called, not inlined into the simulator's loop: inlined at each of the loop's
-    call sites it took 42 s of the loop's first compile (208 s against 166), and a call
-    costs a run nothing measurable beside the linear solve (the Lagrange circle 228 ms
-    either way).
+    once and called, not inlined into the simulator's loop: inlining it at each of the
+    loop's call sites makes the loop's first compile much longer, while the call costs
+    little beside the model's linear solve.
 
     Parameters
     ----------

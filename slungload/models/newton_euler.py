@@ -206,8 +206,7 @@ def ne_accel(trig: tuple, rates: tuple, u: tuple, d: tuple, pp: tuple,
     place of fourteen on it. That chain sets what an RK4 step costs (its stages depend
     on each other). A product with a reciprocal is within about 1.5 ulp of the
     quotient, so the accelerations are the formulas' to the last bit or two; the
-    Lagrange model, derived apart, agrees with them as before
-    (``tests/test_newton_euler.py``).
+    Lagrange model, derived apart, agrees with them (``tests/test_newton_euler.py``).
     """
     m, mL, r, g, kl, kl2, cdl, Jx, Jy, Jz, kr = pp
     sf, cf, st, ct, sp, cp, sa, ca, sb, cb = trig

@@ -28,8 +28,8 @@ array's last entry, ``p[I_WINCH_FORCE]``: :class:`NewtonEulerWinchModel` and
 :class:`LagrangeWinchModel` carry that slot, which the simulator's winch servo
 (:mod:`slungload.models.winch_servo`) writes at every control instant and holds over the
 period, as the rotors' command is held. They return ``T_w`` as the cable's tension. They
-are compiled once and called, not inlined into the simulator's loop, so that the taut
-models' loop compiles no faster or slower for their being registered.
+are compiled once and called, not inlined into the simulator's loop, so that registering
+them adds nothing to the compile of the taut models' loop.
 """
 
 from __future__ import annotations

@@ -465,7 +465,7 @@ def insensitivity(shaper: Shaper, tol: float = 0.05, damping: float | None = Non
 
     if excess(1.0) > 0.0:
         return 0.0
-    from scipy.optimize import brentq  # here, not at import: scipy.optimize costs 0.25 s
+    from scipy.optimize import brentq  # here, not at import: scipy.optimize is slow to import
 
     step = 1e-3
     # Below 1: V(0) = 1 > tol, so an edge always exists in (0, 1).

@@ -181,7 +181,7 @@ def _ei_problem(x: np.ndarray, n: int, st: _EIStructure, v: float, zeta: float) 
 
 def _ei_step(x: np.ndarray, n: int, st: _EIStructure, v: float, zeta: float
              ) -> np.ndarray | None:
-    from scipy.optimize import root  # here, not at import: scipy.optimize costs 0.25 s
+    from scipy.optimize import root  # here, not at import: scipy.optimize is slow to import
 
     sol = root(_ei_equations, x, args=(n, st, v, zeta), method="hybr",
                options={"xtol": 1e-14, "maxfev": 200 * x.size})

@@ -1,7 +1,7 @@
-"""Input shapers: kept for compatibility; the code now lives in smaller modules.
+"""Input shapers: a re-export of the public names of the modules below, for imports that
+name ``slungload.shaping.shapers``.
 
-``slungload.shaping.shapers`` re-exports the public names it used to define, so existing
-imports keep working. New code should import from :mod:`slungload.shaping` or from:
+New code should import from :mod:`slungload.shaping` or from:
 
 - :mod:`slungload.shaping.base`: :class:`Shaper`, :class:`ShaperError`, :class:`OptionSpec`,
   :class:`ShaperKind`, :func:`residual_vibration`, :func:`sensitivity_curve`,
@@ -16,7 +16,7 @@ imports keep working. New code should import from :mod:`slungload.shaping` or fr
 from __future__ import annotations
 
 from slungload.shaping.base import (
-    G_STANDARD,  # noqa: F401 - public here before (m/s^2), kept outside __all__ as it was
+    G_STANDARD,  # noqa: F401 - importable from here (m/s^2), kept outside __all__
     OptionSpec,
     Shaper,
     ShaperError,

@@ -1,11 +1,11 @@
 """A trajectory that remembers its last samples, for runs that share one.
 
 The runs of a study fly the same scenario's trajectory again and again on the same grid
-of control instants: the square's 39,001 samples cost more to compute (about 7 ms) than a
-quarter of its flight. :class:`Remembered` wraps a trajectory, samples it as the wrapped
-one does and keeps its last samplings, keyed by their exact times, so that a run on a
-grid already sampled takes the samples as they are. A shaped reference samples its base
-at one shifted grid per impulse, each remembered too.
+of control instants, and computing the samples (39,001 for the square) is a large share
+of a run's time beside its compiled flight. :class:`Remembered` wraps a trajectory,
+samples it as the wrapped one does and keeps its last samplings, keyed by their exact
+times, so that a run on a grid already sampled takes the samples as they are. A shaped
+reference samples its base at one shifted grid per impulse, each remembered too.
 
 What it keeps is bounded twice: at most :data:`KEEP` samplings, and at most
 :data:`KEEP_BYTES` of them (the oldest go first); a sampling of fewer than
