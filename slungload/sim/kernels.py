@@ -38,8 +38,8 @@ def sin_reaches(x: float, lim: float) -> bool:
     """Whether ``|sin x| >= lim`` with the C library's sine: the test of every event and
     mode switch at a coordinate singularity.
 
-    The branch-free sine (:func:`slungload.trig.sincos`, about 4 ns against a call's 8)
-    answers for an angle whose sine is below ``lim (1 - SURE)`` (:data:`SURE`); only an
+    The branch-free sine (:func:`slungload.trig.sincos`, no call: cheaper than the C
+    library's) answers for an angle whose sine is below ``lim (1 - SURE)`` (:data:`SURE`); only an
     angle that near the limit, or beyond it, takes the C library's, so the answer is the
     C library's in every case.
 
@@ -191,9 +191,8 @@ def rk4_step(model: int, t: float, y: np.ndarray, u: tuple, d: tuple, p: np.ndar
 
     The first stage's derivative must be in ``work[0]`` already (the caller computes it,
     and checks the tension it returns): three kernel calls here, not four. Compiled once
-    and called, not inlined into the loops: its three inlined copies of every model's
-    kernel made the loop's first compile 166 s against 90 (numba's typing of the inlined
-    code, not LLVM, took the time).
+    per model and called, not inlined into the loops, which keeps the loop's compile short
+    (numba's typing of inlined code is most of a compile).
 
     Parameters
     ----------
@@ -217,7 +216,7 @@ def rk4_step(model: int, t: float, y: np.ndarray, u: tuple, d: tuple, p: np.ndar
     """
     k1, k2, k3, tmp = work[0], work[1], work[2], work[4]
     n = y.shape[0]
-    # the stages written out: a loop over them runs 10 % slower
+    # the stages written out (a loop over them is slower: docs/performance.md)
     rk4_stage(tmp, y, 0.5 * h, k1, n)
     model_derivative(model, t + 0.5 * h, tmp, u, d, p, k2)
     rk4_stage(tmp, y, 0.5 * h, k2, n)

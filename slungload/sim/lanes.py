@@ -80,10 +80,7 @@ LANES = 32
 _L = LANES
 #: Fewer runs than this are flown one after the other: the vector loops fly all
 #: :data:`LANES` lanes whatever the number in use, and below about half of them one run
-#: at a time is as fast (``benchmarks/bench_lanes.py``: the squares with the MBA, 16 lanes
-#: with no record 27.0 ms a run against 33 alone, metrics included; 12 lanes 33.6; with
-#: records and a controller flown lane after lane, 16 to 23 lanes were about 7 % slower
-#: than alone, and a study keeps none).
+#: at a time is as fast (``benchmarks/bench_lanes.py``; ``docs/performance.md``).
 MIN_LANES = 16
 
 # the buffer's rows: state, delivered command, three RK4 stages, the model's parameters,
@@ -658,7 +655,7 @@ def fly_lanes(flights: list[Flight], inputs: list[tuple] | None = None,
     pm = np.array([c.model_params for c in comps])
     # each run's own record (window_inputs made it): arrays of a few MB, which the
     # allocator recycles from run to run, where one block for the batch would be mapped
-    # afresh each time (about 3 ms of page faults per run); the unused lanes are given
+    # afresh each time (page faults for every run); the unused lanes are given
     # lane 0's, which they never write (and with no record, all are one of one sample)
     outs = ([inp[4] for inp in inputs] + [inputs[0][4]] * (_L - n) if record
             else [empty_record(1, N_STATE)] * _L)
