@@ -11,8 +11,9 @@ user's own TOML file works the same way. Sections and keys:
 ``[params]``
     Overrides of :meth:`slungload.Params.sadr2014` (any field, SI units).
 ``[initial]``
-    ``position`` (m, 3 numbers; default the trajectory's start), ``yaw`` (rad),
-    ``alpha``, ``beta`` (rad, cable angles): at rest.
+    ``position`` (m, 3 numbers; default the trajectory's start), ``yaw`` (rad; beyond a
+    full turn it is flown with an :class:`~slungload.validation.InputWarning`), ``alpha``,
+    ``beta`` (rad, cable angles): at rest.
 ``[trajectory]``
     ``kind`` (see :data:`slungload.trajectories.TRAJECTORIES`) and that kind's arguments.
 ``[controller]``
@@ -27,7 +28,8 @@ user's own TOML file works the same way. Sections and keys:
 ``[cable]`` (optional)
     ``model``: ``"hybrid"`` (default: a cable that would go slack does, the load flies
     free, and the cable jerks taut again) or ``"taut"`` (the run stops with the
-    ``slack_cable`` event); ``restitution`` of the jerk, in [0, 1] (default 0).
+    ``slack_cable`` event); ``restitution`` of the jerk, in [0, 1] (default 0). Refused
+    beside a ``[winch]``, whose cable never goes slack.
 ``[winch]`` (optional)
     A winch on the cable (:class:`slungload.Winch`; the plant becomes the 9-DOF model of
     the same name with ``_winch``): ``reference = [[t0, r0], [t1, r1], ...]`` (s, m;
@@ -36,9 +38,12 @@ user's own TOML file works the same way. Sections and keys:
     with ``force``).
 ``[environment]`` (optional)
     ``wind``: a table ``{ kind = "constant", velocity = [...] }`` or ``{ kind = "gust",
-    amplitude = [...], start = ..., length = ... }`` (m/s, s) or ``{ kind = "dryden",
-    intensity = "light", altitude = 10.0, seed = 0 }`` (turbulence), or several as
-    ``[[environment.wind]]`` (they add).
+    amplitude = [...], start = ..., length = ... }`` (m/s, three numbers each; s) or ``{
+    kind = "dryden", intensity = "light", altitude = 10.0, heading_deg = 0.0, seed = 0 }``
+    (turbulence; ``heading``, the old name of ``heading_deg``, works with a deprecation
+    message), or several as ``[[environment.wind]]`` (they add). A wind on a load with no
+    drag (``[load] drag_coefficient = 0``, the default) warns that it does not push it.
+
 ``[[disturbance]]`` (optional, any number)
     An impact: ``at`` (s), ``target`` (``"load"`` or ``"quadrotor"``), and ``impulse``
     (N s) or ``force`` (N) with ``duration`` (s).
@@ -54,6 +59,7 @@ from __future__ import annotations
 import inspect
 import math
 import tomllib
+import warnings
 from collections.abc import Iterable, Iterator
 from dataclasses import dataclass, field
 from importlib import resources
@@ -73,6 +79,7 @@ from slungload.models.state import ALPHA, BETA
 from slungload.models.winch_servo import Winch
 from slungload.params import ParamError, Params
 from slungload.results import SimResult
+from slungload.shaping.registry import KINDS as SHAPER_KINDS
 from slungload.sim import Flight, initial_state, prepare_flight
 from slungload.sim.hybrid import CABLE_MODELS
 from slungload.sim.lanes import LANES, MIN_LANES, fly_lanes, lane_key, lane_ready
@@ -240,6 +247,14 @@ def load_scenario(scenario: str | Path) -> Scenario:
     shaper = data.get("shaper")
     if shaper is not None:
         _shaper_check(sc_src=src, table=shaper, params=cparams)
+    if "winch" in data and data.get("cable"):
+        raise _err(src, f"[cable] {', '.join(data['cable'])} beside a [winch]: a winch's "
+                        "cable never goes slack (it pays out instead), so the cable model and "
+                        "its restitution do not apply; remove them from [cable]")
+    for label, value in (("[initial] yaw", data.get("initial", {}).get("yaw")),
+                         ("[trajectory] yaw", tspec.get("yaw")),
+                         ("[trajectory] start_angle", tspec.get("start_angle"))):
+        _plausible_angle(f"{src}: {label}", value)
     dt = 1.0 / meta.control_rate
     if meta.duration is not None and meta.duration < dt:
         raise _err(src, f"[scenario] duration = {meta.duration:g}: must be at least one "
@@ -258,6 +273,19 @@ def load_scenario(scenario: str | Path) -> Scenario:
         winch=_winch(src, data.get("winch")),
         controller_params=cparams,
     )
+
+
+#: Largest angle in radians that a scenario takes without a warning (rad): a full turn.
+ANGLE_WARN = 2.0 * math.pi
+
+
+def _plausible_angle(label: str, value: Any) -> None:
+    """Warn of an angle in radians beyond a full turn (likely meant in degrees)."""
+    if check.is_number(value) and abs(float(value)) > ANGLE_WARN:
+        warnings.warn(f"{label} = {float(value):g} rad: beyond a full turn (2 pi = 6.283 rad); "
+                      f"angles are in radians unless the name ends in _deg ({float(value):g} "
+                      f"deg is {math.radians(float(value)):.6g} rad)", check.InputWarning,
+                      stacklevel=3)
 
 
 def _winch(src: str, table: dict | None) -> Winch | None:
@@ -330,6 +358,14 @@ def _disturbances(src: str, data: dict) -> list[Disturbance]:
         spec = dict(w)
         kind = check.lookup(f"{src}: {label} kind", spec.pop("kind"), WIND_KINDS,
                             error=ScenarioError)
+        if "heading" in spec:
+            if "heading_deg" in spec:
+                raise _err(src, f"{label}: give heading_deg only (deg; heading is its "
+                                "deprecated name)")
+            warnings.warn(f"{src}: {label} heading is deprecated; write heading_deg (deg, the "
+                          "same value): an angle's name ends in _deg when it is in degrees",
+                          DeprecationWarning, stacklevel=2)
+            spec["heading_deg"] = spec.pop("heading")
         try:
             out.append(make_disturbance(kind, **spec))
         except ValueError as exc:
@@ -482,6 +518,12 @@ def _scenario_flight(scenario: str | Path | Scenario, controller: str | Controll
             f"initial alpha, beta = {x0[ALPHA]:g}, {x0[BETA]:g} rad: the swing arccos(cos alpha "
             f"cos beta) = {math.degrees(swing):.4g} deg must be < "
             f"{math.degrees(INITIAL_ANGLE_MAX):g} deg (the load below the quadrotor)")
+    if (sc.winch if winch is None else winch) is not None:
+        given = [n for n, v in (("cable", cable), ("restitution", restitution)) if v is not None]
+        if given:
+            raise ScenarioError(f"{', '.join(given)} with a winch: a winch's cable never goes "
+                                "slack (it pays out instead), so the cable model and its "
+                                "restitution do not apply")
     try:
         dist = sc.disturbances if disturbances is None else disturbances
         flight = prepare_flight(plant, ctrl, traj, dur, x0=x0, dt=sc.dt, substeps=sc.substeps,
@@ -782,9 +824,15 @@ def _shaped(sc: Scenario, p: Params, shaper: Any,
         table = sc.shaper or {}
         sh = _design(spec, p, table.get("damping", 0.0), table.get("frequency"))
     elif isinstance(spec, dict):
-        if "kind" not in spec or set(spec) - {"kind", "damping", "frequency"}:
-            raise ScenarioError(f"shaper = {check.show(spec)}: a shaper table has a 'kind' "
-                                "and optionally 'damping' and 'frequency' (rad/s)")
+        unknown = sorted(map(str, set(spec) - {"kind", "damping", "frequency"}))
+        if unknown:
+            raise ScenarioError(f"shaper = {check.show(spec)}: unknown key "
+                                f"{', '.join(map(repr, unknown))}; a shaper table has a "
+                                "'kind' and optionally 'damping' and 'frequency' (rad/s)")
+        if "kind" not in spec:
+            raise ScenarioError(f"shaper = {check.show(spec)}: missing 'kind' (none or a "
+                                f"shaper: {', '.join(SHAPER_KINDS)}); 'damping' and "
+                                "'frequency' (rad/s) are optional")
         sh = _design(spec["kind"], p, spec.get("damping", 0.0), spec.get("frequency"))
     else:
         raise ScenarioError(f"shaper = {check.show(spec)}: expected a shaper name, a table "

@@ -268,6 +268,10 @@ _WANTS = {
 }
 
 
+#: The pydantic errors of a range check, whose message may carry the range's reason.
+_RANGE_ERRORS = ("greater_than", "greater_than_equal", "less_than", "less_than_equal")
+
+
 def validate(data: dict, src: str) -> ScenarioFile:
     """Check a parsed TOML document against the schema.
 
@@ -317,7 +321,7 @@ def _message(errors: list[dict], data: dict) -> str:
     if kind == "float_type" and check.is_number(value) and not math.isfinite(
             _safe_float(value)):
         want = "a number that fits a float (|x| < 1.8e308)"
-    elif kind in ("greater_than", "greater_than_equal", "less_than", "less_than_equal"):
+    elif kind in _RANGE_ERRORS:
         want = _bounds(path, unit)
         unit = ""
     elif kind in ("too_short", "too_long"):
@@ -336,7 +340,7 @@ def _message(errors: list[dict], data: dict) -> str:
         want = " or ".join(wants)
     if len(path) == 1:
         return f"[{path[0]}] must be {want}"
-    why = _extra(path).get("why")
+    why = _extra(path).get("why") if kind in _RANGE_ERRORS else None  # the range's reason
     if isinstance(why, dict):  # a reason for each side of the range
         why = why["low"] if kind.startswith("greater") else why["high"]
     return (f"{label} = {_toml(value)}: must be {want}{f' ({unit})' if unit else ''}"

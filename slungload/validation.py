@@ -38,7 +38,14 @@ __all__ = [
     "load_classes",
     "MissingExtra",
     "require",
+    "InputWarning",
 ]
+
+
+class InputWarning(UserWarning):
+    """Input that is accepted but is likely not what was meant (an angle in radians
+    beyond a full turn, a wind on a load with no drag); the message names the field.
+    ``slungload`` prints it as one line, ``slungload: warning: ...``."""
 
 
 def show(value: Any, limit: int = 80) -> str:

@@ -714,3 +714,51 @@ def run_forked(fn: Callable[[], Any], timeout: float, cwd: str | None = None,
     out = pickle.loads(data)
     out.seconds = seconds
     return out
+
+
+# ----------------------------------------------------------------------------- known traps
+#: The scenario the traps are appended to: a hover, no [initial].
+TRAP_BASE = """\
+[scenario]
+name = "trap"
+[trajectory]
+kind = "hover"
+position = [0.0, 0.0, 2.0]
+[controller]
+kind = "mba"
+"""
+
+#: Input that was once accepted and did nothing, or something else than meant: (why,
+#: TOML appended to :data:`TRAP_BASE`, expectation, the warning stderr must carry for an
+#: accepted case or None).
+TRAPS = (
+    ("a wind on a load with no drag", '[environment]\nwind = { kind = "constant", '
+     'velocity = [5.0, 0.0, 0.0] }\n', ACCEPT, "[load] drag_coefficient"),
+    ("a wind on a load with drag", '[load]\ndrag_coefficient = 0.47\ndiameter = 0.2\n'
+     '[environment]\nwind = { kind = "constant", velocity = [5.0, 0.0, 0.0] }\n', ACCEPT,
+     None),
+    ("a hybrid cable beside a winch", '[cable]\nmodel = "hybrid"\n[winch]\nreference = '
+     '[[0.0, 1.0], [1.0, 1.2]]\n', REFUSE, None),
+    ("a restitution beside a winch", '[cable]\nrestitution = 0.5\n[winch]\nreference = '
+     '[[0.0, 1.0]]\n', REFUSE, None),
+    ("yaw = 90 meant in degrees", "[initial]\nyaw = 90\n", ACCEPT, "[initial] yaw = 90 rad"),
+    ("a gust's amplitude as one number", '[environment]\nwind = { kind = "gust", '
+     'amplitude = 4.0 }\n', REFUSE, None),
+    ("a misspelt wind key", '[environment]\nwind = { kind = "constant", sped = 3.0 }\n',
+     REFUSE, None),
+    ("a yaw in a wind", '[environment]\nwind = { kind = "dryden", yaw = 1.0 }\n', REFUSE,
+     None),
+    ("the deprecated heading", '[environment]\nwind = { kind = "dryden", heading = 30.0 }\n'
+     '[load]\ndrag_coefficient = 0.47\n', ACCEPT, "heading is deprecated"),
+    ("heading_deg", '[environment]\nwind = { kind = "dryden", heading_deg = 30.0 }\n'
+     '[load]\ndrag_coefficient = 0.47\n', ACCEPT, None),
+    ("a negative impulse time", '[[disturbance]]\nat = -1.0\nimpulse = [0.1, 0.0, 0.0]\n',
+     REFUSE, None),
+)
+
+#: Command lines of the same kind: (why, argv, expectation).
+CLI_TRAPS = (
+    ("an empty --plot", ["shaper", "zvd", "--frequency", "3", "--plot", ""], REFUSE),
+    ("an unknown --case", ["verify", "--case", "kik"], REFUSE),
+    ("a blank --model", ["run", "hover", "--model", " ", "--duration", "0.05"], REFUSE),
+)

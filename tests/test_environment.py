@@ -135,7 +135,7 @@ def test_a_steady_wind_carries_a_drifting_vehicle_along():
 
 @pytest.mark.parametrize(("kind", "kwargs", "match"), [
     ("gust", {"amplitude": [1, 0, 0], "length": -1.0}, r"^length = -1.0: must be > 0"),
-    ("gust", {"amplitude": [1, 0]}, r"^amplitude: expected shape \(3,\)"),
+    ("gust", {"amplitude": [1, 0]}, r"^amplitude = \[1, 0\]: must be three numbers"),
     ("impulse", {"impulse": [1, 0, 0], "target": "wing"}, r"^target = 'wing': allowed"),
     ("whirlwind", {}, r"^kind = 'whirlwind': allowed are constant, gust, dryden, impulse, force"),
     ("constant", {"speed": 3.0}, r"^constant: .*speed"),

@@ -64,7 +64,10 @@ from fuzz_strategies import (  # tests/ is on sys.path under pytest
     ANY,
     BUILTIN_NAMES,
     BUILTIN_TEXT,
+    CLI_TRAPS,
     REFUSE,
+    TRAP_BASE,
+    TRAPS,
     Case,
     combine,
     corrupted_scenario,
@@ -414,6 +417,35 @@ def test_scenario_mutations(sandbox_root, case, duration):
     """Built-in scenarios with one field changed: wrong types, NaN, magnitudes, names."""
     with Sandbox(sandbox_root) as box:
         _scenario_case(case, duration, box)
+
+
+@pytest.mark.parametrize(("why", "extra", "expect", "warning"), TRAPS,
+                         ids=[t[0] for t in TRAPS])
+def test_scenario_traps(sandbox_root, why, extra, expect, warning):
+    """Known traps: refused in one line, or flown with the one-line warning they need."""
+    with Sandbox(sandbox_root) as box:
+        (box.path / "scenario.toml").write_text(TRAP_BASE + extra)
+        argv = ["run", "scenario.toml", "--out", "out", "--duration", "0.05"]
+        res = run_cli(argv, box, f"{show_argv(argv)}   # {why}\n{extra}")
+        check_run(res, expect, "out")
+        warned = [x for x in res.stderr.splitlines() if x.startswith("slungload: warning: ")]
+        if warning is not None and not any(warning in x for x in warned):
+            fail("no-warning", f"expected a warning with {warning!r}; stderr "
+                               f"{short(res.stderr, 400)!r}", res.case)
+
+
+@pytest.mark.parametrize(("why", "argv", "expect"), CLI_TRAPS, ids=[t[0] for t in CLI_TRAPS])
+def test_cli_traps(sandbox_root, why, argv, expect):
+    with Sandbox(sandbox_root) as box:
+        check_common(run_cli(argv, box, f"{show_argv(argv)}   # {why}"), expect)
+
+
+def test_run_into_a_run_folder_needs_force(sandbox_root):
+    """--out names a folder that holds a run: refused, the run left untouched."""
+    with Sandbox(sandbox_root) as box:
+        argv = ["run", "hover", "--duration", "0.05", "--out", "out"]
+        check_run(run_cli(argv, box), ACCEPT, "out")
+        check_common(run_cli(argv, box), REFUSE)
 
 
 @fuzz_settings(1.5)

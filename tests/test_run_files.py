@@ -289,15 +289,21 @@ def test_a_folder_given_by_out_is_replaced_whole(
     base = ["run", "hover", "--duration", "0.5", "--out", str(out)]
     rc, _, err = cli(base, capsys)
     assert rc == 0, err
-    # a second run into the folder it names replaces the first: the new flight's files only
-    rc, _, err = cli(["run", "hover", "--duration", "0.3", "--out", str(out)], capsys)
+    # a second run into the folder it names is refused without --force, nothing touched
+    before = _snapshot(tmp_path)
+    rc, stdout, err = cli(["run", "hover", "--duration", "0.3", "--out", str(out)], capsys)
+    assert_one_error_line(rc, stdout, err, "--out", "already holds a run", "--force")
+    assert _snapshot(tmp_path) == before
+    # with --force it replaces the first: the new flight's files only
+    rc, _, err = cli(["run", "hover", "--duration", "0.3", "--out", str(out), "--force"],
+                     capsys)
     assert rc == 0, err
     assert read_run(out).columns["t"][-1] == pytest.approx(0.3)
     assert sorted(p.name for p in out.iterdir()) == ["columns.json", "metrics.json",
                                                      "trajectory.csv"]
     # another format: the stale CSV is gone once the new files are in place
     rc, _, err = cli(["run", "hover", "--duration", "0.2", "--format", "npz",
-                      "--out", str(out)], capsys)
+                      "--out", str(out), "--force"], capsys)
     assert rc == 0, err
     assert sorted(p.name for p in out.iterdir()) == ["columns.json", "metrics.json",
                                                      "trajectory.npz"]
@@ -306,7 +312,8 @@ def test_a_folder_given_by_out_is_replaced_whole(
     # bad input leaves the run there byte for byte
     before = _snapshot(tmp_path)
     rc, stdout, err = cli(["run", "hover", "--duration", "0.3", "--sample-rate", "300",
-                           "--out", str(out)], capsys)
+                           "--out", str(out), "--force"], capsys)
+
     assert_one_error_line(rc, stdout, err, "--sample-rate")
     assert _snapshot(tmp_path) == before
     # a folder holding other files keeps them

@@ -507,7 +507,8 @@ def test_cli_plot_failure_leaves_nothing(tmp_path, monkeypatch, capsys):
     # an existing file is left as it was
     target.write_bytes(b"old")
     with pytest.raises(RuntimeError):
-        main(["shaper", "zvd", "--frequency", "3", "--plot", str(target)])
+        main(["shaper", "zvd", "--frequency", "3", "--plot", str(target), "--force"])
+
     assert target.read_bytes() == b"old" and len(list(tmp_path.iterdir())) == 1
 
 

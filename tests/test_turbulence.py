@@ -85,7 +85,7 @@ def test_the_heading_turns_the_components():
     """u along the heading: at 90 deg it blows along y, and the variances follow."""
     t = np.arange(200_000) * 0.05
     rows = Dryden(sigma=[1.0, 0.0, 0.0], scale_length=LENGTH, airspeed=SPEED,
-                  heading=90.0).sample(t)
+                  heading_deg=90.0).sample(t)
     wind = rows[:, D_WIND:D_WIND + 3]
     assert np.abs(wind[:, 0]).max() < 1e-12
     assert np.all(wind[:, 2] == 0.0)

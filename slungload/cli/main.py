@@ -14,13 +14,16 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import re
 import signal
 import sys
 import threading
+import warnings
+from typing import Any
 
-from slungload.validation import MissingExtra
+from slungload.validation import InputWarning, MissingExtra
 
-__all__ = ["main", "build_parser", "UsageError", "COMMANDS"]
+__all__ = ["main", "build_parser", "UsageError", "COMMANDS", "flush_warnings"]
 
 #: Subcommand modules, in the order ``--help`` lists them.
 COMMANDS = (
@@ -44,9 +47,24 @@ class UsageError(ValueError):
     """Bad input on the command line; the message is printed as one line."""
 
 
+#: argparse's message for a value outside an option's choices.
+_INVALID_CHOICE = re.compile(r"^argument (?P<name>\S+?)(?:/\S+)?: invalid choice: "
+                             r"(?P<value>.*) \(choose from (?P<choices>.*)\)$")
+
+
+def _as_project_message(message: str) -> str:
+    """argparse's "argument --case: invalid choice: 'kik' (choose from 'hover', ...)" in
+    the project's form, "--case = 'kik': allowed are hover, ..."; others unchanged."""
+    m = _INVALID_CHOICE.match(message)
+    if m is None:
+        return message
+    choices = ", ".join(c.strip().strip("'") for c in m["choices"].split(","))
+    return f"{m['name']} = {m['value']}: allowed are {choices}"
+
+
 class _Parser(argparse.ArgumentParser):
     def error(self, message: str) -> None:  # one line, exit 2
-        self.exit(EXIT_BAD_INPUT, f"{self.prog}: error: {message}\n")
+        self.exit(EXIT_BAD_INPUT, f"{self.prog}: error: {_as_project_message(message)}\n")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -89,21 +107,56 @@ def main(argv: list[str] | None = None) -> int:
     previous = None
     if threading.current_thread() is threading.main_thread():
         previous = signal.signal(signal.SIGTERM, _terminated)  # unwind, as Ctrl-C does
-    try:
-        return int(args.func(args) or 0)
-    except Terminated:
-        return 128 + signal.SIGTERM
-    except (ValueError, OSError, MissingExtra) as exc:
-        msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
-        if len(msg) > MAX_MESSAGE:  # a safety net: the checks cut what they echo already
-            msg = msg[:MAX_MESSAGE - 3] + "..."
-        print(f"slungload: error: {msg}", file=sys.stderr)
-        return EXIT_BAD_INPUT
-    except KeyboardInterrupt:
-        return 130
-    finally:
-        if previous is not None:
-            signal.signal(signal.SIGTERM, previous)
+    with warnings.catch_warnings():
+        shown = warnings.showwarning
+        warnings.filterwarnings("default", category=DeprecationWarning,
+                                module=r"slungload(\.|$)")
+
+        def held(message: Warning | str, category: type[Warning], *rest: Any,
+                 **kw: Any) -> None:
+            if issubclass(category, InputWarning | DeprecationWarning):
+                _PENDING.append(" ".join(str(message).split()))
+            else:
+                shown(message, category, *rest, **kw)
+
+        warnings.showwarning = held
+        _PENDING.clear()
+        try:
+            status = int(args.func(args) or 0)
+            flush_warnings()
+            return status
+        except Terminated:
+            return 128 + signal.SIGTERM
+        except (ValueError, OSError, MissingExtra) as exc:
+            msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+            if len(msg) > MAX_MESSAGE:  # a safety net: the checks cut what they echo already
+                msg = msg[:MAX_MESSAGE - 3] + "..."
+            _PENDING.clear()  # refused: the one line says why
+            print(f"slungload: error: {msg}", file=sys.stderr)
+            return EXIT_BAD_INPUT
+        except KeyboardInterrupt:
+            return 130
+        finally:
+            _PENDING.clear()
+            if previous is not None:
+                signal.signal(signal.SIGTERM, previous)
+
+
+#: The warnings of the command under way, not printed yet (:func:`flush_warnings`).
+_PENDING: list[str] = []
+
+
+def flush_warnings() -> None:
+    """Print the warnings held so far, one line each (``slungload: warning: ...``).
+
+    A command's warnings (:class:`~slungload.validation.InputWarning`, a deprecated name)
+    are held until its input has been accepted, so that bad input still gets one line:
+    ``run`` prints them before the flight, every command at its end.
+    """
+    for line in _PENDING:
+        print(f"slungload: warning: {line}", file=sys.stderr)
+    _PENDING.clear()
+
 
 
 class Terminated(SystemExit):

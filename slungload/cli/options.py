@@ -66,15 +66,17 @@ def as_option(option: str, field: str) -> Iterator[None]:
         raise UsageError(f"{option} = " + msg[len(field) + 3:]) from None
 
 
-def refuse_to_replace(out: Path, force: bool) -> None:
+def refuse_to_replace(out: Path, force: bool, option: str = "--out") -> None:
     """Refuse an output file that exists, unless ``--force`` says to replace it.
 
     Parameters
     ----------
     out : Path
-        The file ``--out`` names.
+        The file ``option`` names.
     force : bool
         ``--force`` was given.
+    option : str
+        The option that names it, for the message.
 
     Raises
     ------
@@ -82,4 +84,5 @@ def refuse_to_replace(out: Path, force: bool) -> None:
         If ``out`` exists and ``force`` is false.
     """
     if out.exists() and not force:
-        raise UsageError(f"--out {out}: exists; --force replaces it")
+        raise UsageError(f"{option} {out}: exists; --force replaces it")
+

@@ -14,6 +14,7 @@ from pathlib import Path
 
 from slungload import validation as check
 from slungload._compile_cache import compiled_before
+from slungload.cli.main import flush_warnings
 from slungload.cli.options import as_option, loose
 from slungload.cli.progress import FlightProgress
 from slungload.control.registry import controller_class
@@ -91,8 +92,9 @@ def register(sub: argparse._SubParsersAction) -> None:
             "after its option's name, a name after a hyphen; joined by '_', any "
             "character but letters, digits and ._-+ made '-': out/square_mba_zvd, "
             "out/circle_pid_cable-length1.2_duration20, "
-            "out/square_mba_model-lagrange. The default folder is never overwritten "
-            "without --force (a folder given by --out is: all files or none). Built-in "
+            "out/square_mba_model-lagrange. A folder that holds a run (the default one "
+            "or --out DIR) is never overwritten without --force (with it: all files or "
+            "none). Built-in "
             "scenarios: "
             + ", ".join(builtin_scenarios())
             + ". Exit status: 0 on success, 1 if the flight stopped on an event (a slack "
@@ -147,10 +149,10 @@ def register(sub: argparse._SubParsersAction) -> None:
                         "stderr for a flight flown in windows once it has taken 2 s: a bar "
                         "on a terminal, a line every 10 s otherwise)")
     p.add_argument("--force", action="store_true",
-                   help="replace the run that the default folder out/NAME already holds "
-                        "(its trajectory file of any format, columns.json, metrics.json); "
-                        "without it such a folder is refused before the flight. A folder "
-                        "given by --out is replaced anyway, as before")
+                   help="replace the run that the folder (out/NAME or --out DIR) already "
+                        "holds (its trajectory file of any format, columns.json, "
+                        "metrics.json); without it such a folder is refused before the "
+                        "flight, as every command refuses to replace its output")
     p.set_defaults(func=run)
 
 
@@ -188,14 +190,16 @@ def run(args: argparse.Namespace) -> int:
     every = sample_every(1.0 / sc.dt, args.sample_rate)
     fmt = require_format(args.format)  # pyarrow for parquet, before the flight
     out = Path(args.out) if args.out is not None else default_out(sc, args, gains)
-    # nothing is written on bad input; a folder named by --out is the user's to overwrite
-    _check_out(out, sc, args.duration, every, fmt, args.force or args.out is not None,
-               model=args.model)
+    # nothing is written on bad input; a folder that holds a run is replaced with --force
+    _check_out(out, sc, args.duration, every, fmt, args.force, model=args.model,
+               named=args.out is not None)
+
     flight, info = scenario_flight(
         sc, controller=args.controller, shaper=args.shaper, params=params,
         controller_params=cparams, gains=gains, duration=args.duration, model=args.model,
         shaper_tuning=args.shaper_tuning or "pendulum", cable=args.cable,
         restitution=args.restitution)
+    flush_warnings()  # the input is accepted: what it may not mean, before the flight
     if not args.quiet and not compiled_before():
         print("slungload: compiling the simulator for this version of the code (once; a "
               "few minutes on a small machine), then flying", file=sys.stderr, flush=True)
@@ -363,10 +367,11 @@ def _safe(text: str) -> str:
 
 
 def _check_out(out: Path, sc: Scenario, duration: float | None, every: int = 1,
-               fmt: str = "csv", force: bool = False, model: str | None = None) -> None:
-    """Refuse an output folder that cannot take the files, holds a run (unless ``force``:
-    ``--force``, or a folder given by ``--out``), or whose disk cannot hold the trajectory
-    file."""
+               fmt: str = "csv", force: bool = False, model: str | None = None,
+               named: bool = False) -> None:
+    """Refuse an output folder that cannot take the files, holds a run (unless ``force``,
+    ``--force``; ``named``: the folder was given by ``--out``, for the message), or whose
+    disk cannot hold the trajectory file."""
     shown = check.show(str(out), 240)
     base = next(p for p in (out, *out.parents) if os.path.lexists(p))
     if base != out and not base.is_dir():
@@ -375,8 +380,12 @@ def _check_out(out: Path, sc: Scenario, duration: float | None, every: int = 1,
     check_folder(out, RUN_FILES)
     held = held_run_files(out) if not force else []
     if held:
+        if named:
+            raise ScenarioError(f"--out {shown}: already holds a run ({', '.join(held)}); "
+                                "give --force to replace it")
         raise ScenarioError(f"the default folder {shown} already holds a run "
                             f"({', '.join(held)}); give --force to overwrite it, or --out DIR")
+
     dur = duration if duration is not None else sc.duration
     if dur is None:
         dur = sc.trajectory.duration

@@ -11,9 +11,11 @@ from __future__ import annotations
 
 import argparse
 import json
+from pathlib import Path
 
 from slungload import validation as check
-from slungload.cli.options import as_option
+from slungload.cli.main import UsageError
+from slungload.cli.options import as_option, refuse_to_replace
 from slungload.report.shaper_figures import TOL, format_insensitivity, write_sensitivity_plot
 from slungload.shaping.base import G_STANDARD, Shaper, insensitivity
 from slungload.shaping.registry import KINDS, REGISTRY, design_from_spec
@@ -79,6 +81,7 @@ def register(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
     p.add_argument("--plot", metavar="FILE.png",
                    help="also write the sensitivity curves (residual vibration against "
                         "omega / omega_design) of all shapers to this image file")
+    p.add_argument("--force", action="store_true", help="replace the --plot file if it exists")
     p.set_defaults(func=run)
     return p
 
@@ -107,7 +110,11 @@ def run(args: argparse.Namespace) -> int:
             shapers.append((spec, design_from_spec(
                 spec, cable_length=args.cable_length, frequency=args.frequency,
                 damping=args.damping, g=args.gravity)))
-    if args.plot:
+    if args.plot is not None:
+        if not args.plot.strip():
+            raise UsageError(f"--plot {check.show(args.plot)}: must name a file, "
+                             "NAME.png (or another format matplotlib writes, by its suffix)")
+        refuse_to_replace(Path(args.plot), args.force, "--plot")
         write_sensitivity_plot(args.plot, shapers)
     if args.json:
         if len(shapers) == 1:

@@ -90,6 +90,12 @@ class Disturbance:
         """Until when it acts as a transient (s): 0 for a steady element (the default)."""
         return 0.0
 
+    @property
+    def blows(self) -> bool:
+        """Whether it moves the air (a wind that is not zero); False for an impact (the
+        default)."""
+        return False
+
     def sample(self, t: np.ndarray) -> np.ndarray:
         """This element's contribution to the external-input rows.
 

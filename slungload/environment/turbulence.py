@@ -49,6 +49,7 @@ alone measured no faster; it leaves no BLAS call in a flight).
 from __future__ import annotations
 
 import functools
+import warnings
 
 import numpy as np
 from numba import njit
@@ -308,7 +309,7 @@ class DrydenStream:
             The air velocity (m/s) in the wind columns, zeros elsewhere.
         """
         uvw = self.components(t)
-        h = np.radians(self.turbulence.heading)
+        h = np.radians(self.turbulence.heading_deg)
         axes = np.array([[np.cos(h), np.sin(h), 0.0], [-np.sin(h), np.cos(h), 0.0],
                          [0.0, 0.0, 1.0]])
         rows = np.zeros((uvw.shape[0], N_D))
@@ -336,18 +337,21 @@ class Dryden(Disturbance):
     airspeed : float, optional
         The speed carrying the turbulence past the vehicle (m/s, > 0). Default for a
         named intensity: its W20 (7.7, 15.4, 23.2 m/s); required with ``sigma``.
-    heading : float, optional
+    heading_deg : float, optional
         Direction of ``u`` in the horizontal plane, from x towards y (deg; default 0).
     seed : int, optional
         Seed of the generator (>= 0; default 0): one seed, one realisation.
+    heading : float, optional
+        Deprecated name of ``heading_deg`` (deg, as before), kept working with a
+        ``DeprecationWarning``: an angle's name ends in ``_deg`` when it is in degrees.
     """
 
     name = "dryden"
 
     def __init__(self, intensity: str = "light", altitude: float = 10.0,
                  sigma: object = None, scale_length: object = None,
-                 airspeed: float | None = None, heading: float = 0.0,
-                 seed: int = 0) -> None:
+                 airspeed: float | None = None, heading_deg: float | None = None,
+                 seed: int = 0, *, heading: float | None = None) -> None:
         if (sigma is None) != (scale_length is None):
             raise ValueError("sigma and scale_length: give both (m/s, m) or neither "
                              "(then intensity and altitude set them)")
@@ -369,8 +373,27 @@ class Dryden(Disturbance):
                              "the turbulence past the vehicle)")
         self.airspeed = check.positive("airspeed", default_speed if airspeed is None
                                        else airspeed, "m/s")
-        self.heading = check.real("heading", heading, "deg")
+        if heading is not None:
+            if heading_deg is not None:
+                raise ValueError("heading, heading_deg: give heading_deg only (deg; heading "
+                                 "is its deprecated name)")
+            warnings.warn("Dryden: heading is deprecated; give heading_deg (deg, the same "
+                          "value): an angle's name ends in _deg when it is in degrees",
+                          DeprecationWarning, stacklevel=2)
+            heading_deg = check.real("heading", heading, "deg")
+        self.heading_deg = check.real("heading_deg", 0.0 if heading_deg is None
+                                      else heading_deg, "deg")
         self.seed = check.integer("seed", seed, 0)
+
+    @property
+    def heading(self) -> float:
+        """The heading (deg): :attr:`heading_deg`, under its deprecated name."""
+        return self.heading_deg
+
+    @property
+    def blows(self) -> bool:
+        """Whether any of the three intensities is above zero."""
+        return bool(np.any(self.sigma > 0.0))
 
     def components(self, t: np.ndarray) -> np.ndarray:
         """The turbulence ``(u, v, w)`` at the control instants, in its own axes.

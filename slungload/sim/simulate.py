@@ -30,6 +30,7 @@ from __future__ import annotations
 
 import inspect
 import math
+import warnings
 from collections.abc import Sequence
 from typing import Any
 
@@ -39,6 +40,7 @@ from slungload import validation as check
 from slungload.control.base import Controller
 from slungload.control.registry import as_controller, compiled_form, make_controller
 from slungload.environment.base import Disturbance
+from slungload.environment.wind import still_load_warning
 from slungload.models.base import Model
 from slungload.models.newton_euler import NewtonEulerModel
 from slungload.models.registry import model_class, model_code
@@ -180,13 +182,17 @@ def _prepare(model: Model | Params | None, controller: Controller | object,
         wset = winch.settings()
     else:
         winch, wset = None, NO_WINCH.copy()
+    items = _items(disturbances)
+    still = still_load_warning(items, mdl.params.load_drag_coefficient)
+    if still is not None:
+        warnings.warn(still, check.InputWarning, stacklevel=3)
     ctrl.set_control_period(dt)
     ctrl.reset()
     return Flight(model=mdl, controller=ctrl, form=compiled_form(ctrl), reference=reference,
                   dt=dt, n_steps=n_steps, substeps=substeps, every=every, lim=lim,
                   cable=cable, cable_code=cable_code, restitution=restitution,
                   y0=np.ascontiguousarray(y0, dtype=float), p=p, winch=winch, wset=wset,
-                  disturbances=_items(disturbances), model_code=model_code(mdl),
+                  disturbances=items, model_code=model_code(mdl),
                   hyb=hybrid_arrays())
 
 
