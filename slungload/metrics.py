@@ -325,7 +325,7 @@ class MetricsAccumulator:
         self._last = piece
         if piece.t.size:
             add_samples(self.sums, piece.t, piece.state, piece.reference, R_POS, piece.U,
-                        piece.tension, piece.load_position)
+                        piece.tension, _load_for_error(piece))
         return self
 
     def start(self, piece: Any) -> np.ndarray:
@@ -369,7 +369,10 @@ class MetricsAccumulator:
                 ("settled", S_SEEN_SETTLED, S_MAX_SETTLED, last.rest_time + self.settle_time)):
             long_enough = t_end is not None and t_end - start >= last.swing_period - _EPS
             windows[name] = _f(m[mx]) if m[seen] and long_enough else None
-        reach = (0.0 if not m[S_REACH] else None if m[S_REACH + 1] else float(m[S_REACH + 2]))
+        reach = (None if not n or not last.completed  # an event: what came after is unknown
+                 else 0.0 if not m[S_REACH] else None if m[S_REACH + 1]
+                 else float(m[S_REACH + 2]))
+
 
         def rms(at: int) -> float | None:
             return _f(math.sqrt((m[at] + m[at + 1]) / n)) if n else None
@@ -422,3 +425,22 @@ def _f(x: float) -> float | None:
     """A finite number as a float, else None (JSON has no NaN or infinity)."""
     x = float(x)
     return x if math.isfinite(x) else None
+
+
+def _load_for_error(piece: Any) -> np.ndarray:
+    """The load's positions (N, 3) (m) as the load position error reads them.
+
+    The error is measured from the point one cable length below the reference. With a
+    winch that length is the winch's reference length r_ref, not the nominal one the
+    accumulator holds: the load is moved up by ``r_ref - cable_length``, which measures it
+    from ``r_ref`` below the reference (where r_ref is NaN, a force input, from the
+    nominal length).
+    """
+    load = piece.load_position
+    r_ref = getattr(piece, "cable_reference", None)
+    if r_ref is None:
+        return load
+    shift = np.where(np.isfinite(r_ref), r_ref - piece.params.cable_length, 0.0)
+    out = np.array(load, dtype=float)
+    out[:, 2] += shift
+    return out

@@ -41,6 +41,7 @@ __all__ = ["SimResult", "Event", "event_from_code", "write_atomic", "write_files
            "replace_atomically",
            "EVENT_NONE",
            "CSV_COLUMNS", "csv_columns", "trajectory_columns", "TRAJECTORY_TAIL",
+           "WINCH_TAIL", "DEFAULT_SAMPLE_RATE", "default_every",
            "sample_rows", "slack_spans", "csv_header", "write_csv_rows", "CSV_NUMBER",
            "TABLE_CHUNK",
            "METRIC_KINDS", "SETTLED_SWING_DEG"]
@@ -92,6 +93,13 @@ TRAJECTORY_TAIL: tuple[tuple[str, str, str], ...] = (
     ("vzL", "m/s", "load velocity, z"),
 )
 
+#: The columns appended after :data:`TRAJECTORY_TAIL` for a winch's layout (one with a
+#: cable length ``r`` in its state).
+WINCH_TAIL: tuple[tuple[str, str, str], ...] = (
+    ("r_ref", "m", "the winch's reference cable length (NaN for a force input, which has "
+                   "none)"),
+)
+
 #: What each state entry is, for a column's description (a rate's is derived).
 _STATE_DESCRIPTIONS = {
     "x": "quadrotor position, x (world frame, z up)",
@@ -118,7 +126,8 @@ def trajectory_columns(layout: StateLayout = TAUT_CABLE) -> tuple[tuple[str, str
     -------
     tuple of (str, str, str)
         ``(name, unit, description)`` of each column: ``t`` (s), the state's entries
-        (``layout.names``, units ``layout.state_units``), then :data:`TRAJECTORY_TAIL`.
+        (``layout.names``, units ``layout.state_units``), then :data:`TRAJECTORY_TAIL`,
+        then, for a winch's layout (a state with ``r``), :data:`WINCH_TAIL`.
         Units are written as ``"s"``, ``"m"``, ``"rad"``, ``"m/s"``, ``"rad/s"``,
         ``"m/s^2"``, ``"deg"``, ``"N"``, ``"N m"``, ``"1"`` (no unit).
     """
@@ -128,7 +137,8 @@ def trajectory_columns(layout: StateLayout = TAUT_CABLE) -> tuple[tuple[str, str
         what = _STATE_DESCRIPTIONS.get(base, f"state entry {base}")
         state.append((name, unit, what if base == name else
                       f"time derivative of {base} ({what.split(' (')[0]})"))
-    return (("t", "s", "time"), *state, *TRAJECTORY_TAIL)
+    winch = WINCH_TAIL if "r" in layout.names else ()
+    return (("t", "s", "time"), *state, *TRAJECTORY_TAIL, *winch)
 
 
 def csv_columns(layout: StateLayout = TAUT_CABLE) -> tuple[str, ...]:
@@ -145,7 +155,7 @@ def csv_columns(layout: StateLayout = TAUT_CABLE) -> tuple[str, ...]:
         The names of :func:`trajectory_columns`: ``t``, the state's names, then the
         reference, swing, tension, delivered command, load and cable-mode columns, then
         (appended) the reference's velocity and acceleration, the controller's command,
-        the rotor speeds and the load's velocity.
+        the rotor speeds and the load's velocity; for a winch's layout, ``r_ref`` last.
     """
     return tuple(name for name, _, _ in trajectory_columns(layout))
 
@@ -247,6 +257,30 @@ METRIC_KINDS = {
 #: layer and does not import it; :meth:`SimResult.plot` loads it by name on first use).
 PLOTTERS: list[Callable[..., Any]] = []
 _PLOTS_MODULE = "slungload.report.plots"
+#: The writer of a run's folder, :func:`slungload.run_files.save_run`, loaded by name on
+#: first use by :meth:`SimResult.save` (it sits in the layer above this one).
+_RUN_FILES_MODULE = "slungload.run_files"
+
+#: Samples per second of a trajectory file by default (Hz): ``slungload run``'s and
+#: :meth:`SimResult.to_csv`'s, :meth:`SimResult.save`'s.
+DEFAULT_SAMPLE_RATE = 100.0
+
+
+def default_every(dt: float) -> int:
+    """Control periods per written sample at :data:`DEFAULT_SAMPLE_RATE`.
+
+    Parameters
+    ----------
+    dt : float
+        The control period (s).
+
+    Returns
+    -------
+    int
+        ``ceil(1 / (dt 100 Hz))`` (to 1e-9 relative), at least 1: 10 at 1 kHz; below
+        100 Hz of control, every instant.
+    """
+    return max(1, math.ceil(1.0 / dt / DEFAULT_SAMPLE_RATE * (1.0 - 1e-9)))
 
 
 def write_atomic(path: str | os.PathLike, text: str) -> None:
@@ -479,6 +513,11 @@ class SimResult:
     disturbed_until : float
         Until when (s) a transient disturbance acted (a gust, a force, an impulse); 0 if
         none did (:attr:`slungload.environment.Disturbance.transient_until`).
+    cable_reference : ndarray, shape (N,), optional
+        A winch's reference cable length r_ref (m) at each sample (NaN for a force
+        input); None without a winch.
+    winch : dict, optional
+        The winch's settings (:meth:`slungload.Winch.to_dict`); None without one.
     """
 
     t: np.ndarray
@@ -504,6 +543,8 @@ class SimResult:
     slack_phases: int = 0
     switches: int = 0
     disturbed_until: float = 0.0
+    cable_reference: np.ndarray | None = None
+    winch: dict | None = None
 
     # ------------------------------------------------------------------ views
     @property
@@ -613,7 +654,8 @@ class SimResult:
             vehicle itself has stopped: the swing left for good; None under the same
             rule), ``rms_swing_deg``,
             ``reach_time_s`` (from when the error stays below ``reach_tolerance``; None
-            if it never does), ``max_tilt_deg``, ``min_tension_N``, ``slack_time_s``
+            if it never does, or if the run stopped on an event: what came after is
+            unknown), ``max_tilt_deg``, ``min_tension_N``, ``slack_time_s``
             (total time the cable was slack, s), ``slack_phases`` (how many times it went
             slack), ``cable`` (the cable model), ``duration_s``, ``completed`` and
             ``event``; ``rms_load_position_error_m`` (RMS distance of the load from the
@@ -670,7 +712,11 @@ class SimResult:
         for i in range(4):
             tail[f"w{i + 1}_rad_s"] = w[:, i]
         tail.update(vxL=load[:, 3], vyL=load[:, 4], vzL=load[:, 5])
-        return np.column_stack([self.t[k], st, *(tail[name] for name, _, _ in TRAJECTORY_TAIL)])
+        cols = [self.t[k], st, *(tail[name] for name, _, _ in TRAJECTORY_TAIL)]
+        if "r" in self.layout.names:
+            cols.append(np.full(st.shape[0], np.nan) if self.cable_reference is None
+                        else self.cable_reference[k])
+        return np.column_stack(cols)
 
     def plot(self, kind: str = "path3d", path: str | os.PathLike | None = None,
              **options: Any) -> Any:
@@ -695,7 +741,7 @@ class SimResult:
             importlib.import_module(_PLOTS_MODULE)  # it registers itself in PLOTTERS
         return PLOTTERS[-1](self, kind, path, **options)
 
-    def to_csv(self, path: str | os.PathLike, every: int = 1) -> None:
+    def to_csv(self, path: str | os.PathLike, every: int | None = None) -> None:
         """Write trajectory.csv: a header naming the columns, one row per sample kept.
 
         Columns (:func:`trajectory_columns` of the model's layout, which gives each one's
@@ -707,16 +753,18 @@ class SimResult:
         vz_ref (m/s); ax_ref, ay_ref, az_ref (m/s^2); U1_cmd_N, U2_cmd_Nm, U3_cmd_Nm,
         U4_cmd_Nm (the controller's command, before the limits); w1_rad_s .. w4_rad_s
         (the rotor speeds of the delivered command); vxL, vyL, vzL (the load's velocity,
-        m/s). Numbers are printed as ``%.10g``.
+        m/s); for a winch's run, r_ref (m). Numbers are printed as ``%.10g``.
 
         Parameters
         ----------
         path : path
             File to write (atomically).
-        every : int
+        every : int, optional
             Keep every ``every``-th sample (1: all, at the control rate), and always the
-            last one (:func:`sample_rows`).
+            last one (:func:`sample_rows`). Default :func:`default_every`: the rate
+            ``slungload run`` writes, :data:`DEFAULT_SAMPLE_RATE` (100 Hz).
         """
+        every = default_every(self.dt) if every is None else every
         if not isinstance(every, int) or isinstance(every, bool) or every < 1:
             raise ValueError(f"every = {every!r}: must be an integer >= 1")
         path = Path(path)
@@ -745,16 +793,25 @@ class SimResult:
         """
         return json.dumps(self.metrics(**kwargs), indent=2) + "\n"
 
-    def save(self, out_dir: str | os.PathLike) -> None:
-        """Write ``trajectory.csv`` and ``metrics.json`` into ``out_dir`` (created).
+    def save(self, out_dir: str | os.PathLike, every: int | None = None,
+             fmt: str = "csv") -> None:
+        """Write the run's folder as ``slungload run`` writes it: the trajectory file,
+        ``columns.json`` and ``metrics.json`` (:func:`slungload.run_files.save_run`, the
+        one writer of a run's folder), so that ``slungload report`` and ``animate`` read
+        it.
 
         Parameters
         ----------
         out_dir : str or os.PathLike
-            Directory to write into; created with its parents if missing.
+            Directory to write into; created with its parents if missing. A run there is
+            replaced (all its files or none).
+        every : int, optional
+            One sample written in ``every`` control instants, and the last; default
+            :func:`default_every` (100 Hz, as ``slungload run``).
+        fmt : {"csv", "parquet", "npz"}
+            The trajectory file's format.
         """
-        write_files(out_dir, {"trajectory.csv": self.to_csv,
-                              "metrics.json": lambda p: write_atomic(p, self.metrics_json())})
+        importlib.import_module(_RUN_FILES_MODULE).save_run(self, out_dir, every, fmt)
 
 
 def _swing(alpha: np.ndarray, beta: np.ndarray) -> np.ndarray:

@@ -43,6 +43,7 @@ from slungload.results import (
     SimResult,
     check_folder,
     csv_header,
+    default_every,
     make_folder,
     remove_made_folders,
     replace_atomically,
@@ -54,7 +55,18 @@ from slungload.results import (
 __all__ = ["FORMATS", "TRAJECTORY_FILES", "COLUMNS_FILE", "METRICS_FILE", "RUN_FILES",
            "BYTES_PER_VALUE", "RunFiles", "trajectory_file", "require_format",
            "columns_json", "write_trajectory", "write_run", "held_run_files", "read_run",
-           "TrajectoryStream", "RunWriter", "ROW_GROUP"]
+           "TrajectoryStream", "RunWriter", "ROW_GROUP", "INFO_KEYS", "run_metrics",
+           "save_run"]
+
+#: What a run's metrics.json holds beside the metrics, from its
+#: :attr:`~slungload.SimResult.info` (a scenario's run has them all): the scenario, the
+#: shaper and its tuning, the gains, the plant's and the controller's parameters (all that
+#: is needed to fly it again), the trajectory, the ``[environment]`` table and the
+#: ``[[disturbance]]`` tables as the file gives them, and the winch's settings (None
+#: without one).
+INFO_KEYS = ("scenario", "shaper", "gains", "shaper_tuning", "identified_swing_mode",
+             "params", "controller_params", "trajectory", "environment", "disturbance",
+             "winch")
 
 #: The trajectory file's formats, in the order ``--format`` lists them.
 FORMATS = ("csv", "parquet", "npz")
@@ -476,6 +488,70 @@ class RunWriter:
     def __exit__(self, *exc: object) -> None:
         if not self._done:
             self.abort()
+
+
+def run_metrics(metrics: dict, res: SimResult, fmt: str, every: int) -> dict:
+    """metrics.json's content: the metrics, the run's info and its files.
+
+    Parameters
+    ----------
+    metrics : dict
+        The run's metrics (:meth:`SimResult.metrics`, or those gathered window by window).
+    res : SimResult
+        The run (or its last window): its ``info``, ``params``, ``winch`` and ``dt``.
+    fmt : str
+        The trajectory file's format.
+    every : int
+        One sample written in ``every`` control instants.
+
+    Returns
+    -------
+    dict
+        ``metrics``, then :data:`INFO_KEYS` (those ``info`` holds; ``params`` and
+        ``winch`` from the run itself when ``info`` has none), then ``files``: the
+        trajectory file, its format, its sample rate (Hz), ``every`` and columns.json.
+    """
+    out = dict(metrics)
+    info = res.info
+    for key in INFO_KEYS:
+        if key in info:
+            out[key] = info[key]
+    out.setdefault("params", res.params.as_dict())
+    out.setdefault("winch", res.winch)
+    out["files"] = {"trajectory": trajectory_file(fmt), "format": fmt,
+                    "sample_rate_Hz": float(f"{1.0 / res.dt / every:.12g}"),
+                    "every": every, "columns": COLUMNS_FILE}
+    return out
+
+
+def save_run(res: SimResult, out_dir: str | os.PathLike, every: int | None = None,
+             fmt: str = "csv") -> list[Path]:
+    """Write a flight's run folder as ``slungload run`` writes it (:meth:`SimResult.save`).
+
+    Parameters
+    ----------
+    res : SimResult
+        The flight.
+    out_dir : str or os.PathLike
+        The folder; created with its parents if missing. The files a run there left are
+        replaced (all or none).
+    every : int, optional
+        One sample written in ``every`` control instants, and the last; default the
+        run's default sample rate (:func:`slungload.results.default_every`, 100 Hz).
+    fmt : str
+        The trajectory file's format (:data:`FORMATS`).
+
+    Returns
+    -------
+    list of Path
+        The files written: the trajectory file, columns.json, metrics.json.
+    """
+    fmt = require_format(fmt)
+    every = default_every(res.dt) if every is None else every
+    if not isinstance(every, int) or isinstance(every, bool) or every < 1:
+        raise ValueError(f"every = {every!r}: must be an integer >= 1")
+    text = json.dumps(run_metrics(res.metrics(), res, fmt, every), indent=2) + "\n"
+    return write_run(res, out_dir, text, fmt, every)
 
 
 def write_run(res: SimResult, out_dir: str | os.PathLike, metrics_text: str,

@@ -545,8 +545,11 @@ def _scenario_flight(scenario: str | Path | Scenario, controller: str | Controll
         "params": p.as_dict(),
         "controller_params": pc.as_dict(),
         "trajectory": sc.trajectory_spec,
-        "environment": sc.environment_spec if disturbances is None else
+        "environment": sc.environment_spec.get("environment") if disturbances is None else
         [type(x).__name__ for x in disturbances],
+        "disturbance": sc.environment_spec.get("disturbance") if disturbances is None
+        else None,
+        "winch": None if flight.winch is None else flight.winch.to_dict(),
     }
     return flight, info, duration is None and sc.duration is None
 
@@ -788,7 +791,10 @@ def scenario_flight(*args: Any, **kwargs: Any) -> tuple[Flight, dict]:
     info : dict
         What :attr:`SimResult.info` of :func:`run_scenario` holds: the scenario's name
         and source, the shaper, its tuning, the gains, the plant's and the controller's
-        parameters, the trajectory and the environment.
+        parameters, the trajectory, the ``[environment]`` table and the
+        ``[[disturbance]]`` tables as the file gives them (``environment`` is the names of
+        the disturbances' classes when ``disturbances`` replaces them, and
+        ``disturbance`` None), and the winch's settings (``winch``, None without one).
 
     Raises
     ------

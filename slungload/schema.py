@@ -22,12 +22,14 @@ from __future__ import annotations
 import json
 import math
 from dataclasses import fields
-from typing import Annotated, Any
+from typing import Annotated, Any, get_args
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, create_model
+from pydantic.fields import FieldInfo
 
 from slungload import validation as check
 from slungload.control import registry as controllers
+from slungload.environment.turbulence import ALTITUDE_RANGE
 from slungload.models import registry as models
 from slungload.params import RANGES, UNITS, Params
 from slungload.shaping.registry import KINDS as SHAPER_KINDS
@@ -182,13 +184,61 @@ class WinchTable(_Table):
                                         "[params] cable_length", gt=0.0)
 
 
-class WindTable(BaseModel):
-    """A wind: ``kind`` (``constant``, ``gust``, ``dryden``) and its arguments (checked by it)."""
+def _vec3(unit: str, doc: str, **bounds: float) -> Any:
+    """An optional field of three numbers, each within the bounds."""
+    return (list[Annotated[float, Field(**bounds)]] | None,
+            _num(unit, f"{doc}: three numbers", None, min_length=3, max_length=3))
 
-    model_config = ConfigDict(strict=True, extra="allow", allow_inf_nan=False)
-    kind: str = Field(description=(
-        "constant (velocity), gust (amplitude, start, length) or dryden (intensity, altitude "
-        "or sigma, scale_length, airspeed; heading, seed)"))
+
+#: The keys of each wind kind, beside ``kind`` (what the JSON Schema checks per kind; the
+#: reader refuses a key of another kind).
+WIND_KEYS = {
+    "constant": ("velocity",),
+    "gust": ("amplitude", "start", "length"),
+    "dryden": ("intensity", "altitude", "sigma", "scale_length", "airspeed", "heading_deg",
+               "heading", "seed"),
+}
+#: The keys a wind kind needs.
+WIND_REQUIRED = {"constant": ("velocity",), "gust": ("amplitude",)}
+
+WindTable = create_model(
+    "WindTable", __base__=_Table,
+    kind=(str, Field(description=(
+        "constant (velocity), gust (amplitude, start, length) or dryden (intensity, "
+        "altitude or sigma, scale_length, airspeed; heading_deg, seed)"))),
+    velocity=_vec3("m/s", "Constant wind: air velocity [vx, vy, vz], world frame"),
+    amplitude=_vec3("m/s", "Gust: peak air velocity [ax, ay, az], world frame (a vector)"),
+    start=(float | None, _num("s", "Gust: when it begins", None, ge=0.0)),
+    length=(float | None, _num("s", "Gust: how long it lasts", None, gt=0.0)),
+    intensity=(str | None, Field(None, description="Dryden: light, moderate or severe "
+                                                   "(the low-altitude model)")),
+    altitude=(float | None, _num("m", "Dryden: height above ground", None,
+                                 ge=ALTITUDE_RANGE[0], le=ALTITUDE_RANGE[1])),
+    sigma=_vec3("m/s", "Dryden: intensities (sigma_u, sigma_v, sigma_w), with scale_length "
+                       "and airspeed instead of intensity", ge=0.0),
+    scale_length=_vec3("m", "Dryden: scale lengths (L_u, L_v, L_w)", gt=0.0),
+    airspeed=(float | None, _num("m/s", "Dryden: the speed carrying the turbulence past",
+                                 None, gt=0.0)),
+    heading_deg=(float | None, _num("deg", "Dryden: direction of u, from x towards y", None)),
+    heading=(float | None, _num("deg", "Dryden: deprecated name of heading_deg", None)),
+    seed=(int | None, Field(None, ge=0, description=(
+        "Dryden: the generator's seed, an integer >= 0"))),
+)
+WindTable.__doc__ = ("A wind: ``kind`` (``constant``, ``gust``, ``dryden``) and its keys, "
+                     "their shapes and ranges; the reader checks which belong to the kind.")
+
+
+def _wind_kinds_schema() -> list[dict]:
+    """JSON Schema ``if kind is K then only K's keys`` for each wind kind (for editors)."""
+    out = []
+    for kind, keys in WIND_KEYS.items():
+        then: dict = {"properties": {k: True for k in ("kind", *keys)},
+                      "additionalProperties": False}
+        if kind in WIND_REQUIRED:
+            then["required"] = list(WIND_REQUIRED[kind])
+        out.append({"if": {"properties": {"kind": {"const": kind}}, "required": ["kind"]},
+                    "then": then})
+    return out
 
 
 class EnvironmentTable(_Table):
@@ -298,7 +348,38 @@ def validate(data: dict, src: str) -> ScenarioFile:
         raise SchemaError(f"{src}: {_message(exc.errors(include_url=False), data)}") from None
 
 
+#: The tags pydantic puts in an error's location for a branch of a union, and the type of
+#: document value each branch reads: ``wind`` is a table or an array of tables.
+_UNION_TAGS = {"WindTable": dict, "list[WindTable]": list}
+
+
+def _same_branch(loc: tuple, data: Any) -> bool:
+    """Whether an error's location follows the union branch that the document takes."""
+    node = data
+    for part in loc:
+        if isinstance(part, str) and part in _UNION_TAGS and not (
+                isinstance(node, dict) and part in node):
+            if not isinstance(node, _UNION_TAGS[part]):
+                return False
+            continue
+        if isinstance(node, dict) and part in node:
+            node = node[part]
+        elif isinstance(node, list) and isinstance(part, int) and 0 <= part < len(node):
+            node = node[part]
+        else:
+            return True
+    return True
+
+
+def _untagged(error: dict) -> dict:
+    """The error with the union branches' tags taken out of its location."""
+    loc = tuple(p for p in error["loc"] if not (isinstance(p, str) and p in _UNION_TAGS))
+    return {**error, "loc": loc}
+
+
 def _message(errors: list[dict], data: dict) -> str:
+    errors = [_untagged(e) for e in errors if _same_branch(e["loc"], data)] or [
+        _untagged(e) for e in errors]
     # an unknown key first: a misspelt key also makes the key it meant "missing"
     first = next((e for e in errors if e["type"] == "extra_forbidden"), errors[0])
     path, value = _data_path(first["loc"], data)
@@ -330,7 +411,10 @@ def _message(errors: list[dict], data: dict) -> str:
             want = ("a [t, value] pair of 2 numbers" if isinstance(path[-1], int)
                     else "an array of [t, value] pairs, at least one")
         else:
-            want = f"an array of {ctx.get('min_length', ctx.get('max_length'))} numbers"
+            n = ctx.get("min_length", ctx.get("max_length"))
+            want = "three numbers" if n == 3 else f"an array of {n} numbers"
+    elif kind == "list_type" and _length(path) == 3:
+        want = "three numbers"
     else:
         wants = []
         for e in same:
@@ -393,7 +477,7 @@ def _label(path: tuple) -> str:
 
 def _table_of(path: tuple) -> type[BaseModel] | None:
     table: type[BaseModel] | None = ScenarioFile
-    for part in path:
+    for part in (p for p in path if not isinstance(p, int)):  # an array's tables: its own
         field = table.model_fields.get(part) if table is not None else None
         if field is None:
             return None
@@ -419,6 +503,35 @@ def _extra(path: tuple) -> dict:
     return extra if isinstance(extra, dict) else {}
 
 
+def _length(path: tuple) -> int | None:
+    """The length a field's array must have, if its minimum and maximum agree."""
+    field = _field(path)
+    lengths = {getattr(m, a) for m in getattr(field, "metadata", []) if field is not None
+               for a in ("min_length", "max_length") if getattr(m, a, None) is not None}
+    return lengths.pop() if len(lengths) == 1 else None
+
+
+def _bound_metadata(field: Any) -> list:
+    """The range constraints of a field: its own, else its elements' (an array's items)."""
+    if field is None:
+        return []
+    own = [m for m in field.metadata if any(hasattr(m, a) for a in ("gt", "ge", "lt", "le"))]
+    if own:
+        return own
+    found: list = []
+
+    def walk(tp: Any) -> None:
+        for arg in get_args(tp):
+            if isinstance(arg, FieldInfo):
+                found.extend(arg.metadata)
+            else:
+                walk(arg)
+        found.extend(m for m in getattr(tp, "__metadata__", ()) if not isinstance(m, type))
+
+    walk(field.annotation)
+    return [m for m in found if any(hasattr(m, a) for a in ("gt", "ge", "lt", "le"))]
+
+
 def _unit(path: tuple) -> str:
     return str(_extra(path).get("unit", ""))
 
@@ -428,7 +541,7 @@ def _bounds(path: tuple, unit: str) -> str:
     field = _field(path)
     low = high = None
     low_open = high_open = False
-    for m in getattr(field, "metadata", []) if field is not None else []:
+    for m in _bound_metadata(field):
         for attr in ("gt", "ge", "lt", "le"):
             v = getattr(m, attr, None)
             if v is None:
@@ -470,6 +583,7 @@ def json_schema() -> str:
         Indented JSON, ending in a newline.
     """
     schema = ScenarioFile.model_json_schema()
+    schema["$defs"]["WindTable"]["allOf"] = _wind_kinds_schema()
     schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
     schema["description"] = ("A slungload scenario file (TOML). Generated by "
                              "`python -m slungload.schema`; see docs/scenarios.md.")

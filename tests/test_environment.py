@@ -181,9 +181,9 @@ kind = "mba"
     ('[environment]\nwind = { kind = "tornado" }\n',
      "[environment] wind kind = 'tornado': allowed are constant, gust"),
     ('[environment]\nwind = { kind = "gust", amplitude = [1.0, 0.0, 0.0], length = -2.0 }\n',
-     "[environment] wind: length = -2.0: must be > 0 (s)"),
+     "[environment.wind] length = -2.0: must be > 0 (s)"),  # the schema's, as an editor's
     ('[[environment.wind]]\nkind = "constant"\nvelocity = [1.0, 0.0]\n',
-     "[environment] wind[0]: velocity: expected shape (3,)"),
+     "[environment.wind][0].velocity = [1.0, 0.0]: must be three numbers (m/s)"),
     ("[[disturbance]]\nat = 1.0\nforce = [1.0, 0.0, 0.0]\n",
      "[[disturbance]] number 1: a force needs a duration (s)"),
     ("[[disturbance]]\nat = 1.0\nimpulse = [1.0, 0.0, 0.0]\nduration = 0.1\n",

@@ -214,7 +214,7 @@ def test_the_csv_has_the_load_and_the_mode(tmp_path):
     p = _params()
     res = _toss(p, 0.5, p.hover_thrust, duration=1.0)
     path = tmp_path / "t.csv"
-    res.to_csv(path)
+    res.to_csv(path, every=1)
     header = path.read_text(encoding="utf-8").splitlines()[0].split(",")
     i = header.index("xL")  # the original columns end there; later ones are appended
     assert header[i:i + 4] == ["xL", "yL", "zL", "taut"] and i + 4 == 31

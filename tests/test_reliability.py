@@ -162,7 +162,7 @@ def test_run_scenario_names_what_a_controller_may_be():
 
 @pytest.mark.parametrize(("kwargs", "match"), [
     ({"scenario": 123}, r"^scenario = 123: expected a built-in name"),
-    ({"scenario": "hover", "shaper": {"damping": 0.1}}, r"^shaper = .*needs|has a 'kind'"),
+    ({"scenario": "hover", "shaper": {"damping": 0.1}}, r"^shaper = .*missing 'kind'"),
     ({"scenario": "hover", "gains": 5}, r"gains = 5"),
     ({"scenario": "hover", "duration": "1"}, r"^duration = '1': must be a real number"),
     ({"scenario": "hover", "model": 3}, r"^model = 3: allowed are"),

@@ -84,7 +84,7 @@ def test_the_original_columns_come_first_in_their_order() -> None:
     # a winch's state has r and r_dot; the columns follow the layout's names
     winch = csv_columns(WINCH_CABLE)
     assert winch[1:1 + WINCH_CABLE.size] == WINCH_CABLE.names
-    assert winch[1 + WINCH_CABLE.size:] == names[17:]
+    assert winch[1 + WINCH_CABLE.size:] == (*names[17:], "r_ref")  # r_ref appended
     assert dict((n, u) for n, u, _ in trajectory_columns(WINCH_CABLE))["r_dot"] == "m/s"
 
 
@@ -162,8 +162,11 @@ def test_to_csv_every_keeps_the_last_sample(tmp_path: Path) -> None:
     data = np.loadtxt(tmp_path / "a.csv", delimiter=",", skiprows=1)
     np.testing.assert_allclose(data[:, 0], [0, 0.01, 0.02, 0.03, 0.04, 0.05, 0.06, 0.07,
                                             0.08, 0.09, 0.1, 0.105], atol=1e-12)
-    res.to_csv(tmp_path / "b.csv")  # the default: every sample
+    res.to_csv(tmp_path / "b.csv", every=1)  # every sample
     assert np.loadtxt(tmp_path / "b.csv", delimiter=",", skiprows=1).shape == (106, 48)
+    res.to_csv(tmp_path / "d.csv")  # the default: 100 Hz, as `slungload run`
+    np.testing.assert_array_equal(np.loadtxt(tmp_path / "d.csv", delimiter=",", skiprows=1),
+                                  data)
     write_trajectory(res, tmp_path / "c.npz", "npz", every=10)
     with np.load(tmp_path / "c.npz") as z:
         np.testing.assert_allclose(z["t"], data[:, 0], rtol=1e-9)

@@ -158,14 +158,15 @@ def test_result_files(params, tmp_path):
     assert header[:9] == ["t", "x", "y", "z", "phi", "theta", "psi", "alpha", "beta"]
     for col in ("x_ref", "y_ref", "z_ref", "swing_deg"):
         assert col in header
-    assert len(text) == 1 + res.t.size
+    assert len(text) == 1 + 101  # 100 Hz, as `slungload run`, and the last sample
     import json
 
     m = json.loads((tmp_path / "out" / "metrics.json").read_text())
     for key in ("rms_position_error_m", "max_position_error_m", "final_position_error_m",
                 "max_swing_deg", "residual_swing_deg", "rms_swing_deg"):
         assert key in m
-    assert list((tmp_path / "out").iterdir()).__len__() == 2  # no temporary files left
+    assert sorted(p.name for p in (tmp_path / "out").iterdir()) == [
+        "columns.json", "metrics.json", "trajectory.csv"]  # no temporary files left
 
 
 def test_record_every_keeps_the_same_flight(params):

@@ -20,7 +20,7 @@ from slungload.cli.progress import FlightProgress
 from slungload.control.registry import controller_class
 from slungload.metrics import MetricsAccumulator
 from slungload.models.state import TAUT_CABLE, WINCH_CABLE
-from slungload.results import check_folder, csv_columns
+from slungload.results import DEFAULT_SAMPLE_RATE, check_folder, csv_columns, default_every
 from slungload.run_files import (
     BYTES_PER_VALUE,
     FORMATS,
@@ -28,6 +28,7 @@ from slungload.run_files import (
     RunWriter,
     held_run_files,
     require_format,
+    run_metrics,
     trajectory_file,
 )
 from slungload.scenario import (
@@ -46,8 +47,6 @@ from slungload.sim.hybrid import CABLE_MODELS
 __all__ = ["register", "run", "summary_line", "default_out", "sample_every",
            "DEFAULT_SAMPLE_RATE"]
 
-#: Samples per second written to the trajectory file by default (Hz).
-DEFAULT_SAMPLE_RATE = 100.0
 #: The relative tolerance within which the control rate over the sample rate is whole.
 _WHOLE = 1e-9
 #: Longest default folder name (characters); a longer one ends in a hash of the whole.
@@ -213,13 +212,8 @@ def run(args: argparse.Namespace) -> int:
             if piece.t.size:
                 progress.update(piece.t[-1])
         progress.close()
-        metrics = acc.result()
-        for key in ("scenario", "shaper", "gains", "shaper_tuning", "identified_swing_mode",
-                    "params", "controller_params", "trajectory", "environment"):
-            metrics[key] = info[key]  # params: everything needed to fly it again
-        metrics["files"] = {"trajectory": trajectory_file(fmt), "format": fmt,
-                            "sample_rate_Hz": float(f"{1.0 / sc.dt / every:.12g}"),
-                            "every": every, "columns": "columns.json"}
+        piece.info.update(info)  # params: everything needed to fly it again
+        metrics = run_metrics(acc.result(), piece, fmt, every)
         writer.finish(json.dumps(metrics, indent=2) + "\n")
     print(summary_line(metrics, out))
     if piece.event is not None:
@@ -285,7 +279,7 @@ def sample_every(control_rate: float, sample_rate: float | None = None) -> int:
         steps; the message lists the rates that do.
     """
     if sample_rate is None:
-        return max(1, math.ceil(control_rate / DEFAULT_SAMPLE_RATE * (1.0 - _WHOLE)))
+        return default_every(1.0 / control_rate)
     hz = check.positive("--sample-rate", sample_rate, "Hz", error=ScenarioError)
     ratio = control_rate / hz
     k = round(ratio)

@@ -6,7 +6,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from slungload.cli.main import UsageError
+from slungload.cli.main import UsageError, flush_warnings
 from slungload.report.study_report import write_study_report
 from slungload.sweep import StudyStopped, builtin_studies, load_study
 from slungload.sweep.cluster import dask_executor
@@ -87,6 +87,7 @@ def run_command(args: argparse.Namespace) -> int:
     study = load_study(args.spec)
     out = Path(args.out) if args.out is not None else Path(f"sweep-{_name(args.spec)}")
     with StudyFolder(out, study, resume=args.resume, force=args.force) as folder:
+        flush_warnings()  # the input is accepted: what it may not mean, before the runs
         common = dict(chunk_size=args.chunk_size, progress=not args.quiet, folder=folder)
         try:
             if args.scheduler is not None or args.dask_local is not None:

@@ -165,6 +165,23 @@ class Winch:
         return (f"Winch({kind}={self.points.tolist()!r}, max_rate={self.max_rate!r}, "
                 f"max_force={self.max_force!r})")
 
+    def to_dict(self) -> dict:
+        """The winch's settings, as a scenario's ``[winch]`` table gives them.
+
+        Returns
+        -------
+        dict
+            ``reference`` ([t, r] pairs, s and m) or ``force`` ([t, T] pairs, s and N),
+            ``max_rate`` (m/s), ``max_force`` (N), ``position_gain``, ``rate_gain`` (1/s)
+            and, for a force input, ``initial_length`` (m, None for the plant's).
+        """
+        out: dict = {"reference" if self.mode == "length" else "force": self.points.tolist(),
+                     "max_rate": self.max_rate, "max_force": self.max_force,
+                     "position_gain": self.position_gain, "rate_gain": self.rate_gain}
+        if self.mode != "length":
+            out["initial_length"] = self._initial
+        return out
+
     def initial_length(self, default: float) -> float:
         """The cable's length at t = 0 (m).
 

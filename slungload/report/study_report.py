@@ -230,7 +230,7 @@ def write_study_report(folder: str | os.PathLike) -> list[Path]:
         The files written (each atomically), ``summary.md`` last.
     """
     folder = Path(folder)
-    study = load_study(read_manifest(folder)["spec"])
+    study = load_study(read_manifest(folder)["spec"], quiet=True)
     df = load(folder, columns=[f.name for f in study.factors] + list(KEY_METRICS)
               + ["event", "error"])  # what it shows: a large study's table stays small
     written = []

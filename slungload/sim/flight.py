@@ -23,12 +23,19 @@ from slungload import buffers
 from slungload import validation as check
 from slungload.control.base import Controller, ReferenceSample
 from slungload.environment.base import N_D, Disturbance, zero_rows
-from slungload.events import EVENT_NONE, event_from_code
+from slungload.events import EV_NONFINITE, EVENT_NONE, event_from_code
 from slungload.models.base import Model
 from slungload.models.winch_servo import Winch
 from slungload.params import Params
 from slungload.results import SimResult
-from slungload.sim.hybrid import H_PHASES, H_SLACK_TIME, H_SWITCHES, MODE_SLACK, SWITCH_LOG
+from slungload.sim.hybrid import (
+    H_PHASES,
+    H_SLACK_TIME,
+    H_SWITCHES,
+    MODE_CHART,
+    MODE_SLACK,
+    SWITCH_LOG,
+)
 from slungload.sim.limits import MAX_POSITION, check_memory
 from slungload.sim.loop import fill_chart_loads, loop_arrays, run_compiled, run_python
 from slungload.trajectories import Trajectory
@@ -78,8 +85,21 @@ def empty_record(n_out: int, n_state: int) -> tuple:
             buffers.empty((n_out, 6)), buffers.empty(n_out, np.int8))
 
 
+def _initial_sample(outs: tuple, y0: np.ndarray) -> int:
+    """Record the initial state as sample 0 of a run whose first command was not finite:
+    the state at rest, the command, the delivered command and the tension NaN (none was
+    delivered). Returns the number of samples, 1."""
+    out_k, out_y, out_Uc, out_Ua, out_T, _, out_mode = outs
+    out_k[0] = 0
+    out_y[0] = y0
+    out_Uc[0] = out_Ua[0] = out_T[0] = np.nan
+    out_mode[0] = MODE_CHART
+    return 1
+
+
 @dataclass
 class Flight:
+
     """A run whose inputs are checked, ready to fly (made by
     :func:`~slungload.sim.simulate.prepare_flight`; the fields are its pieces, SI units).
 
@@ -314,6 +334,9 @@ class Flight:
         t, ref_packed, _, _, outs = inputs
         self._next = k_last + 1
         self._over = ev != EVENT_NONE or k_last == self.n_steps
+        if (ev == EV_NONFINITE and n_rec == 0 and k_first == 0 and k_end == 0
+                and outs[0].size and np.all(np.isfinite(self.y0))):
+            n_rec = _initial_sample(outs, self.y0)
         return self._result(t, ref_packed, k_first, outs, n_rec, ev, k_end)
 
     def _fly(self, k_first: int, k_last: int) -> SimResult:
@@ -382,8 +405,13 @@ class Flight:
             ref_packed = ref_packed[:n_rec].copy() if self.every == 1 else ref_packed
         head, switch_t, switch_taut = self.hyb
         n_switch = min(int(head[H_SWITCHES]), SWITCH_LOG)
+        ts = t[idx] if self.every > 1 else t[:n_rec]
+        r_ref = None
+        if self.winch is not None:  # the reference length at the samples (none for a force)
+            r_ref = (self.winch.sample(ts)[:, 0] if self.winch.mode == "length"
+                     else np.full(ts.size, np.nan))
         return SimResult(
-            t=t[idx] if self.every > 1 else t[:n_rec],
+            t=ts,
             state=out_y[:n_rec],
             U_cmd=out_Uc[:n_rec],
             U=out_Ua[:n_rec],
@@ -405,4 +433,6 @@ class Flight:
             slack_time=float(head[H_SLACK_TIME]),
             slack_phases=int(head[H_PHASES]),
             switches=int(head[H_SWITCHES]),
+            cable_reference=r_ref,
+            winch=None if self.winch is None else self.winch.to_dict(),
         )

@@ -51,6 +51,7 @@ class Progress:
         self._enabled = enabled
         self._interval = check.nonnegative("interval", interval, "s")
         self._t0 = self._last = time.monotonic()
+        self._shown: tuple | None = None  # the counts the last line showed
         self._bar: Any = None
         if enabled and getattr(self._stream, "isatty", lambda: False)():
             try:
@@ -80,6 +81,7 @@ class Progress:
 
     def _line(self) -> None:
         self._last = now = time.monotonic()
+        self._shown = (self.done, self.errors, self.events)
         rate = (self.done - self._start_done) / max(now - self._t0, 1e-9)
         left = f"{(self.total - self.done) / rate:.0f} s left" if rate > 0 else "- s left"
         pct = 100.0 * self.done / self.total if self.total else 100.0
@@ -88,8 +90,9 @@ class Progress:
               flush=True)
 
     def close(self) -> None:
-        """End the bar, or write the last line."""
+        """End the bar, or write the last line (unless the last line written already
+        shows the final counts)."""
         if self._bar is not None:
             self._bar.close()
-        elif self._enabled:
+        elif self._enabled and self._shown != (self.done, self.errors, self.events):
             self._line()

@@ -68,6 +68,7 @@ import json
 import math
 import re
 import tomllib
+import warnings
 from dataclasses import dataclass, field, fields
 from importlib import resources
 from pathlib import Path
@@ -77,7 +78,7 @@ import numpy as np
 
 from slungload import validation as check
 from slungload.control import registry as controllers
-from slungload.params import UNITS, Params
+from slungload.params import RANGES, UNITS, Params
 from slungload.scenario import Scenario, ScenarioError, builtin_scenarios, load_scenario
 
 __all__ = ["SweepError", "StudyStopped", "Factor", "Study", "FACTORS", "GRID_KINDS",
@@ -86,7 +87,7 @@ __all__ = ["SweepError", "StudyStopped", "Factor", "Study", "FACTORS", "GRID_KIN
 
 #: Factor kinds crossed as a grid, and kinds drawn per run.
 GRID_KINDS = ("values", "linspace")
-DISTRIBUTION_KINDS = ("uniform", "normal", "lognormal", "choice")
+DISTRIBUTION_KINDS = ("uniform", "normal", "truncnormal", "lognormal", "choice")
 #: How the distribution factors are drawn: independently per run, or stratified.
 SAMPLINGS = ("random", "latin-hypercube")
 _PARAM_FIELDS = tuple(f.name for f in fields(Params) if f.name != "inertia")
@@ -186,6 +187,8 @@ class Factor:
             return float(rng.uniform(*self.args))
         if self.kind == "normal":
             return float(rng.normal(*self.args))
+        if self.kind == "truncnormal":  # the inverse CDF of a uniform draw within its bounds
+            return self.quantile(float(rng.uniform()))
         if self.kind == "lognormal":
             return float(rng.lognormal(*self.args))
         return self.args[int(rng.integers(len(self.args)))]  # choice
@@ -202,16 +205,22 @@ class Factor:
         -------
         float or str
             ``lo + u (hi - lo)`` (uniform), ``mean + sd Phi^-1(u)`` (normal),
+            ``mean + sd Phi^-1(Phi(a) + u (Phi(b) - Phi(a)))`` with ``a = (lo - mean) / sd``,
+            ``b = (hi - mean) / sd`` (truncnormal, within [lo, hi]),
             ``exp(mu + sigma Phi^-1(u))`` (lognormal), or the ``floor(u n)``-th of the
             ``n`` choices.
         """
-        from scipy.special import ndtri  # here: import slungload need not load it
+        from scipy.special import ndtr, ndtri  # here: import slungload need not load it
 
         if self.kind == "uniform":
             lo, hi = self.args
             return float(lo + u * (hi - lo))
         if self.kind == "normal":
             return float(self.args[0] + self.args[1] * ndtri(u))
+        if self.kind == "truncnormal":
+            mean, sd, lo, hi = self.args
+            pa, pb = ndtr((lo - mean) / sd), ndtr((hi - mean) / sd)
+            return float(min(max(mean + sd * ndtri(pa + u * (pb - pa)), lo), hi))
         if self.kind == "lognormal":
             return float(np.exp(self.args[0] + self.args[1] * ndtri(u)))
         return self.args[min(int(u * len(self.args)), len(self.args) - 1)]  # choice
@@ -449,6 +458,17 @@ def _factor(name: Any, table: Any) -> Factor:
         return Factor(name, kind, (_number(name, kind, arg[0]), _number(name, kind, arg[1]),
                                    int(arg[2])))
     a = tuple(_number(name, kind, v) for v in arg)
+    if kind == "truncnormal":
+        if len(a) != 4 or not a[1] > 0.0 or not a[2] < a[3]:
+            raise _err(name, f"truncnormal = {check.show(arg, 40)}: must be [mean, sd, lo, "
+                       "hi] with sd > 0 and lo < hi (a normal distribution kept within "
+                       "[lo, hi])")
+        from scipy.special import ndtr
+
+        if not ndtr((a[3] - a[0]) / a[1]) - ndtr((a[2] - a[0]) / a[1]) > 1e-12:
+            raise _err(name, f"truncnormal = {check.show(arg, 40)}: [lo, hi] lies too far "
+                       "in the tail (probability below 1e-12); bring it nearer the mean")
+        return Factor(name, kind, a)
     if len(a) != 2:
         raise _err(name, f"{kind} = {check.show(arg, 40)}: must be two numbers")
     if kind == "uniform" and not a[0] < a[1]:
@@ -456,7 +476,33 @@ def _factor(name: Any, table: Any) -> Factor:
     if kind in ("normal", "lognormal") and not a[1] > 0.0:
         raise _err(name, f"{kind} = {check.show(arg, 40)}: the spread (second number) must "
                    "be > 0")
+    if kind == "normal":
+        _outside_warning(name, a)
     return Factor(name, kind, a)
+
+
+#: Share of a normal factor's draws beyond its field's range above which it warns.
+OUTSIDE_WARN = 1e-3
+
+
+def _outside_warning(name: str, args: tuple) -> None:
+    """Warn of a normal factor on a parameter that draws values outside its range (runs
+    that fail): a cable length of 1 m with a spread of 0.5 m is below 0 in 2.3 % of runs."""
+    head, _, fld = name.rpartition(".")
+    if head not in ("params", "controller.model") or fld not in RANGES:
+        return
+    from scipy.special import ndtr
+
+    low, high = RANGES[fld]
+    mean, sd = args
+    share = float(ndtr((low - mean) / sd) + ndtr((mean - high) / sd))
+    if share > OUTSIDE_WARN:
+        unit = f" ({UNITS[fld]})" if UNITS.get(fld) else ""
+        warnings.warn(f"[factors.{json.dumps(name[:60])}] normal = [{mean:g}, {sd:g}]: "
+                      f"{100.0 * share:.3g} % of its draws fall outside {fld}'s range "
+                      f"[{low:g}, {high:g}]{unit}, runs that fail; truncnormal = [mean, sd, "
+                      "lo, hi] or lognormal = [mu, sigma] keeps them within",
+                      check.InputWarning, stacklevel=4)
 
 
 def builtin_studies() -> list[str]:
@@ -597,7 +643,7 @@ def _read_spec(spec: str | Path | dict) -> tuple[dict, str, Path | None]:
     return data, path.name, path.parent
 
 
-def load_study(spec: str | Path | dict) -> Study:
+def load_study(spec: str | Path | dict, quiet: bool = False) -> Study:
     """Read and check a study's spec.
 
     Parameters
@@ -605,6 +651,9 @@ def load_study(spec: str | Path | dict) -> Study:
     spec : str, Path or dict
         A built-in study's name (:func:`builtin_studies`), a TOML file's path, or the spec
         as a dict (as :func:`tomllib.load` gives it).
+    quiet : bool
+        Give no warnings: for a spec read back from a study's folder, whose warnings were
+        given when it was run.
 
     Returns
     -------
@@ -613,9 +662,34 @@ def load_study(spec: str | Path | dict) -> Study:
     Raises
     ------
     SweepError
-        One line naming the key or the factor, and what is allowed.
+        One line naming the spec's file (or ``spec`` for a dict), the key or the factor,
+        and what is allowed.
+
+    Warns
+    -----
+    slungload.validation.InputWarning
+        For a ``normal`` factor whose draws fall outside its parameter's range (runs that
+        fail), naming the file and the factor.
     """
     data, src, folder = _read_spec(spec)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", check.InputWarning)
+        try:
+            study = _load_study(data, src, folder)
+        except SweepError as exc:
+            if str(exc).startswith(f"{src}: "):
+                raise
+            raise SweepError(f"{src}: {exc}") from None
+    for w in [] if quiet else caught:  # each said of the file, as the errors are
+        if issubclass(w.category, check.InputWarning):
+            warnings.warn(f"{src}: {w.message}", w.category, stacklevel=2)
+        else:
+            warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+    return study
+
+
+def _load_study(data: dict, src: str, folder: Path | None) -> Study:
+    """:func:`load_study` on the spec read: the study, or a :class:`SweepError`."""
     extra = set(data) - {"sweep", "factors"}
     if extra:
         raise SweepError(f"{src}: unknown section [{sorted(extra)[0]}]; allowed are [sweep], "

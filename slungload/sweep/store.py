@@ -436,7 +436,7 @@ def load(path: str | os.PathLike, partial: bool = False,
     if parts:
         table = pq.ParquetDataset(parts).read(columns=wanted)
     else:
-        table = schema(load_study(info["spec"])).empty_table()
+        table = schema(load_study(info["spec"], quiet=True)).empty_table()
         table = table if wanted is None else table.select(wanted)
     ids = table.column("run_id").to_numpy()
     unique = np.unique(ids)
