@@ -112,3 +112,21 @@ def test_the_command_writes_its_files_and_refuses_bad_input(tmp_path: Path) -> N
         assert bad.returncode == 2 and needle in bad.stderr, bad.stderr
         assert len(bad.stderr.strip().splitlines()) == 1
     assert blocker.read_text(encoding="utf-8") == "x"
+
+
+def test_the_settle_column_says_why_a_time_is_missing_and_the_legend_covers_no_bar(
+        monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> None:
+    """The circle's reference never rests ("no rest": nothing to count from); the text
+    says what "never" and "no rest" mean; the figure's legend sits outside the panels."""
+    from slungload.report import compare_report
+
+    runs = compare(comparison_specs(("kick", "circle"), ("mba",)), workers=1, progress=False)
+    text = comparison_text(runs)
+    circle = [row for row in text.splitlines() if row.startswith("| circle |")]
+    assert circle and all("| no rest |" in row for row in circle), circle
+    assert '"never": no run' in text and '"no rest": the reference never comes to rest' in text
+    figures = []
+    monkeypatch.setattr(compare_report, "save_figure", lambda fig, path: figures.append(fig))
+    compare_report._figure(comparison_table(runs), tmp_path / "c.png")
+    (fig,) = figures
+    assert len(fig.legends) == 1 and not any(ax.get_legend() for ax in fig.axes)

@@ -97,3 +97,22 @@ def test_the_paper_figures_are_the_views_with_the_papers_title(tmp_path: Path,
     path = figures.plot_swing(runs, tmp_path / "fig.png", number=20, text="swing")
     assert path.read_bytes()[:4] == b"\x89PNG"
     assert figures.paper_title(20, "swing") == "Figure 20 (Sadr et al. 2014): swing"
+
+
+def test_a_3d_view_gives_every_axis_a_readable_span() -> None:
+    """Figure 10's circle keeps its height to a few millimetres: its z axis spans at least
+    0.5 m and a quarter of the 4 m circle, centred on the flight, so its ticks are
+    readable; x and y hold the circle."""
+    res = sl.run_scenario("circle")  # the whole circle, radius 2 m
+    ax = plots.path3d({"MBA": res}).axes[0]
+    z_lo, z_hi = ax.get_zlim()
+    assert z_hi - z_lo >= max(0.5, 0.25 * 4.0) - 1e-9
+    assert z_lo <= res.position[:, 2].min() and z_hi >= res.position[:, 2].max()
+    z = np.concatenate([res.position[:, 2], res.ref_pos[:, 2], res.load_position[:, 2]])
+    assert (z_lo + z_hi) / 2 == pytest.approx((z.min() + z.max()) / 2, abs=1e-9)
+    ax = plots.path3d({"MBA": res}, show_load=False).axes[0]  # the quadrotor's alone
+    z_lo, z_hi = ax.get_zlim()
+    assert z_hi - z_lo == pytest.approx(1.0, abs=1e-4)  # a quarter of the circle's 4 m
+    for get, j in ((ax.get_xlim, 0), (ax.get_ylim, 1)):
+        lo, hi = get()
+        assert lo <= res.ref_pos[:, j].min() + 1e-9 and hi >= res.ref_pos[:, j].max() - 1e-9

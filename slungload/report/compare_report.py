@@ -4,8 +4,9 @@
 - ``comparison.md``: one line per case, controller and shaper
   (:func:`slungload.sweep.compare.comparison_table`): the quadrotor's and the load's RMS
   position errors, the largest and the RMS swing, the swing's settle time (below 1 deg
-  for a pendulum period at least; "never" when no run of the line settled, "-" when the
-  reference never rests, as on the circle), the slack
+  for a pendulum period at least; "never" when no run of the line settled before its
+  end, "no rest" when the reference never comes to rest, as on the circle, so that there
+  is nothing to count from; the text under the title says so), the slack
   time and the control effort (RMS thrust change from hover, RMS torque).
 - ``comparison.png``: per case, each controller's largest swing, the load's RMS
   position error and the swing's settle time, unshaped and with ZVD.
@@ -27,7 +28,12 @@ from slungload.report.style import new_figure, save_figure, style_axes
 from slungload.results import replace_atomically, write_atomic
 from slungload.sweep.compare import CASES, HOVER_CASES, comparison_table
 
-__all__ = ["write_comparison", "comparison_text", "FILES"]
+__all__ = ["write_comparison", "comparison_text", "FILES", "NEVER", "NO_REST"]
+
+#: The settle-time cells that hold no time: no run of the line settled before its end,
+#: and a reference that never comes to rest (nothing to count from).
+NEVER = "never"
+NO_REST = "no rest"
 
 #: The files :func:`write_comparison` writes, in order.
 FILES = ("runs.csv", "comparison.png", "comparison.md")
@@ -48,9 +54,9 @@ def _cell(line: Any, key: str, fmt: str) -> str:
     v = line[key]
     if key == "swing_settle_time_s":
         if not line["rests"]:
-            return "-"  # the reference never rests: nothing to count from
+            return NO_REST  # the reference never rests: nothing to count from
         if line["settled"] == 0:
-            return "never"
+            return NEVER
         text = fmt.format(v)
         return text if line["settled"] == line["runs"] else f"{text} ({line['settled']} of " \
             f"{line['runs']})"
@@ -89,8 +95,11 @@ def _text(runs: Any, table: Any) -> str:
         "",
         "The swing settles when it stays below 1 deg, counted from the end of the "
         "manoeuvre or of the last transient disturbance, and seen calm for a pendulum "
-        "period; in steady turbulence it never rests. Control effort: the RMS of the "
-        "thrust's change from hover, and of the body torque.",
+        "period; in steady turbulence it never rests. In that column, \"never\": no run "
+        "of the line stayed below 1 deg for a pendulum period before its end; \"no "
+        "rest\": the reference never comes to rest (the circle), so there is nothing to "
+        "count from. \"-\" elsewhere: a metric that does not apply. Control effort: the "
+        "RMS of the thrust's change from hover, and of the body torque.",
         "",
         "| case | controller | shaper | " + " | ".join(h for _, h, _ in _COLUMNS)
         + " | ended early |",
@@ -132,12 +141,12 @@ def _figure(table: Any, path: Path) -> None:
                 ax.bar(x + off, vals, width, hatch=None if shaper == "none" else "//",
                        color=f"C{k}", alpha=0.85)
                 if key == "swing_settle_time_s":
-                    missing.extend((xi, "never" if ln["rests"].iloc[0] else "-")
+                    missing.extend((xi, NEVER if ln["rests"].iloc[0] else NO_REST)
                                    for xi, ln in zip(x + off, lines, strict=True)
                                    if len(ln) and not np.isfinite(float(ln[key].iloc[0])))
             if key == "swing_settle_time_s" and missing:  # say why a bar is missing
                 if len(missing) == len(ctrls) * (1 if case in HOVER_CASES else 2):
-                    text = ("never below 1 deg" if missing[0][1] == "never"
+                    text = ("never below 1 deg" if missing[0][1] == NEVER
                             else "no rest before the end")
                     ax.text(0.5, 0.5, text, transform=ax.transAxes, ha="center")
                     ax.set_yticks([])
@@ -152,8 +161,8 @@ def _figure(table: Any, path: Path) -> None:
                 ax.set_title(case)
     handles = [Patch(facecolor="C0", alpha=0.85, label="unshaped"),
                Patch(facecolor="C1", alpha=0.85, hatch="//", label="ZVD")]
-    moving = [j for j, c in enumerate(cases) if c not in HOVER_CASES] or [0]
-    grid[0, moving[0]].legend(handles=handles, loc="upper right")
+    # beside the panels, not over a bar
+    fig.legend(handles=handles, loc="outside lower center", ncols=2)
     fig.suptitle("Controllers compared: each case, unshaped and with ZVD "
                  "(hover cases unshaped only)")
     save_figure(fig, path)

@@ -38,6 +38,7 @@ from slungload.report.style import (
     AXIS_COLORS,
     DESIRED_STYLE,
     RESPONSE_STYLE,
+    limits_3d,
     line_color,
     new_figure,
     save_figure,
@@ -133,22 +134,27 @@ def path3d(results: Any, *, title: str | None = None, show_load: bool = True) ->
     runs = labelled(results)
     fig = Figure(figsize=(7.0, 5.6), layout="constrained")
     ax = fig.add_subplot(projection="3d")
+    shown = []
     for label, res, color in _references(runs):
         ref = res.ref_pos
+        shown.append(ref)
         ax.plot(ref[:, 0], ref[:, 1], ref[:, 2], label=label.replace("desired", "desired path"),
-                **{**DESIRED_STYLE, "color": color})
+                **{**DESIRED_STYLE, "color": color}, zorder=3)  # dashed, over the paths
     for i, (label, res) in enumerate(runs.items()):
         pos = res.position
         c = line_color(label, i)
         ax.plot(pos[:, 0], pos[:, 1], pos[:, 2], label=f"quadrotor, {label}", color=c,
                 **RESPONSE_STYLE)
+        shown.append(pos)
         if show_load:
             lp = res.load_position
+            shown.append(lp)
             ax.plot(lp[:, 0], lp[:, 1], lp[:, 2], label=f"load, {label}", color=c,
                     linewidth=0.8, alpha=0.6)
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
     ax.set_zlabel("z (m)")
+    limits_3d(ax, shown)  # every axis readable: a floor on its span
     ax.legend(loc="upper left", fontsize="small")
     return _titled(fig, title)
 

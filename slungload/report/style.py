@@ -30,7 +30,13 @@ from slungload.results import replace_atomically
 
 __all__ = ["PAPER", "FIGSIZE", "DPI", "RESPONSE_STYLE", "DESIRED_STYLE", "ERROR_STYLE",
            "AXIS_COLORS", "CONTROLLER_COLORS", "paper_title", "new_figure", "style_axes",
-           "save_figure", "line_color"]
+           "save_figure", "line_color", "limits_3d", "MIN_SPAN_3D", "MIN_SHARE_3D"]
+
+#: Least span (m) of each axis of a 3D view, and least share of its longest axis's span: a
+#: path that keeps its height to a millimetre is drawn flat in a box of readable ticks, not
+#: as a zigzag on a 2 mm axis.
+MIN_SPAN_3D = 0.5
+MIN_SHARE_3D = 0.25
 
 #: Short citation used in titles.
 PAPER = "Sadr et al. 2014"
@@ -188,3 +194,32 @@ def line_color(label: str, i: int) -> str:
         if label.startswith(key):
             return c
     return f"C{i}"
+
+
+def limits_3d(ax: Any, points: list) -> None:
+    """Set a 3D view's axis limits so that every axis can be read.
+
+    Each axis spans the points it shows, widened about their middle to at least
+    :data:`MIN_SPAN_3D` (m) and :data:`MIN_SHARE_3D` of the longest axis's span, so that
+    the tick labels do not crowd and a path that keeps to a plane is drawn flat.
+
+    Parameters
+    ----------
+    ax : mpl_toolkits.mplot3d.axes3d.Axes3D
+        The view.
+    points : list of array_like, each shape (N, 3)
+        What it draws (m); non-finite rows are left out.
+    """
+    import numpy as np
+
+    rows = [np.asarray(p, dtype=float).reshape(-1, 3) for p in points]
+    pts = np.vstack(rows) if rows else np.zeros((0, 3))
+    pts = pts[np.isfinite(pts).all(axis=1)]
+    if not pts.size:
+        return
+    low, high = pts.min(axis=0), pts.max(axis=0)
+    span = np.maximum(high - low, max(MIN_SPAN_3D, MIN_SHARE_3D * float(np.max(high - low))))
+    mid = 0.5 * (low + high)
+    ax.set_xlim(mid[0] - span[0] / 2, mid[0] + span[0] / 2)
+    ax.set_ylim(mid[1] - span[1] / 2, mid[1] + span[1] / 2)
+    ax.set_zlim(mid[2] - span[2] / 2, mid[2] + span[2] / 2)
