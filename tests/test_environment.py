@@ -135,7 +135,7 @@ def test_a_steady_wind_carries_a_drifting_vehicle_along():
 
 @pytest.mark.parametrize(("kind", "kwargs", "match"), [
     ("gust", {"amplitude": [1, 0, 0], "length": -1.0}, r"^length = -1.0: must be > 0"),
-    ("gust", {"amplitude": [1, 0]}, r"^amplitude: expected shape \(3,\)"),
+    ("gust", {"amplitude": [1, 0]}, r"^amplitude = \[1, 0\]: must be three numbers"),
     ("impulse", {"impulse": [1, 0, 0], "target": "wing"}, r"^target = 'wing': allowed"),
     ("whirlwind", {}, r"^kind = 'whirlwind': allowed are constant, gust, dryden, impulse, force"),
     ("constant", {"speed": 3.0}, r"^constant: .*speed"),
@@ -181,9 +181,9 @@ kind = "mba"
     ('[environment]\nwind = { kind = "tornado" }\n',
      "[environment] wind kind = 'tornado': allowed are constant, gust"),
     ('[environment]\nwind = { kind = "gust", amplitude = [1.0, 0.0, 0.0], length = -2.0 }\n',
-     "[environment] wind: length = -2.0: must be > 0 (s)"),
+     "[environment.wind] length = -2.0: must be > 0 (s)"),  # the schema's, as an editor's
     ('[[environment.wind]]\nkind = "constant"\nvelocity = [1.0, 0.0]\n',
-     "[environment] wind[0]: velocity: expected shape (3,)"),
+     "[environment.wind][0].velocity = [1.0, 0.0]: must be three numbers (m/s)"),
     ("[[disturbance]]\nat = 1.0\nforce = [1.0, 0.0, 0.0]\n",
      "[[disturbance]] number 1: a force needs a duration (s)"),
     ("[[disturbance]]\nat = 1.0\nimpulse = [1.0, 0.0, 0.0]\nduration = 0.1\n",
