@@ -33,7 +33,7 @@ from numba.core import cgutils, errors
 from numba.core.datamodel.models import ArrayModel
 from numba.extending import box, intrinsic, register_model
 
-__all__ = ["borrowed", "BorrowedArray"]
+__all__ = ["borrowed"]  # (BorrowedArray is numba's type of its result, not an API)
 
 _REFUSED = ("a borrowed array (slungload.sim.borrow.borrowed) cannot be returned by a "
             "compiled function nor become a Python object (it could outlive its owner); "
