@@ -58,3 +58,20 @@ def pytest_configure(config: pytest.Config) -> None:
         "markers", "fuzz: property-based fuzzing of the input contract (tests/test_fuzz.py); "
                    "SLUNGLOAD_FUZZ_EXAMPLES sets its budget"
     )
+
+
+#: The slow tier (``-m slow``): whole files, or single tests, that compile a copy of the
+#: package, start other processes or a browser, or fly long runs. ``python -m pytest -m
+#: "not slow" -n 2`` is the quick check; CI runs both tiers.
+SLOW_FILES = ("test_report_browser.py", "test_notebook.py", "test_sweep_dask.py",
+              "test_vector_width.py")
+SLOW_TESTS = ("test_nothing_in_the_users_process_changes", "test_a_borrowed_array_cannot_leave",
+              "test_a_compiled_controller_is_one_module_and_one_registry_line")
+
+
+def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
+    """Mark the slow tier (see :data:`SLOW_FILES`, :data:`SLOW_TESTS`)."""
+    for item in items:
+        if (item.path.name in SLOW_FILES
+                or any(item.name.startswith(name) for name in SLOW_TESTS)):
+            item.add_marker(pytest.mark.slow)

@@ -38,7 +38,7 @@ from slungload.sim.hybrid import (
     SWITCH_LOG,
 )
 from slungload.sim.limits import MAX_POSITION, check_memory
-from slungload.sim.loop import fill_chart_loads, loop_arrays, run_compiled, run_python
+from slungload.sim.loop import compiled_loop, fill_chart_loads, loop_arrays, run_python
 from slungload.trajectories import Trajectory
 from slungload.trajectories.base import REF_WIDTH
 
@@ -354,11 +354,11 @@ class Flight:
         if self.form is not None:
             code, comp = self.form
             with noticed():
-                n_rec, ev, k_end = run_compiled(
-                self.model_code, self.y0, self.p, dt, self.n_steps, k_first, k_last,
-                    self.substeps, code, comp.gains, comp.state, comp.model_params,
-                    ref_packed, d, self.lim, self.lim, self.cable_code, self.restitution,
-                    wref, self.wset, self.hyb, self.every, outs, self._scratch)
+                n_rec, ev, k_end = compiled_loop(self.model_code, code)(
+                    self.y0, self.p, dt, self.n_steps, k_first, k_last, self.substeps,
+                    comp.gains, comp.state, comp.model_params, ref_packed, d, self.lim,
+                    self.lim, self.cable_code, self.restitution, wref, self.wset, self.hyb,
+                    self.every, outs, self._scratch)
         else:
             with noticed():
                 n_rec, ev, k_end = run_python(

@@ -44,10 +44,11 @@ substeps and the recording stride (:func:`lane_key`).
 
 from __future__ import annotations
 
+import functools
 import math
+from collections.abc import Callable
 
 import numpy as np
-from numba import literally
 
 from slungload._jit import njit
 from slungload.control.model_based import G_ACCEL_LIMIT, G_MAX_TILT, mba_core
@@ -68,7 +69,7 @@ from slungload.sim.flight import Flight, empty_record
 from slungload.sim.hybrid import CABLE_HYBRID, MODE_CHART
 from slungload.sim.kernels import SURE, check_state, saturate_into, sin_reaches
 from slungload.sim.limits import check_memory
-from slungload.sim.loop import run_compiled
+from slungload.sim.loop import compiled_loop
 from slungload.trajectories.base import R_POS
 from slungload.trig import MEDIUM, sincos_medium
 
@@ -450,7 +451,6 @@ def _run_lanes(B: np.ndarray, n: int, P: np.ndarray, gains: np.ndarray, cstate: 
     Without a record, instant k's sample waits (the pending row) until period k has been
     flown and found plain, and is taken as period k + 1 begins (:func:`_advance`): a lane
     that leaves before leaves it to the loop of one run, which takes it again."""
-    literally(kind)  # compiled for this controller only (slungload.sim._dispatch)
     P, gains, cstate, pm, refs = borrowed(P), borrowed(gains), borrowed(cstate), \
         borrowed(pm), borrowed(refs)
     rec_k, rec_y, rec_Uc, rec_Ua, rec_T, rec_mode = (
@@ -575,6 +575,23 @@ def _run_lanes(B: np.ndarray, n: int, P: np.ndarray, gains: np.ndarray, cstate: 
             _other_stages(B, h)
 
 
+@functools.cache
+def _lanes_for(kind: int) -> Callable:
+    """:func:`_run_lanes` for one compiled controller, its code a constant (its kernel
+    compiled once, the lanes' loop once per controller; cached on disk)."""
+
+    @njit(cache=True, error_model="numpy")
+    def lanes(B: np.ndarray, n: int, P: np.ndarray, gains: np.ndarray, cstate: np.ndarray,
+              pm: np.ndarray, refs: np.ndarray, ref_of: np.ndarray, dt: float, n_steps: int,
+              nsub: int, every: int, lim_theta: float, lim_alpha: float, hybrid: bool,
+              keep: bool, rec: tuple, sums: np.ndarray, ysave: np.ndarray,
+              csave: np.ndarray, hand: np.ndarray, nrec: np.ndarray) -> None:
+        _run_lanes(B, n, P, gains, cstate, pm, refs, ref_of, kind, dt, n_steps, nsub, every,
+                   lim_theta, lim_alpha, hybrid, keep, rec, sums, ysave, csave, hand, nrec)
+
+    return lanes
+
+
 def fly_lanes(flights: list[Flight], inputs: list[tuple] | None = None,
               record: bool = True) -> list[SimResult] | list[dict]:
     """Fly runs together, as the lanes of one loop (see the module).
@@ -669,9 +686,9 @@ def fly_lanes(flights: list[Flight], inputs: list[tuple] | None = None,
     ysave, csave = np.empty((n, N_STATE)), cstate.copy()
     hand, nrec = np.empty(n, dtype=np.int64), np.empty(n, dtype=np.int64)
     with noticed("the simulator's lanes"):
-        _run_lanes(B, n, P, gains, cstate, pm, np.stack(refs), ref_of, kind, dt, n_steps, nsub,
-                   every, lim, lim, first.cable_code == CABLE_HYBRID, record, rec, sums, ysave,
-                   csave, hand, nrec)
+        _lanes_for(kind)(B, n, P, gains, cstate, pm, np.stack(refs), ref_of, dt, n_steps,
+                         nsub, every, lim, lim, first.cable_code == CABLE_HYBRID, record, rec,
+                         sums, ysave, csave, hand, nrec)
     results: list = []
     for i, (f, comp, inp) in enumerate(zip(flights, comps, inputs, strict=True)):
         comp.state[:] = cstate[i]
@@ -685,11 +702,10 @@ def fly_lanes(flights: list[Flight], inputs: list[tuple] | None = None,
             win = f.window_inputs(k_rest, n_steps, ref_rest)
         if k >= 0:
             f._scratch[0][:N_STATE] = ysave[i]
-            n_more, ev, k_end = run_compiled(
-                f.model_code, f.y0, f.p, dt, n_steps, k, n_steps, nsub, kind, comp.gains,
-                comp.state, comp.model_params, win[1], win[2], lim, lim,
-                f.cable_code, f.restitution, win[3], f.wset, f.hyb, every, win[4],
-                f._scratch)
+            n_more, ev, k_end = compiled_loop(f.model_code, kind)(
+                f.y0, f.p, dt, n_steps, k, n_steps, nsub, comp.gains, comp.state,
+                comp.model_params, win[1], win[2], lim, lim, f.cable_code, f.restitution,
+                win[3], f.wset, f.hyb, every, win[4], f._scratch)
         else:
             n_more = 0
         if record:

@@ -37,7 +37,6 @@ import math
 from collections.abc import Callable
 
 import numpy as np
-from numba import literally
 
 from slungload._jit import njit
 from slungload.environment.base import row_at
@@ -61,8 +60,8 @@ from slungload.sim.hybrid import (
 )
 from slungload.sim.kernels import actuate, check_state, saturate_into, sin_reaches, work_arrays
 
-__all__ = ["run_compiled", "run_python", "finish_period", "controller_view", "fill_chart_loads",
-           "loop_arrays"]
+__all__ = ["run_compiled", "compiled_loop", "run_python", "finish_period", "controller_view",
+           "fill_chart_loads", "loop_arrays"]
 
 
 def loop_arrays(n: int) -> tuple:
@@ -152,7 +151,7 @@ def fill_chart_loads(states: np.ndarray, modes: np.ndarray, r: float, winch: boo
                 taut_load(states[j], r, load[j])
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy")
 def finish_period(model: int, k: int, k0: int, n_steps: int, every: int, dt: float,
                   nsub: int,
                   y: np.ndarray, c: np.ndarray, Uc: np.ndarray, d: tuple, p: np.ndarray,
@@ -271,9 +270,10 @@ def run_compiled(model: int, y0: np.ndarray, p: np.ndarray, dt: float, n_steps: 
     controller.
 
     Every array it is given is used :func:`~slungload.sim.borrow.borrowed`, without
-    reference counting, which the caller's holding them for the call makes safe. It is
-    compiled once for each pair of model and controller codes it is called with (both
-    taken as compile-time constants), so that a flight compiles only its own kernels.
+    reference counting, which the caller's holding them for the call makes safe. Called
+    through :func:`compiled_loop`, it is compiled for one pair of model and controller
+    (their codes compile-time constants), so that a flight compiles only its own kernels;
+    called with codes known only when flying, it switches over every kernel.
 
     Parameters
     ----------
@@ -324,8 +324,6 @@ def run_compiled(model: int, y0: np.ndarray, p: np.ndarray, dt: float, n_steps: 
         Number of samples recorded in the window, the event code (0 for none) and the
         instant at which the run ended (``k_last`` if the window was flown through).
     """
-    literally(model)  # compiled for this model and this controller only (a specialisation
-    literally(kind)   # per pair, cached apart: slungload.sim._dispatch)
     p, gains, cstate, pm, ref, d = (borrowed(p), borrowed(gains), borrowed(cstate),
                                     borrowed(pm), borrowed(ref), borrowed(d))
     wref, wset, hyb, outs = borrowed(wref), borrowed(wset), borrowed(hyb), borrowed(outs)
@@ -349,6 +347,40 @@ def run_compiled(model: int, y0: np.ndarray, p: np.ndarray, dt: float, n_steps: 
         if ev != EVENT_NONE:
             return j, ev, k_ev
     return j, EVENT_NONE, k_last
+
+
+@functools.cache
+def compiled_loop(model: int, kind: int) -> Callable:
+    """:func:`run_compiled` for one model and one compiled controller, their codes constants.
+
+    Parameters
+    ----------
+    model : int
+        The model's code in the dispatch.
+    kind : int
+        The controller's code in the dispatch.
+
+    Returns
+    -------
+    callable
+        ``loop(y0, p, dt, n_steps, k_first, k_last, nsub, gains, cstate, pm, ref, d,
+        lim_theta, lim_alpha, cable, e, wref, wset, hyb, every, outs, scratch)``:
+        :func:`run_compiled`'s arguments without the two codes, and what it returns.
+        Compiled once per pair (its kernels once per model and per controller, for every
+        pair), cached on disk.
+    """
+
+    @njit(cache=True, error_model="numpy")
+    def loop(y0: np.ndarray, p: np.ndarray, dt: float, n_steps: int, k_first: int,
+             k_last: int, nsub: int, gains: np.ndarray, cstate: np.ndarray, pm: np.ndarray,
+             ref: np.ndarray, d: np.ndarray, lim_theta: float, lim_alpha: float, cable: int,
+             e: float, wref: np.ndarray, wset: np.ndarray, hyb: tuple, every: int,
+             outs: tuple, scratch: tuple) -> tuple:
+        return run_compiled(model, y0, p, dt, n_steps, k_first, k_last, nsub, kind, gains,
+                            cstate, pm, ref, d, lim_theta, lim_alpha, cable, e, wref, wset,
+                            hyb, every, outs, scratch)
+
+    return loop
 
 
 @functools.cache
