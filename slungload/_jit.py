@@ -48,8 +48,7 @@ import numba
 from numba.core import caching, errors, types
 from numba.extending import intrinsic
 
-__all__ = ["njit", "strict", "cache_folder", "compiled_sources", "compiled_before", "KEEP",
-           "PackageCacheLocator"]
+__all__ = ["njit", "strict", "cache_folder", "compiled_sources", "KEEP"]
 
 #: Cache folders kept besides the current one: the newest this many.
 KEEP = 4
@@ -175,25 +174,6 @@ def cache_folder() -> Path:
             _prune(parent, folder)
             _FOLDER.append(folder)
         return _FOLDER[0]
-
-
-def compiled_before(function: str = "loop.run_compiled") -> bool:
-    """Whether a compiled function's code is in the cache already (a run starts at once).
-
-    Parameters
-    ----------
-    function : str
-        ``MODULE.QUALNAME`` of the function, the module's file name without ``.py``
-        (numba's index file names).
-
-    Returns
-    -------
-    bool
-        True if the folder of :func:`cache_folder` holds numba's index of that function;
-        False before its first compilation with these sources.
-    """
-    folder = _FOLDER[0] if _FOLDER else _parent() / f"numba-{_source_hash()}"
-    return any(folder.glob(f"**/{function}-*.nbi"))
 
 
 class PackageCacheLocator(caching._CacheLocator):

@@ -14,6 +14,29 @@ import slungload as sl
 from slungload.sim import compiling
 
 
+class _Kept(logging.Handler):
+    """The records the package's logger gives, whatever else configured logging."""
+
+    def __init__(self) -> None:
+        super().__init__(logging.WARNING)
+        self.messages: list[str] = []
+
+    def emit(self, record: logging.LogRecord) -> None:
+        self.messages.append(record.getMessage())
+
+
+@contextlib.contextmanager
+def _said(monkeypatch):
+    monkeypatch.setattr(compiling, "_SAID", type(compiling._SAID)())  # as a new process
+    monkeypatch.setattr(compiling.LOGGER, "disabled", False)  # (another library's config)
+    kept = _Kept()
+    compiling.LOGGER.addHandler(kept)
+    try:
+        yield kept.messages
+    finally:
+        compiling.LOGGER.removeHandler(kept)
+
+
 def _fresh():
     @numba.njit
     def f(x):
@@ -25,31 +48,28 @@ def _fresh():
     return f
 
 
-def test_a_compile_is_announced_once_a_process(caplog, monkeypatch):
-    monkeypatch.setattr(compiling, "_SAID", type(compiling._SAID)())  # as a new process
+def test_a_compile_is_announced_once_a_process(monkeypatch):
     before = list(event._registered["numba:compile"])
-    with caplog.at_level(logging.WARNING, logger="slungload"):
+    with _said(monkeypatch) as said:
         with compiling.noticed("a test function", after=0.0):
             _fresh()(np.ones(3))
         with compiling.noticed("a second function", after=0.0):
             _fresh()(np.ones(3))
-    said = [r.getMessage() for r in caplog.records if r.name == "slungload"]
     assert len(said) == 1
     assert said[0].startswith("slungload: compiling a test function for this version of the "
                               "code (once: later runs load it from the cache;")
     assert event._registered["numba:compile"] == before  # nothing left with numba
 
 
-def test_no_notice_without_a_compile_or_before_the_delay(caplog, monkeypatch):
-    monkeypatch.setattr(compiling, "_SAID", type(compiling._SAID)())
+def test_no_notice_without_a_compile_or_before_the_delay(monkeypatch):
     f = _fresh()
     f(np.ones(3))  # compiled before the block
-    with caplog.at_level(logging.WARNING, logger="slungload"):
+    with _said(monkeypatch) as said:
         with compiling.noticed("nothing", after=0.0):
             f(np.ones(3))
         with compiling.noticed("a quick compile", after=600.0):
             _fresh()(np.ones(3))
-    assert not [r for r in caplog.records if r.name == "slungload"]
+    assert said == []
 
 
 def test_every_flight_calls_the_compiled_loop_under_the_notice(monkeypatch):

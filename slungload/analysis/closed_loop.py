@@ -133,6 +133,18 @@ def _step_for(model: int, kind: int) -> Callable:
     return step
 
 
+@functools.cache
+def _hold_for(model: int) -> Callable:
+    """:func:`slungload.sim.kernels.hold` compiled for one model, its code a constant."""
+
+    @njit(cache=True, error_model="numpy")
+    def held(t: float, y: np.ndarray, Ua: np.ndarray, d: tuple, p: np.ndarray, h: float,
+             nsub: int, work: tuple, check: bool) -> None:
+        hold(model, t, y, Ua, d, p, h, nsub, work, check)
+
+    return held
+
+
 @dataclass
 class HoverMap:
     """The closed-loop map at a hover, callable as ``F(x) -> x_next`` (Python-level).
@@ -241,6 +253,7 @@ def hover_map(params: Params, controller: str | Controller | object,
     # A Python controller: call it from Python on a fresh copy each time (memoryless).
     base = ctrl
     work = work_arrays(N_STATE)
+    hold_for = _hold_for(mcode)
 
     def fn_py(x: np.ndarray) -> np.ndarray:
         c = copy.deepcopy(base)
@@ -252,7 +265,7 @@ def hover_map(params: Params, controller: str | Controller | object,
                              f"[U1..U4], got shape {Uc.shape}")
         Ua = np.empty(4)
         saturate_into(np.ascontiguousarray(Uc), p, Ua)
-        hold(mcode, 0.0, y, Ua, ZERO_ROW, p, dt / nsub, nsub, work, False)
+        hold_for(0.0, y, Ua, ZERO_ROW, p, dt / nsub, nsub, work, False)
         return y
 
     return HoverMap(fn_py, y0, STATE_NAMES, ctrl)

@@ -385,8 +385,8 @@ Equations of motion: ``{eq}`` with
 """
 
 {math_import}import numpy as np
-from slungload._jit import njit
 
+from slungload._jit import njit
 from slungload.params import {imports}
 
 __all__ = [{names}]
