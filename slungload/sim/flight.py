@@ -100,7 +100,6 @@ def _initial_sample(outs: tuple, y0: np.ndarray) -> int:
 
 @dataclass
 class Flight:
-
     """A run whose inputs are checked, ready to fly (made by
     :func:`~slungload.sim.simulate.prepare_flight`; the fields are its pieces, SI units).
 

@@ -702,10 +702,11 @@ def fly_lanes(flights: list[Flight], inputs: list[tuple] | None = None,
             win = f.window_inputs(k_rest, n_steps, ref_rest)
         if k >= 0:
             f._scratch[0][:N_STATE] = ysave[i]
-            n_more, ev, k_end = compiled_loop(f.model_code, kind)(
-                f.y0, f.p, dt, n_steps, k, n_steps, nsub, comp.gains, comp.state,
-                comp.model_params, win[1], win[2], lim, lim, f.cable_code, f.restitution,
-                win[3], f.wset, f.hyb, every, win[4], f._scratch)
+            with noticed():  # (the first lane to leave may compile the loop of one run)
+                n_more, ev, k_end = compiled_loop(f.model_code, kind)(
+                    f.y0, f.p, dt, n_steps, k, n_steps, nsub, comp.gains, comp.state,
+                    comp.model_params, win[1], win[2], lim, lim, f.cable_code,
+                    f.restitution, win[3], f.wset, f.hyb, every, win[4], f._scratch)
         else:
             n_more = 0
         if record:
