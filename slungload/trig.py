@@ -139,7 +139,7 @@ def sincos_medium(x: float) -> tuple:
     return sin_x, cos_x
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy")
 def sincos(x: float) -> tuple:
     """``(sin x, cos x)`` for any x: :func:`sincos_medium`'s values, and the C library's
     beyond :data:`MEDIUM` (for a scalar kernel: a branch, which a loop over runs would

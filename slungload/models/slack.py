@@ -250,7 +250,7 @@ def load_position_sc(x: float, y: float, z: float, r: float, nx: float, ny: floa
     return x - r * nx, y - r * ny, z - r * nz
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy")
 def cable_end(y: np.ndarray, r: float, r_dot: float, v: int, out: np.ndarray) -> None:
     """The load's position ``p - r n`` and velocity ``v - r_dot n - r n_dot``.
 

@@ -60,7 +60,7 @@ def sin_reaches(x: float, lim: float) -> bool:
     return abs(math.sin(x)) >= lim
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy")
 def check_state(y: np.ndarray, lim_theta: float, lim_alpha: float) -> int:
     """The event code of a state: non-finite, or too near a singularity; 0 if fine.
 

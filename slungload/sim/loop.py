@@ -37,12 +37,15 @@ import math
 from collections.abc import Callable
 
 import numpy as np
+from numba.core import types
+from numba.extending import overload
 
 from slungload._jit import njit
 from slungload.environment.base import row_at
 from slungload.events import EV_LENGTH, EV_NONFINITE, EV_SLACK, EVENT_NONE
+from slungload.models.registry import MODELS
 from slungload.models.slack import LOAD_X, N_FREE, leave_sphere, taut_load
-from slungload.models.state import ALPHA, N_Q, N_Q_WINCH, N_STATE, R
+from slungload.models.state import ALPHA, N_Q, N_Q_WINCH, N_STATE, R, StateLayout
 from slungload.models.winch import I_WINCH_FORCE, winch_load
 from slungload.models.winch_servo import MIN_LENGTH, W_MODE, W_NONE, winch_force
 from slungload.params import I_R
@@ -125,7 +128,6 @@ def _record(outs: tuple, j: int, k: int, y: np.ndarray, c: np.ndarray, Uc: np.nd
             out_L[j, i] = c[LOAD_X + i]
 
 
-@njit(cache=True, error_model="numpy")
 def fill_chart_loads(states: np.ndarray, modes: np.ndarray, r: float, winch: bool,
                      load: np.ndarray) -> None:
     """The load's position and velocity of the samples recorded in the chart.
@@ -143,12 +145,57 @@ def fill_chart_loads(states: np.ndarray, modes: np.ndarray, r: float, winch: boo
     load : ndarray, shape (N, 6)
         The record's load positions (m) and velocities (m/s); the chart rows are written.
     """
+    if winch:  # (two compiled functions: a flight compiles only its layout's formula)
+        _fill_winch_loads(states, modes, load)
+    else:
+        _fill_taut_loads(states, modes, r, load)
+
+
+@njit(cache=True, error_model="numpy")
+def _fill_taut_loads(states: np.ndarray, modes: np.ndarray, r: float,
+                     load: np.ndarray) -> None:
+    """:func:`fill_chart_loads` for the taut-cable layout."""
     for j in range(states.shape[0]):
         if modes[j] == MODE_CHART:
-            if winch:
-                winch_load(states[j], load[j])
-            else:
-                taut_load(states[j], r, load[j])
+            taut_load(states[j], r, load[j])
+
+
+@njit(cache=True, error_model="numpy")
+def _fill_winch_loads(states: np.ndarray, modes: np.ndarray, load: np.ndarray) -> None:
+    """:func:`fill_chart_loads` for a winch model's layout."""
+    for j in range(states.shape[0]):
+        if modes[j] == MODE_CHART:
+            winch_load(states[j], load[j])
+
+
+def _winch_servo(model: int, t: float, y: np.ndarray, Uc: np.ndarray, d: tuple,
+                 p: np.ndarray, Ua: np.ndarray, wrow: np.ndarray, wset: np.ndarray,
+                 scratch: np.ndarray) -> None:
+    """The winch servo's pull over the period, written into ``p`` (compiled code only).
+
+    An overload: for a model's literal code whose layout has no cable length (no
+    winch), nothing, so that such a flight compiles none of the servo's code.
+    """
+    raise TypeError("_winch_servo is called from compiled code")
+
+
+@overload(_winch_servo, prefer_literal=True)
+def _winch_servo_compiled(model, t, y, Uc, d, p, Ua, wrow, wset, scratch):
+    if (isinstance(model, types.IntegerLiteral) and 0 <= model.literal_value < len(MODELS)
+            and _layout_of(model.literal_value).size == N_STATE):
+        return lambda model, t, y, Uc, d, p, Ua, wrow, wset, scratch: None
+
+    def servo(model, t, y, Uc, d, p, Ua, wrow, wset, scratch):
+        if wset[W_MODE] != W_NONE:
+            saturate_into(Uc, p, Ua)
+            p[I_WINCH_FORCE] = winch_force(t, y, (Ua[0], Ua[1], Ua[2], Ua[3]), d, p, wrow,
+                                           wset, scratch)
+    return servo
+
+
+def _layout_of(code: int) -> StateLayout:
+    """The state layout of the model registered with this code."""
+    return list(MODELS.values())[code].layout
 
 
 @njit(cache=True, error_model="numpy")
@@ -216,11 +263,8 @@ def finish_period(model: int, k: int, k0: int, n_steps: int, every: int, dt: flo
         belongs to (k, or k + 1 for the state the period reached).
     """
     t = k * dt
-    if wset[W_MODE] != W_NONE:  # the winch's servo: its pull, held over the period
-        saturate_into(Uc, p, Ua)
-        p[I_WINCH_FORCE] = winch_force(t, y, (Ua[0], Ua[1], Ua[2], Ua[3]), d, p,
-                                       wref[min(k - k0, wref.shape[0] - 1)], wset,
-                                       work[0])
+    _winch_servo(model, t, y, Uc, d, p, Ua, wref[min(k - k0, wref.shape[0] - 1)], wset,
+                 work[0])  # the winch's pull, held over the period
     mode = hyb[0][H_MODE]
     T = 0.0
     ev = EVENT_NONE
@@ -332,9 +376,10 @@ def run_compiled(model: int, y0: np.ndarray, p: np.ndarray, dt: float, n_steps: 
     y = c[:n]
     work = borrowed((scratch[1], scratch[2], scratch[3], scratch[4], scratch[5], scratch[6]))
     Uc, Ua, yc = borrowed(scratch[7]), borrowed(scratch[8]), borrowed(scratch[9])
-    j = 0
+    j = np.intp(0)  # typed intp from the start: a literal 0 would compile finish_period twice
     if k_first == 0:
-        c[:n] = y0
+        for i in range(n):  # (a slice assignment would compile numba's shape-error message)
+            c[i] = y0[i]
         ev = check_state(y, lim_theta, lim_alpha)
         if ev != EVENT_NONE:
             return j, ev, 0
