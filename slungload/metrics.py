@@ -290,9 +290,8 @@ class MetricsAccumulator:
     Examples
     --------
     >>> import slungload as sl
-    >>> from slungload.sim import prepare_flight
     >>> acc = MetricsAccumulator()
-    >>> for piece in prepare_flight(controller="mba", duration=3.0).windows(1000):
+    >>> for piece in sl.windows(sl.flight_spec(controller="mba", duration=3.0), 1000):
     ...     _ = acc.add(piece)
     >>> acc.result()["completed"]
     True

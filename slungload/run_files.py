@@ -407,11 +407,10 @@ class RunWriter:
     Examples
     --------
     >>> import tempfile, slungload as sl
-    >>> from slungload.sim import prepare_flight
-    >>> flight = prepare_flight(controller="mba", duration=2.0)
-    >>> with tempfile.TemporaryDirectory() as tmp, RunWriter(tmp, flight.model.layout,
+    >>> spec = sl.flight_spec(controller="mba", duration=2.0)
+    >>> with tempfile.TemporaryDirectory() as tmp, RunWriter(tmp, spec.model.layout,
     ...                                                      every=10) as w:
-    ...     for piece in flight.windows(500):
+    ...     for piece in sl.windows(spec, 500):
     ...         w.add(piece)
     ...     names = [p.name for p in w.finish("{}\\n")]
     >>> names

@@ -56,6 +56,7 @@ section and the key.
 
 from __future__ import annotations
 
+import dataclasses
 import inspect
 import math
 import tomllib
@@ -64,6 +65,7 @@ from collections.abc import Iterable, Iterator
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
+from types import MappingProxyType
 from typing import Any
 
 import numpy as np
@@ -80,10 +82,11 @@ from slungload.models.winch_servo import Winch
 from slungload.params import ParamError, Params
 from slungload.results import SimResult
 from slungload.shaping.registry import KINDS as SHAPER_KINDS
-from slungload.sim import Flight, initial_state, prepare_flight
+from slungload.sim.engine import fly, fly_each
+from slungload.sim.flight import Flight
 from slungload.sim.hybrid import CABLE_MODELS
-from slungload.sim.lanes import LANES, MIN_LANES, fly_lanes, lane_key, lane_ready
 from slungload.sim.limits import INITIAL_ANGLE_MAX, MAX_CONTROL_RATE, MIN_CONTROL_RATE
+from slungload.sim.spec import FlightSpec, flight_spec, initial_state
 from slungload.trajectories import Trajectory, make_trajectory
 
 __all__ = [
@@ -91,6 +94,7 @@ __all__ = [
     "ScenarioError",
     "load_scenario",
     "run_scenario",
+    "scenario_spec",
     "scenario_flight",
     "run_scenarios",
     "build_disturbances",
@@ -443,14 +447,14 @@ def _make_gains(kind: str, gains: str | dict | Gains, src: str | None = None) ->
         raise _err(src, f"[controller] gains: {exc}") from None
 
 
-def _scenario_flight(scenario: str | Path | Scenario, controller: str | Controller | None,
+def _scenario_spec(scenario: str | Path | Scenario, controller: str | Controller | None,
                      shaper: Any, *, params: Params | None, controller_params: Params | None,
                      gains: str | dict | Gains | None, duration: float | None,
                      model: str | None, shaper_tuning: str,
                      disturbances: list[Disturbance] | None, cable: str | None,
                      restitution: float | None,
-                     winch: Winch | None) -> tuple[Flight, dict, bool]:
-    """:func:`scenario_flight` on :func:`run_scenario`'s arguments, and whether the
+                     winch: Winch | None) -> tuple[FlightSpec, bool]:
+    """:func:`scenario_spec` on :func:`run_scenario`'s arguments, and whether the
     duration flown is the trajectory's own."""
     sc = scenario if isinstance(scenario, Scenario) else load_scenario(scenario)
     p = sc.params if params is None else params
@@ -526,12 +530,11 @@ def _scenario_flight(scenario: str | Path | Scenario, controller: str | Controll
                                 "restitution do not apply")
     try:
         dist = sc.disturbances if disturbances is None else disturbances
-        flight = prepare_flight(plant, ctrl, traj, dur, x0=x0, dt=sc.dt, substeps=sc.substeps,
-                                disturbances=dist or None,
-                                cable=sc.cable if cable is None else cable,
-                                restitution=sc.restitution if restitution is None
-                                else restitution,
-                                winch=sc.winch if winch is None else winch)
+        spec = flight_spec(plant, ctrl, traj, dur, x0=x0, dt=sc.dt, substeps=sc.substeps,
+                           disturbances=dist or None,
+                           cable=sc.cable if cable is None else cable,
+                           restitution=sc.restitution if restitution is None else restitution,
+                           winch=sc.winch if winch is None else winch)
     except ValueError as exc:
         raise _own_duration(exc, duration is None and sc.duration is None) from None
     info = {
@@ -549,9 +552,10 @@ def _scenario_flight(scenario: str | Path | Scenario, controller: str | Controll
         [type(x).__name__ for x in disturbances],
         "disturbance": sc.environment_spec.get("disturbance") if disturbances is None
         else None,
-        "winch": None if flight.winch is None else flight.winch.to_dict(),
+        "winch": None if spec.winch is None else spec.winch.to_dict(),
     }
-    return flight, info, duration is None and sc.duration is None
+    return (dataclasses.replace(spec, info=MappingProxyType(info)),
+            duration is None and sc.duration is None)
 
 
 def _own_duration(exc: ValueError, own: bool) -> ValueError:
@@ -632,38 +636,30 @@ def run_scenario(
     SimResult
         With ``info`` holding the scenario name, the shaper and the gains used.
     """
-    flight, info, own = _scenario_flight(
+    spec, own = _scenario_spec(
         scenario, controller, shaper, params=params, controller_params=controller_params,
         gains=gains, duration=duration, model=model, shaper_tuning=shaper_tuning,
         disturbances=disturbances, cable=cable, restitution=restitution, winch=winch)
     try:
-        res = flight.run()
+        return fly(spec)
     except ValueError as exc:
         raise _own_duration(exc, own) from None
-    res.info.update(info)
-    return res
 
 
 _RUN_SCENARIO = inspect.signature(run_scenario)  # (made once: a study binds at every run)
 
 
-#: Runs :func:`run_scenarios` keeps waiting for others like them, at most.
-PENDING = 2 * LANES
-
-
 def run_scenarios(calls: Iterable[dict], metrics: bool = False,
                   ) -> Iterator[tuple[int, SimResult | dict | Exception]]:
-    """:func:`run_scenario` on many sets of arguments, the runs that can fly together
-    flown as the lanes of one loop (:mod:`slungload.sim.lanes`).
+    """:func:`run_scenario` on many sets of arguments, flown by the engine as it chooses
+    (the runs that can, as the lanes of one loop: :func:`slungload.sim.engine.fly_each`).
 
     Each run's result is what ``run_scenario(**call)`` gives, float for float, or the
     exception it would raise: a bad run does not stop the others. With ``metrics``, each
     run's ``metrics()`` in its place, bit for bit, a lane's gathered as it is flown, with
-    no record of its samples. The results come as
-    they are flown, so that a caller who keeps only what it needs of each holds few runs
-    at a time: at most :data:`PENDING` wait for others like them (beyond, those waiting
-    are flown). A call that passes a controller object, rather than a name, is flown at
-    once, alone: its memory is the object's, which another call may share.
+    no record of its samples. The results come as they are flown, so that a caller who
+    keeps only what it needs of each holds few runs at a time (at most
+    :data:`slungload.sim.engine.PENDING` wait for others like them).
 
     Parameters
     ----------
@@ -680,100 +676,92 @@ def run_scenarios(calls: Iterable[dict], metrics: bool = False,
         The run's place in ``calls`` and its result (or metrics), or what it raised;
         every run once, in the order they are flown.
     """
-    groups: dict[tuple, list] = {}
-    packed: dict[int, tuple] = {}
-    for i, call in enumerate(calls):
-        try:
+    own: dict[int, bool] = {}
+
+    def specs() -> Iterator[FlightSpec | Exception]:
+        for i, call in enumerate(calls):
             try:
-                bound = _RUN_SCENARIO.bind(**call)
-            except TypeError:
-                run_scenario(**call)  # raises run_scenario's own TypeError, at once
-                raise
-            bound.apply_defaults()
-            named = dict(bound.arguments)
-            flight, info, own = _scenario_flight(named.pop("scenario"),
-                                                 named.pop("controller"),
-                                                 named.pop("shaper"), **named)
-            if not lane_ready(flight) or isinstance(call.get("controller"), Controller):
-                yield i, _flown(flight, info, own, metrics)
+                try:
+                    bound = _RUN_SCENARIO.bind(**call)
+                except TypeError:
+                    run_scenario(**call)  # raises run_scenario's own TypeError, at once
+                    raise
+                bound.apply_defaults()
+                named = dict(bound.arguments)
+                spec, own[i] = _scenario_spec(named.pop("scenario"), named.pop("controller"),
+                                              named.pop("shaper"), **named)
+            except Exception as exc:  # the run's own error, given back in its place
+                yield exc
                 continue
-            # the runs of one reference on one grid share its samples, read-only (as a
-            # remembered trajectory's are), packed once
-            known = packed.get(id(flight.reference))
-            if known is not None and (known[0] is not flight.reference
-                                      or known[1] != (flight.dt, flight.n_steps)):
-                known = None
-            try:
-                flight.check_memory()
-                inputs = flight.window_inputs(0, flight.n_steps,
-                                              None if known is None else known[2],
-                                              record=not metrics)
-            except ValueError as exc:
-                raise _own_duration(exc, own) from None
-            if known is None:
-                if len(packed) >= 8:  # (those of the batches still to fly live on in them)
-                    packed.clear()
-                inputs[1].setflags(write=False)
-                packed[id(flight.reference)] = (flight.reference, (flight.dt, flight.n_steps),
-                                                inputs[1])
-        except Exception as exc:  # the run's own error, given back
-            yield i, exc
-            continue
-        key = (lane_key(flight), flight.form[0])
-        groups.setdefault(key, []).append((i, flight, inputs, info, own))
-        if len(groups[key]) == LANES:
-            yield from _fly_batch(groups.pop(key), metrics)
-        elif sum(len(g) for g in groups.values()) > PENDING:  # too many kinds waiting
-            for group in groups.values():
-                yield from _fly_batch(group, metrics)
-            groups.clear()
-    for group in groups.values():
-        yield from _fly_batch(group, metrics)
+            yield spec
+
+    for i, res in fly_each(specs(), metrics=metrics):
+        yield i, (_own_duration(res, own.pop(i, False)) if isinstance(res, ValueError)
+                  else res)
 
 
-def _fly_batch(batch: list, metrics: bool,
-               ) -> Iterator[tuple[int, SimResult | dict | Exception]]:
-    """A batch of :func:`run_scenarios`: as lanes if there are enough of them to pay
-    (:data:`~slungload.sim.lanes.MIN_LANES`), else one after the other."""
-    results: list = []
-    failed: Exception | None = None
-    if len(batch) >= MIN_LANES:
-        try:
-            results = fly_lanes([b[1] for b in batch], [b[2] for b in batch],
-                                record=not metrics)
-        except Exception as exc:  # (too big a batch for the memory...): one after the
-            results, failed = [], exc  # other, each run then says what it has
-    for n, (i, flight, _, info, own) in enumerate(batch):
-        if n < len(results):
-            if not metrics:
-                results[n].info.update(info)
-            yield i, results[n]
-        elif failed is not None and flight.flown_once:  # (the batch failed after it flew)
-            yield i, failed
-        else:
-            yield i, _flown(flight, info, own, metrics)
+def scenario_spec(
+    scenario: str | Path | Scenario,
+    controller: str | Controller | None = None,
+    shaper: Any = None,
+    *,
+    params: Params | None = None,
+    controller_params: Params | None = None,
+    gains: str | dict | Gains | None = None,
+    duration: float | None = None,
+    model: str | None = None,
+    shaper_tuning: str = "pendulum",
+    disturbances: list[Disturbance] | None = None,
+    cable: str | None = None,
+    restitution: float | None = None,
+    winch: Winch | None = None,
+) -> FlightSpec:
+    """A scenario's flight, checked, as a :class:`~slungload.sim.spec.FlightSpec`.
 
+    ``run_scenario(...)`` is ``fly(scenario_spec(...))``; :func:`slungload.windows` flies
+    the spec window after window in flat memory.
 
-def _flown(flight: Flight, info: dict, own: bool,
-           metrics: bool = False) -> SimResult | dict | Exception:
-    """The run flown alone, with its info (or its metrics), or what it raised."""
-    try:
-        res = flight.run()
-    except ValueError as exc:
-        return _own_duration(exc, own)
-    except Exception as exc:  # what the run raised, given back
-        return exc
-    res.info.update(info)
-    if not metrics:
-        return res
-    try:
-        return res.metrics()
-    except Exception as exc:  # (a sweep's row says it, the study goes on)
-        return exc
+    Parameters
+    ----------
+    scenario, controller, shaper, params, controller_params, gains, duration, model, \
+shaper_tuning, disturbances, cable, restitution, winch
+        As :func:`run_scenario` takes them (``duration`` in s).
+
+    Returns
+    -------
+    FlightSpec
+        The flight, its ``info`` what :attr:`SimResult.info` of :func:`run_scenario` holds:
+        the scenario's name and source, the shaper, its tuning, the gains, the plant's and
+        the controller's parameters, the trajectory, the ``[environment]`` table and the
+        ``[[disturbance]]`` tables as the file gives them (``environment`` is the names of
+        the disturbances' classes when ``disturbances`` replaces them, and
+        ``disturbance`` None), and the winch's settings (``winch``, None without one).
+
+    Raises
+    ------
+    ScenarioError, ValueError
+        On bad input, naming it.
+
+    Examples
+    --------
+    >>> import slungload as sl
+    >>> spec = sl.scenario_spec("hover", duration=2.0)
+    >>> spec.info["scenario"], spec.n_steps
+    ('hover', 2000)
+    """
+    spec, _ = _scenario_spec(
+        scenario, controller, shaper, params=params, controller_params=controller_params,
+        gains=gains, duration=duration, model=model, shaper_tuning=shaper_tuning,
+        disturbances=disturbances, cable=cable, restitution=restitution, winch=winch)
+    return spec
 
 
 def scenario_flight(*args: Any, **kwargs: Any) -> tuple[Flight, dict]:
-    """A scenario's run, checked and ready to fly window after window in flat memory.
+    """A scenario's run, checked and ready to fly window after window (deprecated).
+
+    .. deprecated:: 0.2.0
+        Use :func:`scenario_spec` and :func:`slungload.fly` or :func:`slungload.windows`;
+        ``scenario_flight`` goes in the next release.
 
     It takes what :func:`run_scenario` takes, in the same places; ``run_scenario(...)``
     is the flight flown whole, with the info put into its result.
@@ -801,12 +789,12 @@ def scenario_flight(*args: Any, **kwargs: Any) -> tuple[Flight, dict]:
     ScenarioError, ValueError
         On bad input, naming it.
     """
-    bound = _RUN_SCENARIO.bind(*args, **kwargs)
-    bound.apply_defaults()
-    named = dict(bound.arguments)
-    flight, info, _ = _scenario_flight(named.pop("scenario"), named.pop("controller"),
-                                       named.pop("shaper"), **named)
-    return flight, info
+    warnings.warn("scenario_flight is deprecated and will be removed in the next release: "
+                  "use slungload.scenario_spec(...) (its info is the spec's info) and fly "
+                  "it with slungload.fly(spec) or slungload.windows(spec, size)",
+                  DeprecationWarning, stacklevel=2)
+    spec = scenario_spec(*args, **kwargs)
+    return Flight.from_spec(spec), dict(spec.info)
 
 
 def _shaped(sc: Scenario, p: Params, shaper: Any,

@@ -12,8 +12,8 @@ import slungload as sl
 from slungload.control.registry import make_controller
 from slungload.environment.registry import make_disturbance
 from slungload.models.state import ALPHA, PSI, THETA
-from slungload.scenario import run_scenario, run_scenarios, scenario_flight
-from slungload.sim import prepare_flight
+from slungload.scenario import run_scenario, run_scenarios, scenario_spec
+from slungload.sim import Flight, flight_spec
 from slungload.sim.kernels import SURE
 from slungload.sim.lanes import LANES, MIN_LANES, fly_lanes, lane_key, lane_ready
 from slungload.sweep.runs import run_chunk, run_one, run_specs
@@ -21,6 +21,11 @@ from slungload.sweep.spec import load_study
 
 FIELDS = ("t", "state", "U_cmd", "U", "tension", "reference", "load", "taut", "switch_t",
           "switch_taut")
+
+
+def _flight(*args, **kwargs) -> Flight:
+    """A flight of flight_spec's arguments, ready to fly (fly_lanes takes flights)."""
+    return Flight.from_spec(flight_spec(*args, **kwargs))
 
 
 def _same(a: sl.SimResult, b: sl.SimResult) -> None:
@@ -36,7 +41,7 @@ def _same(a: sl.SimResult, b: sl.SimResult) -> None:
 
 def _square_flights(masses, **kw):
     sc = sl.load_scenario("square")
-    return [scenario_flight(sc, params=sc.params.replace(m_load=float(m)), **kw)[0]
+    return [Flight.from_spec(scenario_spec(sc, params=sc.params.replace(m_load=float(m)), **kw))
             for m in masses]
 
 
@@ -61,7 +66,7 @@ def _hover_flight(controller="mba", x0=None, cable="hybrid", substeps=1, every=1
                   duration=1.5, m_load=None, reference=None):
     p = sl.Params.sadr2014() if m_load is None else sl.Params.sadr2014(m_load=m_load)
     ref = sl.trajectories.Hover((0.0, 0.0, 2.0)) if reference is None else reference
-    return prepare_flight(sl.NewtonEulerModel(p), controller, ref, duration, x0=x0,
+    return _flight(sl.NewtonEulerModel(p), controller, ref, duration, x0=x0,
                           cable=cable, substeps=substeps, record_every=every)
 
 
@@ -148,11 +153,11 @@ def test_which_runs_can_be_lanes_and_which_batches_are_refused():
     assert lane_ready(f)
     p = sl.Params.sadr2014()
     ref = sl.trajectories.Hover((0, 0, 2))
-    assert not lane_ready(prepare_flight(sl.LagrangeModel(p), "mba", ref, 1.0))
-    assert not lane_ready(prepare_flight(sl.NewtonEulerModel(p.replace(k_l2=0.1)), "mba",
+    assert not lane_ready(_flight(sl.LagrangeModel(p), "mba", ref, 1.0))
+    assert not lane_ready(_flight(sl.NewtonEulerModel(p.replace(k_l2=0.1)), "mba",
                                          ref, 1.0))
     wind = make_disturbance("constant", velocity=[1.0, 0.0, 0.0])
-    assert not lane_ready(prepare_flight(sl.NewtonEulerModel(p), "mba", ref, 1.0,
+    assert not lane_ready(_flight(sl.NewtonEulerModel(p), "mba", ref, 1.0,
                                          disturbances=[wind]))
     with pytest.raises(ValueError, match="1 to 32 runs"):
         fly_lanes([])
@@ -209,18 +214,18 @@ def test_a_study_chunk_flown_as_lanes_gives_the_rows_of_runs_flown_alone():
 def test_a_batch_that_fails_gives_each_run_an_answer(monkeypatch):
     """A batch that raises after its lanes flew gives those runs its error, not 'already
     flown'; a run whose metrics raise is that error, and the others go on."""
-    import slungload.scenario as scenario_module
+    import slungload.sim.engine as engine_module
 
     sc = sl.load_scenario("hover")
     calls = [dict(scenario=sc, params=sc.params.replace(m_load=m), duration=0.5)
              for m in np.linspace(0.2, 0.4, MIN_LANES)]
-    real = scenario_module.fly_lanes
+    real = engine_module.fly_lanes
 
     def flies_then_fails(*args, **kwargs):
         real(*args, **kwargs)
         raise MemoryError("out of memory after the batch")
 
-    monkeypatch.setattr(scenario_module, "fly_lanes", flies_then_fails)
+    monkeypatch.setattr(engine_module, "fly_lanes", flies_then_fails)
     got = dict(run_scenarios(calls, metrics=True))
     assert all(isinstance(r, MemoryError) for r in got.values()), got
     monkeypatch.undo()

@@ -9,7 +9,7 @@ import pytest
 import slungload as sl
 from slungload.control.open_loop import ConstantCommand, OpenLoopSchedule
 from slungload.events import EVENT_NONE
-from slungload.sim import prepare_flight
+from slungload.sim import flight_spec
 from slungload.sim.stepper import Stepper
 
 P = sl.Params.sadr2014()
@@ -22,7 +22,7 @@ def _recorded(controller: str) -> sl.SimResult:
 
 def test_stepping_recorded_commands_one_period_at_a_time_flies_the_recorded_flights():
     recs = [_recorded("mba"), _recorded("pid")]  # two flights at once, each its own
-    steppers = Stepper([prepare_flight(sl.NewtonEulerModel(P), ConstantCommand(HOLD),
+    steppers = Stepper([flight_spec(sl.NewtonEulerModel(P), ConstantCommand(HOLD),
                                        sl.trajectories.Circle(), 1.5) for _ in recs])
     state = steppers.state  # the stepper's own array, updated in place
     n = recs[0].t.size - 1
@@ -46,7 +46,7 @@ def test_a_command_held_for_k_periods_is_a_schedule_of_repeated_rows():
     k = 5
     sched = sl.simulate(sl.NewtonEulerModel(P), OpenLoopSchedule(np.repeat(rows, k, axis=0)),
                         sl.trajectories.Hover((0.0, 0.0, 1.0)), 40 * k * 1e-3)
-    st = Stepper([prepare_flight(sl.NewtonEulerModel(P), ConstantCommand(HOLD),
+    st = Stepper([flight_spec(sl.NewtonEulerModel(P), ConstantCommand(HOLD),
                                  sl.trajectories.Hover((0.0, 0.0, 1.0)), 40 * k * 1e-3)])
     for j in range(40):
         assert not st.step(rows[j], k=k).any()
@@ -60,8 +60,8 @@ def test_bad_input_is_refused_in_one_line():
         Stepper([])
     with pytest.raises(ValueError, match=r"^flights\[0\]: its controller must be a "
                                          r"ConstantCommand"):
-        Stepper([prepare_flight(sl.NewtonEulerModel(P), "mba", sl.trajectories.Circle(), 0.1)])
-    st = Stepper([prepare_flight(sl.NewtonEulerModel(P), ConstantCommand(HOLD),
+        Stepper([flight_spec(sl.NewtonEulerModel(P), "mba", sl.trajectories.Circle(), 0.1)])
+    st = Stepper([flight_spec(sl.NewtonEulerModel(P), ConstantCommand(HOLD),
                                  sl.trajectories.Circle(), 0.1)])
     with pytest.raises(ValueError, match=r"^commands: expected 1 rows of 4 finite numbers"):
         st.step([1.0, 2.0])

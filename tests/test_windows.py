@@ -20,8 +20,8 @@ from slungload.environment.impacts import Impulse
 from slungload.environment.turbulence import Dryden
 from slungload.metrics import MetricsAccumulator
 from slungload.run_files import ROW_GROUP, RunWriter, read_run, write_run
-from slungload.scenario import scenario_flight
-from slungload.sim import prepare_flight
+from slungload.scenario import scenario_spec
+from slungload.sim import Flight, flight_spec
 
 FIELDS = ("t", "state", "U_cmd", "U", "tension", "reference", "load", "taut")
 
@@ -42,6 +42,35 @@ def _same_flight(whole, pieces):
         whole.slack_time, whole.slack_phases, whole.switches)
     np.testing.assert_array_equal(last.switch_t, whole.switch_t)
     np.testing.assert_array_equal(last.switch_taut, whole.switch_taut)
+
+
+def _flight(*args, **kwargs) -> Flight:
+    """A flight of flight_spec's arguments, ready to fly window after window."""
+    return Flight.from_spec(flight_spec(*args, **kwargs))
+
+
+def _scenario_flight(*args, **kwargs) -> tuple:
+    """A scenario's flight, ready to fly window after window, and its info."""
+    spec = scenario_spec(*args, **kwargs)
+    return Flight.from_spec(spec), dict(spec.info)
+
+
+def test_the_deprecated_doors_still_fly_the_same_flight_and_say_so():
+    whole = sl.run_scenario("hover", duration=1.0)
+    with pytest.warns(DeprecationWarning, match="scenario_spec"):
+        flight, info = sl.scenario.scenario_flight("hover", duration=1.0)
+    _same_flight(whole, list(flight.windows(300)))
+    assert info == dict(sl.scenario_spec("hover", duration=1.0).info)
+    with pytest.warns(DeprecationWarning, match="flight_spec"):
+        flight = sl.sim.prepare_flight(controller="mba", duration=1.0)
+    _same_flight(sl.simulate(controller="mba", duration=1.0), list(flight.windows(250)))
+
+
+def test_windows_of_a_spec_are_the_whole_flight():
+    spec = sl.scenario_spec("circle", duration=2.0)
+    pieces = list(sl.windows(spec, 700))
+    _same_flight(sl.fly(spec), pieces)
+    assert all(p.info["scenario"] == "circle" for p in pieces)
 
 
 def _toss(**kw):
@@ -68,7 +97,7 @@ def _toss(**kw):
 @pytest.mark.parametrize("size", [2, 997, 3000])
 def test_windows_are_the_whole_flight_float_for_float(name, kw, size):
     whole = sl.run_scenario(name, **kw)
-    flight, info = scenario_flight(name, **kw)
+    flight, info = _scenario_flight(name, **kw)
     pieces = list(flight.windows(size))
     assert [p.t.size for p in pieces[:-1]] == [size] * (len(pieces) - 1)
     _same_flight(whole, pieces)
@@ -81,13 +110,13 @@ def test_a_bouncing_slack_load_and_a_python_controller_in_windows():
     args, opts = _toss()
     whole = sl.simulate(*args, **opts)
     assert whole.completed and whole.slack_phases >= 2
-    _same_flight(whole, list(prepare_flight(*args, **opts).windows(333)))
+    _same_flight(whole, list(_flight(*args, **opts).windows(333)))
 
     def hold(t, y, ref):  # a Python controller: hover thrust, no torque
         return [sl.Params.sadr2014().hover_thrust, 0.0, 0.0, 0.0]
 
     whole = sl.simulate(None, hold, None, 1.0, record_every=7)
-    _same_flight(whole, list(prepare_flight(None, hold, None, 1.0,
+    _same_flight(whole, list(_flight(None, hold, None, 1.0,
                                             record_every=7).windows(100)))
 
 
@@ -95,7 +124,7 @@ def test_a_run_ends_on_its_event_in_the_window_it_falls_in():
     whole = sl.run_scenario("linear", controller="pid", gains="paper", cable="taut")
     assert whole.event is not None and whole.event.name == "slack_cable"
     k_event = round(whole.event.time / 1e-3)
-    flight, _ = scenario_flight("linear", controller="pid", gains="paper", cable="taut")
+    flight, _ = _scenario_flight("linear", controller="pid", gains="paper", cable="taut")
     pieces = list(flight.windows(500))
     assert len(pieces) == k_event // 500 + 1  # none flown after it
     _same_flight(whole, pieces)
@@ -104,7 +133,7 @@ def test_a_run_ends_on_its_event_in_the_window_it_falls_in():
 
 
 def test_the_last_window_is_never_a_single_instant():
-    flight = prepare_flight(controller="mba", duration=0.01)  # 11 instants
+    flight = _flight(controller="mba", duration=0.01)  # 11 instants
     sizes = [p.t.size for p in flight.windows(5)]
     assert sizes == [5, 6]
 
@@ -146,7 +175,7 @@ def test_an_impulse_lands_in_its_period_whatever_the_window():
 
 
 def _metrics_in_windows(name, size, **kw):
-    flight, _ = scenario_flight(name, **kw)
+    flight, _ = _scenario_flight(name, **kw)
     acc = MetricsAccumulator()
     for piece in flight.windows(size):
         acc.add(piece)
@@ -188,7 +217,7 @@ def test_a_streamed_trajectory_is_the_whole_runs_file(tmp_path, fmt, every):
         pytest.importorskip("pyarrow")
     whole = sl.run_scenario("kick", duration=3.0)
     write_run(whole, tmp_path / "whole", "{}\n", fmt=fmt, every=every)
-    flight, _ = scenario_flight("kick", duration=3.0)
+    flight, _ = _scenario_flight("kick", duration=3.0)
     with RunWriter(tmp_path / "streamed", flight.model.layout, fmt, every) as w:
         for piece in flight.windows(777):
             w.add(piece)
@@ -210,7 +239,7 @@ def test_a_streamed_trajectory_is_the_whole_runs_file(tmp_path, fmt, every):
 
 def test_a_long_parquet_file_has_row_groups_and_reads_back(tmp_path):
     pq = pytest.importorskip("pyarrow.parquet")
-    flight = prepare_flight(controller="mba", duration=2.0 * ROW_GROUP / 1000 + 1.0)
+    flight = _flight(controller="mba", duration=2.0 * ROW_GROUP / 1000 + 1.0)
     with RunWriter(tmp_path / "run", flight.model.layout, "parquet", 1) as w:
         for piece in flight.windows(5000):
             w.add(piece)
@@ -224,7 +253,7 @@ def test_a_long_parquet_file_has_row_groups_and_reads_back(tmp_path):
 
 @pytest.mark.parametrize("fmt", ["csv", "npz"])
 def test_a_run_that_fails_midway_leaves_nothing(tmp_path, fmt):
-    flight = prepare_flight(controller="mba", duration=3.0)
+    flight = _flight(controller="mba", duration=3.0)
     out = tmp_path / "new" / "run"
     with pytest.raises(KeyboardInterrupt), RunWriter(out, flight.model.layout, fmt) as w:
         for i, piece in enumerate(flight.windows(1000)):
@@ -236,7 +265,7 @@ def test_a_run_that_fails_midway_leaves_nothing(tmp_path, fmt):
     old = tmp_path / "old"
     write_run(sl.simulate(None, "mba", None, 0.5), old, "{}\n", fmt=fmt)
     before = {p.name: p.read_bytes() for p in old.iterdir()}
-    flight = prepare_flight(controller="mba", duration=3.0)
+    flight = _flight(controller="mba", duration=3.0)
     with pytest.raises(RuntimeError), RunWriter(old, flight.model.layout, fmt) as w:
         w.add(next(flight.windows(1000)))
         raise RuntimeError("stop")
@@ -331,7 +360,7 @@ def test_metrics_of_windows_whose_last_holds_no_sample():
     whole = sl.run_scenario("linear", **kw)
     assert whole.event is not None and whole.event.name == "slack_cable"
     k_event = round(whole.event.time / 1e-3)
-    flight, _ = scenario_flight("linear", **kw)
+    flight, _ = _scenario_flight("linear", **kw)
     pieces = list(flight.windows(k_event))
     assert pieces[-1].t.size == 0 and pieces[-1].event is not None
     m, expected = MetricsAccumulator(), whole.metrics()
@@ -368,7 +397,7 @@ class _Escape(sl.trajectories.Hover):
 
 
 def test_a_reference_leaving_the_world_late_is_refused_before_the_first_window():
-    flight = prepare_flight(controller="mba", reference=_Escape(position=(0.0, 0.0, 2.0)),
+    flight = _flight(controller="mba", reference=_Escape(position=(0.0, 0.0, 2.0)),
                             duration=4.0)
     windows = flight.windows(1000)
     with pytest.raises(ValueError, match=r"reference: the position .* at t = 2.501 s"):

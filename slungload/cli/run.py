@@ -38,9 +38,10 @@ from slungload.scenario import (
     ScenarioError,
     builtin_scenarios,
     load_scenario,
-    scenario_flight,
+    scenario_spec,
 )
 from slungload.shaping.registry import KINDS
+from slungload.sim.engine import windows
 from slungload.sim.hybrid import CABLE_MODELS
 
 __all__ = ["register", "run", "summary_line", "default_out", "sample_every",
@@ -191,7 +192,7 @@ def run(args: argparse.Namespace) -> int:
     _check_out(out, sc, args.duration, every, fmt, args.force, model=args.model,
                named=args.out is not None)
 
-    flight, info = scenario_flight(
+    spec = scenario_spec(
         sc, controller=args.controller, shaper=args.shaper, params=params,
         controller_params=cparams, gains=gains, duration=args.duration, model=args.model,
         shaper_tuning=args.shaper_tuning or "pendulum", cable=args.cable,
@@ -200,15 +201,15 @@ def run(args: argparse.Namespace) -> int:
     # (a first flight that compiles says so itself: slungload.sim.compiling)
     # flown window after window: the files and the metrics grow with it, memory stays flat
     acc = MetricsAccumulator()
-    progress = FlightProgress(flight.duration, enabled=not args.quiet)
-    with RunWriter(out, flight.model.layout, fmt, every) as writer:
-        for piece in flight.windows(flight.n_steps + 1 if flight.n_steps <= WHOLE else WINDOW):
+    progress = FlightProgress(spec.n_steps * spec.dt, enabled=not args.quiet)
+    with RunWriter(out, spec.model.layout, fmt, every) as writer:
+        for piece in windows(spec, spec.n_steps + 1 if spec.n_steps <= WHOLE else WINDOW):
             acc.add(piece)
             writer.add(piece)
             if piece.t.size:
                 progress.update(piece.t[-1])
         progress.close()
-        piece.info.update(info)  # params: everything needed to fly it again
+        # (the spec's info is in every piece: params, everything needed to fly it again)
         metrics = run_metrics(acc.result(), piece, fmt, every)
         writer.finish(json.dumps(metrics, indent=2) + "\n")
     print(summary_line(metrics, out))

@@ -1,6 +1,10 @@
 """The simulator: :func:`simulate` owns time (fixed control period, zero-order hold, RK4).
 
-- :mod:`slungload.sim.simulate`: :func:`simulate`, :func:`prepare_flight` and
+- :mod:`slungload.sim.spec`: :class:`FlightSpec`, one flight described and checked, built by
+  :func:`flight_spec`;
+- :mod:`slungload.sim.engine`: the one door, :func:`fly` (one spec or many; the engine
+  chooses lanes or one flight after another), :func:`fly_each` and :func:`windows`;
+- :mod:`slungload.sim.simulate`: :func:`simulate` (``fly(flight_spec(...))``) and
   :func:`initial_state`;
 - :mod:`slungload.sim.flight`: a prepared run, flown whole or window after window;
 - :mod:`slungload.sim.loop`: the compiled closed loop and the loop for a Python controller;
@@ -13,8 +17,11 @@
   without reference counts, and the notice a flight gives while it compiles.
 """
 
+from slungload.sim.engine import fly, fly_each, windows
 from slungload.sim.flight import Flight
-from slungload.sim.simulate import initial_state, prepare_flight, simulate
+from slungload.sim.simulate import prepare_flight, simulate
+from slungload.sim.spec import FlightSpec, flight_spec, initial_state
 from slungload.sim.stepper import Stepper
 
-__all__ = ["Flight", "Stepper", "initial_state", "prepare_flight", "simulate"]
+__all__ = ["Flight", "FlightSpec", "Stepper", "flight_spec", "fly", "fly_each",
+           "initial_state", "prepare_flight", "simulate", "windows"]

@@ -22,10 +22,11 @@ import numpy as np
 from slungload import buffers
 from slungload import validation as check
 from slungload.control.base import Controller, ReferenceSample
+from slungload.control.registry import compiled_form
 from slungload.environment.base import N_D, Disturbance, zero_rows
 from slungload.events import EV_NONFINITE, EVENT_NONE, event_from_code
 from slungload.models.base import Model
-from slungload.models.winch_servo import Winch
+from slungload.models.winch_servo import NO_WINCH, Winch
 from slungload.params import Params
 from slungload.results import SimResult
 from slungload.sim.compiling import noticed
@@ -36,9 +37,11 @@ from slungload.sim.hybrid import (
     MODE_CHART,
     MODE_SLACK,
     SWITCH_LOG,
+    hybrid_arrays,
 )
 from slungload.sim.limits import MAX_POSITION, check_memory
 from slungload.sim.loop import compiled_loop, fill_chart_loads, loop_arrays, run_python
+from slungload.sim.spec import FlightSpec
 from slungload.trajectories import Trajectory
 from slungload.trajectories.base import REF_WIDTH
 
@@ -174,6 +177,32 @@ class Flight:
         self.event_code = EVENT_NONE
         #: The instant the carried state belongs to (the event's, if one ended the run).
         self.k_reached = 0
+
+    @classmethod
+    def from_spec(cls, spec: FlightSpec) -> Flight:
+        """The flight of a spec, ready to fly once; its controller reset for it.
+
+        Parameters
+        ----------
+        spec : FlightSpec
+            The flight (:func:`slungload.sim.spec.flight_spec`).
+
+        Returns
+        -------
+        Flight
+        """
+        ctrl = spec.controller
+        ctrl.set_control_period(spec.dt)
+        ctrl.reset()
+        winch = spec.winch
+        return cls(model=spec.model, controller=ctrl, form=compiled_form(ctrl),
+                   reference=spec.reference, dt=spec.dt, n_steps=spec.n_steps,
+                   substeps=spec.substeps, every=spec.every, lim=spec.lim, cable=spec.cable,
+                   cable_code=spec.cable_code, restitution=spec.restitution,
+                   y0=np.array(spec.x0), p=spec.model.p.copy(), winch=winch,
+                   wset=NO_WINCH.copy() if winch is None else winch.settings(),
+                   disturbances=list(spec.disturbances), model_code=spec.model_code,
+                   hyb=hybrid_arrays())
 
     @property
     def duration(self) -> float:

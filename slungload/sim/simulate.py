@@ -20,180 +20,41 @@ reference is sampled on the control grid beforehand, so no Python runs per step.
 controller is called once per control period, the integration between calls staying
 compiled.
 
-``simulate`` flies the run whole, its arrays sized for all of it. A long run is flown in
-flat memory window after window: :func:`prepare_flight` checks the same inputs and gives a
-:class:`~slungload.sim.flight.Flight`, whose windows are the whole run's samples, float
-for float.
+``simulate(...)`` is ``fly(flight_spec(...))``: :func:`~slungload.sim.spec.flight_spec`
+checks the inputs into a :class:`~slungload.sim.spec.FlightSpec`, and the engine
+(:func:`slungload.sim.engine.fly`) flies it whole, its arrays sized for all of it. A long
+run is flown in flat memory window after window (:func:`slungload.sim.engine.windows`),
+its windows the whole run's samples, float for float.
 """
 
 from __future__ import annotations
 
 import inspect
-import math
 import warnings
 from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
 
-from slungload import validation as check
 from slungload.control.base import Controller
-from slungload.control.registry import as_controller, compiled_form, make_controller
 from slungload.environment.base import Disturbance
-from slungload.environment.wind import still_load_warning
 from slungload.models.base import Model
-from slungload.models.newton_euler import NewtonEulerModel
-from slungload.models.registry import model_class, model_code
-from slungload.models.state import N_STATE, PSI, R
-from slungload.models.winch import WinchModel
-from slungload.models.winch_servo import MIN_LENGTH, NO_WINCH, Winch
+from slungload.models.winch_servo import Winch
 from slungload.params import Params
 from slungload.results import SimResult
-from slungload.sim.dispatch import require_current
+from slungload.sim.engine import fly
 from slungload.sim.flight import Flight
-from slungload.sim.hybrid import CABLE_MODELS, hybrid_arrays
-from slungload.sim.limits import MAX_RK4_STEPS, MAX_SUBSTEPS, SINGULARITY_MARGIN_DEG
-from slungload.trajectories import Hover, Trajectory
-from slungload.validation import as_vector
+from slungload.sim.limits import SINGULARITY_MARGIN_DEG
+from slungload.sim.spec import flight_spec, initial_state
+from slungload.trajectories import Trajectory
 
 __all__ = ["simulate", "prepare_flight", "initial_state"]
 
 
-def initial_state(params: Params, position: np.ndarray, yaw: float = 0.0) -> np.ndarray:
-    """At rest at ``position`` (m) with the given yaw (rad), level, the load hanging.
-
-    Parameters
-    ----------
-    params : Params
-        The plant (its layout is the taut cable's, 16 states).
-    position : array_like, shape (3,)
-        Quadrotor position (m).
-    yaw : float
-        Yaw (rad).
-
-    Returns
-    -------
-    ndarray, shape (16,)
-        The state ``[q, q_dot]``.
-    """
-    y = np.zeros(N_STATE)
-    y[:3] = as_vector("position", position, 3)
-    y[PSI] = float(yaw)
-    return y
-
-
-def _items(disturbances: object) -> list[Disturbance]:
-    """The disturbances as a list (empty for None), checked."""
-    if disturbances is None:
-        return []
-    items = [disturbances] if isinstance(disturbances, Disturbance) else disturbances
-    if not isinstance(items, list | tuple) or not all(
-            isinstance(x, Disturbance) for x in items):
-        raise ValueError(f"disturbances = {check.show(disturbances)}: expected a Disturbance "
-                         "or a list of them (slungload.environment)")
-    return list(items)
-
-
-def _as_model(model: object) -> Model:
-    if model is None:
-        return NewtonEulerModel(Params.sadr2014())
-    if isinstance(model, Model):
-        return model
-    if isinstance(model, Params):
-        return NewtonEulerModel(model)
-    raise ValueError(
-        "model: expected a model (NewtonEulerModel, LagrangeModel, ...) or a Params "
-        f"(Newton-Euler), got {type(model).__name__}"
-    )
-
-
 def _prepare(model: Model | Params | None, controller: Controller | object,
-             reference: Trajectory | None, duration: float, *, x0: np.ndarray | None,
-             dt: float, substeps: int, singularity_margin_deg: float, record_every: int,
-             disturbances: Sequence[Disturbance] | Disturbance | None, cable: str,
-             restitution: float, winch: Winch | None) -> Flight:
+             reference: Trajectory | None, duration: float, **options: Any) -> Flight:
     """:func:`prepare_flight`, on :func:`simulate`'s arguments."""
-    require_current()
-    mdl = _as_model(model)
-    if winch is not None and not isinstance(winch, Winch):
-        raise ValueError(f"winch: expected a Winch (slungload.Winch), got "
-                         f"{type(winch).__name__}")
-    if winch is not None and mdl.layout.size == N_STATE:
-        if mdl.winch_model is None:
-            raise ValueError(f"winch: the model {mdl.name!r} has no 9-DOF counterpart with "
-                             "the cable length free")
-        mdl = model_class(mdl.winch_model)(mdl.params)
-    cable = check.lookup("cable", cable, CABLE_MODELS)
-    cable_code = CABLE_MODELS[cable]
-    restitution = check.in_range("restitution", restitution, 0.0, 1.0)
-    if (cable_code == CABLE_MODELS["hybrid"] and mdl.layout.size != N_STATE
-            and not isinstance(mdl, WinchModel)):
-        raise ValueError(f"cable = 'hybrid': the model {mdl.name!r} has {mdl.layout.size} "
-                         f"states; the hybrid cable needs the taut-cable layout ({N_STATE})"
-                         "; use cable = 'taut'")
-    duration = check.positive("duration", duration, "s")
-    dt = check.positive("dt", dt, "s")
-    if isinstance(controller, str):  # a registered controller by name, on this plant
-        controller = make_controller(controller, mdl.params, dt=dt)
-    ctrl = as_controller(controller)
-    n_state = mdl.layout.size
-    substeps = check.integer("substeps", substeps, 1)
-    if substeps > MAX_SUBSTEPS:
-        raise ValueError(f"substeps = {check.show(substeps)}: must be at most {MAX_SUBSTEPS} "
-                         "RK4 steps per control period (shorten dt instead)")
-    every = check.integer("record_every", record_every, 1)
-    margin = check.in_range("singularity_margin_deg", singularity_margin_deg, 0.0, 90.0, "deg",
-                            low_open=True, high_open=True)
-    n_steps = int(round(duration / dt))
-    if n_steps < 1:
-        raise ValueError(f"duration = {duration!r}: must cover at least one control period "
-                         f"dt = {dt!r}")
-    if n_steps * substeps > MAX_RK4_STEPS:
-        raise ValueError(f"duration = {duration:g} s: {n_steps:.3g} control periods of "
-                         f"{substeps} RK4 steps each exceed the limit of {MAX_RK4_STEPS:.0e} "
-                         "RK4 steps per run; shorten the duration, lower substeps or "
-                         "lengthen dt")
-    every = min(every, n_steps + 1)  # beyond that it keeps the first and last samples alike
-    winch_run = isinstance(mdl, WinchModel)
-    if x0 is not None:  # a 9-DOF model may start from the taut cable's 16 states
-        x0 = as_vector("x0", x0, N_STATE if winch_run and np.size(x0) == N_STATE else n_state)
-    if reference is None:
-        pos0 = (0.0, 0.0, 2.0) if x0 is None else x0[:3]
-        reference = Hover(position=pos0, duration=duration)
-    if not isinstance(reference, Trajectory):
-        raise ValueError(f"reference: expected a Trajectory, got {type(reference).__name__}")
-    start = reference.evaluate(np.zeros(1))
-    y0 = initial_state(mdl.params, start.pos[0], start.yaw[0]) if x0 is None else x0
-    if winch_run and y0.size == N_STATE:
-        # a taut-cable start for the 9-DOF model: r and its rate after q and q_dot
-        r0 = mdl.params.cable_length if winch is None else winch.initial_length(
-            mdl.params.cable_length)
-        y0 = np.concatenate([y0[:8], [r0], y0[8:], [0.0]])
-    lim = math.cos(math.radians(margin))  # |sin(angle)| >= cos(margin) <=> within margin of 90
-    p = mdl.p.copy()  # a winch's servo writes its pull into it
-    if winch_run:
-        if not y0[R] >= MIN_LENGTH:
-            raise ValueError(f"the initial cable length r = {float(y0[R])!r} m (x0[{R}], the "
-                             "winch's first length, or the plant's cable_length): must be "
-                             f">= {MIN_LENGTH} m for a winch")
-        if winch is None:  # a 9-DOF model on its own holds its initial length
-            winch = Winch(reference=[[0.0, float(y0[R])]])
-        winch.check_period(dt)
-        wset = winch.settings()
-    else:
-        winch, wset = None, NO_WINCH.copy()
-    items = _items(disturbances)
-    still = still_load_warning(items, mdl.params.load_drag_coefficient)
-    if still is not None:
-        warnings.warn(still, check.InputWarning, stacklevel=3)
-    ctrl.set_control_period(dt)
-    ctrl.reset()
-    return Flight(model=mdl, controller=ctrl, form=compiled_form(ctrl), reference=reference,
-                  dt=dt, n_steps=n_steps, substeps=substeps, every=every, lim=lim,
-                  cable=cable, cable_code=cable_code, restitution=restitution,
-                  y0=np.ascontiguousarray(y0, dtype=float), p=p, winch=winch, wset=wset,
-                  disturbances=items, model_code=model_code(mdl),
-                  hyb=hybrid_arrays())
+    return Flight.from_spec(flight_spec(model, controller, reference, duration, **options))
 
 
 def simulate(
@@ -280,18 +141,21 @@ def simulate(
     --------
     prepare_flight : the same run, to fly window after window in flat memory.
     """
-    flight = _prepare(model, controller, reference, duration, x0=x0, dt=dt, substeps=substeps,
-                      singularity_margin_deg=singularity_margin_deg,
-                      record_every=record_every, disturbances=disturbances, cable=cable,
-                      restitution=restitution, winch=winch)
-    return flight.run()
+    return fly(flight_spec(model, controller, reference, duration, x0=x0, dt=dt,
+                           substeps=substeps, singularity_margin_deg=singularity_margin_deg,
+                           record_every=record_every, disturbances=disturbances,
+                           cable=cable, restitution=restitution, winch=winch))
 
 
 _SIMULATE = inspect.signature(simulate)  # (made once: a study binds at every run)
 
 
 def prepare_flight(*args: Any, **kwargs: Any) -> Flight:
-    """A run's inputs checked, ready to fly whole or window after window.
+    """A run's inputs checked, ready to fly whole or window after window (deprecated).
+
+    .. deprecated:: 0.2.0
+        Use :func:`slungload.flight_spec` and :func:`slungload.fly` or
+        :func:`slungload.windows`; ``prepare_flight`` goes in the next release.
 
     It takes what :func:`simulate` takes, in the same places. ``simulate(...)`` is
     ``prepare_flight(...).run()``; :meth:`~slungload.sim.flight.Flight.windows` flies it
@@ -319,6 +183,10 @@ def prepare_flight(*args: Any, **kwargs: Any) -> Flight:
     TypeError
         For an argument :func:`simulate` does not take.
     """
+    warnings.warn("prepare_flight is deprecated and will be removed in the next release: "
+                  "build the flight with slungload.flight_spec(...) and fly it with "
+                  "slungload.fly(spec), or window after window with "
+                  "slungload.windows(spec, size)", DeprecationWarning, stacklevel=2)
     bound = _SIMULATE.bind(*args, **kwargs)
     bound.apply_defaults()
     named = dict(bound.arguments)

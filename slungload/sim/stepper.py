@@ -2,12 +2,13 @@
 
 A learning environment, a controller under test in another process, a human at a
 joystick: each decides the next command from what the flight has done so far.
-:class:`Stepper` holds B prepared flights and advances them ``k`` control periods at a
-time, the command ``U = [U1 (N), U2, U3, U4 (N m)]`` of each flight held over those
-periods (the zero-order hold of the simulator), through the same compiled loop a flight
-flown whole goes through (:func:`slungload.sim.loop.run_compiled`, window after window).
-So a flight stepped with the commands a recorded flight gave is that flight, float for
-float (``tests/test_stepper.py``).
+:class:`Stepper` holds B flights (:class:`~slungload.sim.spec.FlightSpec`) and advances
+them ``k`` control periods at a time, the command ``U = [U1 (N), U2, U3, U4 (N m)]`` of
+each flight held over those periods (the zero-order hold of the simulator), through the
+same compiled loop a flight flown whole goes through
+(:func:`slungload.sim.loop.run_compiled`, window after window). So a flight stepped with
+the commands a recorded flight gave is that flight, float for float
+(``tests/test_stepper.py``).
 
 What it exposes are arrays it owns and updates in place, not copies: :attr:`Stepper.state`
 (B, n), the model's state of every flight at the instant reached; :attr:`Stepper.tension`
@@ -26,6 +27,7 @@ import numpy as np
 from slungload import validation as check
 from slungload.control.open_loop import ConstantCommand
 from slungload.sim.flight import Flight
+from slungload.sim.spec import FlightSpec
 
 __all__ = ["Stepper"]
 
@@ -35,22 +37,26 @@ class Stepper:
 
     Parameters
     ----------
-    flights : sequence of Flight
-        Prepared flights (:func:`slungload.sim.prepare_flight`), not flown yet, each with
-        a :class:`~slungload.control.open_loop.ConstantCommand` as its controller (the
-        command it holds until the first :meth:`step`), all with the same control period.
+    flights : sequence of FlightSpec (or of Flight)
+        The flights (:func:`slungload.flight_spec`), each with a
+        :class:`~slungload.control.open_loop.ConstantCommand` of its own as its controller
+        (the command it holds until the first :meth:`step`), all with the same control
+        period.
 
     Raises
     ------
     ValueError
-        For no flight, a flight whose controller is not a constant command, a flight
-        flown already, or flights of different control periods.
+        For no flight, a flight whose controller is not a constant command or is another
+        flight's, a flight flown already, or flights of different control periods.
     """
 
-    def __init__(self, flights: Sequence[Flight]) -> None:
-        flights = list(flights)
+    def __init__(self, flights: Sequence[FlightSpec | Flight]) -> None:
+        flights = [Flight.from_spec(f) if isinstance(f, FlightSpec) else f for f in flights]
         if not flights:
-            raise ValueError("flights: at least one prepared flight is needed")
+            raise ValueError("flights: at least one flight is needed")
+        if len({id(f.controller) for f in flights}) < len(flights):
+            raise ValueError("flights: each needs a ConstantCommand of its own (the stepper "
+                             "sets each flight's command in its controller)")
         for i, f in enumerate(flights):
             if not isinstance(f.controller, ConstantCommand) or f.form is None:
                 raise ValueError(f"flights[{i}]: its controller must be a ConstantCommand "
