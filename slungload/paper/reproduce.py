@@ -143,7 +143,7 @@ def section_flight(rep: Report) -> dict[str, SimResult]:
            f"the circle: {_outcome(pp)}")
         + f", and the linear path: {_outcome(lpp)}. Figure S4 shades the slack phases. "
         "The default presets ('tuned', critically damped loops with the attitude loop "
-        "15 times faster than the position loop) are documented in the README.",
+        "15 times faster than the position loop) are documented in docs/paper.md.",
     )
     for ctrl in CONTROLLERS:
         for sc in ("hover", "takeoff"):

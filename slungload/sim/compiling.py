@@ -2,7 +2,7 @@
 
 The first flight of a model and controller with a version of the code compiles them
 (:mod:`slungload._jit` caches the result; later flights load it in well under a second).
-That compile takes from seconds to a minute or more on a small machine, and nobody should
+That compile takes from seconds to half a minute or more on a small machine, and nobody should
 wait without a word: :func:`noticed` wraps the engine's calls into compiled code
 (:class:`slungload.sim.flight.Flight`, :func:`slungload.sim.lanes.fly_lanes`) and, once per
 process, when numba has been compiling for more than :data:`AFTER` seconds, logs one line
@@ -50,7 +50,7 @@ def _last_seconds() -> float | None:
 def _message(what: str) -> str:
     last = _last_seconds()
     how_long = (f"the last compile here took {last:.0f} s" if last is not None
-                else "up to a minute or two on a small machine")
+                else "about half a minute on a small machine")
     return (f"slungload: compiling {what} for this version of the code (once: later runs "
             f"load it from the cache; {how_long})")
 

@@ -62,7 +62,7 @@ from slungload.models.state import ALPHA, BETA, N_STATE, PHI, PSI, THETA, X, Y, 
 from slungload.params import I_CDL, I_KL2, N_PARAM_ARRAY
 from slungload.results import SimResult
 from slungload.rotors import saturate_tuple
-from slungload.sim._dispatch import CONTROLLER_NAMES, controller_update
+from slungload.sim._dispatch import CONTROLLER_NAMES, MODEL_NAMES, controller_update
 from slungload.sim.borrow import borrowed
 from slungload.sim.compiling import noticed
 from slungload.sim.flight import Flight, empty_record
@@ -70,7 +70,7 @@ from slungload.sim.hybrid import CABLE_HYBRID, MODE_CHART
 from slungload.sim.kernels import SURE, check_state, saturate_into, sin_reaches
 from slungload.sim.limits import check_memory
 from slungload.sim.loop import compiled_loop
-from slungload.trajectories.base import R_POS
+from slungload.trajectories.base import R_POS, REF_WIDTH
 from slungload.trig import MEDIUM, sincos_medium
 
 __all__ = ["LANES", "MIN_LANES", "fly_lanes", "lane_ready", "lane_key", "ne_params_array"]
@@ -92,16 +92,28 @@ MIN_LANES = 16
 # bookkeeping: the state and the MBA's memory at the period's start, the tension of the
 # sample waiting for the metrics and whether one is, a flag (_screen, _post), the
 # metrics' accumulator (slungload.metrics, its entries as rows)
-_Y, _U, _K1, _K2, _K3, _P, _T, _BIG = 0, 16, 20, 36, 52, 68, 79, 80
-_REF, _G, _TAN, _PM, _MEM, _UC, _OK, _PP = 81, 93, 110, 111, 127, 133, 137, 138
-_YS, _CS, _TP, _PEND, _FL, _M = 154, 170, 176, 177, 178, 179
-_ROWS = _M + N_SUMS
-_R_ROW = _P + 2  # the cable length, ne_params' third
-_NEWTON_EULER = 0  # the model's code in the dispatch
-_MBA = CONTROLLER_NAMES.index("mba")  # the controller flown as a vector
 # the MBA's gains (read as 16 + 1 rows in _mba_stage), a parameter array, its memory
 _N_GAINS, _N_PARAMS, _N_MEM = G_ACCEL_LIMIT + 1, N_PARAM_ARRAY, 6
 assert _N_GAINS == 17 and _N_PARAMS == 16, "the rows of _mba_stage follow these sizes"
+_N_NE = 11  # the parameters ne_accel reads (ne_params)
+
+
+def _offsets(*sizes: int) -> tuple[int, ...]:
+    """The first row of each block of rows, for blocks of these sizes laid end to end,
+    and the row after the last."""
+    rows = [0]
+    for size in sizes:
+        rows.append(rows[-1] + size)
+    return tuple(rows)
+
+
+(_Y, _U, _K1, _K2, _K3, _P, _T, _BIG, _REF, _G, _TAN, _PM, _MEM, _UC, _OK, _PP, _YS, _CS,
+ _TP, _PEND, _FL, _M, _ROWS) = _offsets(
+    N_STATE, 4, N_STATE, N_STATE, N_STATE, _N_NE, 1, 1, REF_WIDTH, _N_GAINS, 1, _N_PARAMS,
+    _N_MEM, 4, 1, _N_PARAMS, N_STATE, _N_MEM, 1, 1, 1, N_SUMS)
+_R_ROW = _P + 2  # the cable length, ne_params' third
+_NEWTON_EULER = MODEL_NAMES.index("newton_euler")  # the model flown as lanes
+_MBA = CONTROLLER_NAMES.index("mba")  # the controller flown as a vector
 
 
 def lane_ready(flight: Flight) -> bool:
@@ -658,7 +670,7 @@ def fly_lanes(flights: list[Flight], inputs: list[tuple] | None = None,
     B[_OK * _L:(_OK + 1) * _L] = 1.0
     for i, (f, c) in enumerate(zip(flights + pad, comps + pad_comps, strict=True)):
         B[np.arange(N_STATE) * _L + i] = f.y0
-        B[(_P + np.arange(11)) * _L + i] = ne_params_array(f.p)
+        B[(_P + np.arange(_N_NE)) * _L + i] = ne_params_array(f.p)
         if kind == _MBA:
             B[(_G + np.arange(_N_GAINS)) * _L + i] = c.gains
             B[_TAN * _L + i] = math.tan(c.gains[G_MAX_TILT])  # as mba_update computes it
