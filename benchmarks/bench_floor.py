@@ -83,11 +83,12 @@ print(n)
 
 def square_loop():
     """The square's compiled loop, ready to fly again and again, and its periods."""
-    from slungload.scenario import scenario_flight
+    from slungload.scenario import scenario_spec
+    from slungload.sim.flight import Flight
     from slungload.sim.hybrid import hybrid_arrays
     from slungload.sim.loop import loop_arrays, run_compiled
 
-    f, _ = scenario_flight("square", controller="mba")
+    f = Flight.from_spec(scenario_spec("square", controller="mba"))
     n = f.n_steps
     t = np.arange(n + 1) * f.dt
     ref = np.ascontiguousarray(f.reference.evaluate(t).packed())

@@ -32,8 +32,8 @@ sys.path.insert(0, os.path.dirname(__file__))
 from _common import machine  # noqa: E402
 
 import slungload as sl  # noqa: E402
-from slungload.scenario import scenario_flight  # noqa: E402
-from slungload.sim import lanes  # noqa: E402
+from slungload.scenario import scenario_spec  # noqa: E402
+from slungload.sim import Flight, lanes  # noqa: E402
 from slungload.trajectories.memo import Remembered  # noqa: E402
 
 SIM_SECONDS = 39.0
@@ -63,7 +63,7 @@ def main() -> None:
     rng = np.random.default_rng(11)
 
     def flights(masses):
-        return [scenario_flight(sc, params=sc.params.replace(m_load=float(m)))[0]
+        return [Flight.from_spec(scenario_spec(sc, params=sc.params.replace(m_load=float(m))))
                 for m in masses]
 
     lanes.fly_lanes(flights([0.3] * 2))  # compile (or load the cache) here

@@ -82,6 +82,7 @@ from slungload.models.winch_servo import Winch
 from slungload.params import ParamError, Params
 from slungload.results import SimResult
 from slungload.shaping.registry import KINDS as SHAPER_KINDS
+from slungload.sim.engine import PENDING as ENGINE_PENDING
 from slungload.sim.engine import fly, fly_each
 from slungload.sim.flight import Flight
 from slungload.sim.hybrid import CABLE_MODELS
@@ -102,6 +103,10 @@ __all__ = [
     "builtin_scenarios",
     "CONTROLLERS",
 ]
+
+#: Runs :func:`run_scenarios` keeps waiting for others like them, at most (the engine's,
+#: :data:`slungload.sim.engine.PENDING`).
+PENDING = ENGINE_PENDING
 
 #: Controller and model names a scenario may give (the registries').
 CONTROLLERS = tuple(controllers.CONTROLLERS)
@@ -696,8 +701,8 @@ def run_scenarios(calls: Iterable[dict], metrics: bool = False,
             yield spec
 
     for i, res in fly_each(specs(), metrics=metrics):
-        yield i, (_own_duration(res, own.pop(i, False)) if isinstance(res, ValueError)
-                  else res)
+        own_duration = own.pop(i, False)
+        yield i, _own_duration(res, own_duration) if isinstance(res, ValueError) else res
 
 
 def scenario_spec(

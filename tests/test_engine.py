@@ -90,3 +90,62 @@ def test_fly_each_gives_every_failure_in_its_place_and_flies_the_rest():
     assert out[0] == out[3] and out[0]["completed"]
     with pytest.raises(ValueError, match="4 real numbers"):
         sl.fly([good, wrong])
+
+
+def test_a_spec_made_otherwise_checks_its_invariants():
+    spec = sl.flight_spec(controller="mba", duration=0.5)
+    with pytest.raises(ValueError, match=r"FlightSpec.x0: shape \(3,\); .* 16 states"):
+        dataclasses.replace(spec, x0=np.array([0.0, 0.0, 2.0]))
+    for field, value in (("dt", -1.0), ("substeps", 0), ("cable", "rope"),
+                         ("restitution", 1.5), ("duration", 1e-5)):
+        with pytest.raises(ValueError, match=f"FlightSpec.{field}"):
+            dataclasses.replace(spec, **{field: value})
+    other = dataclasses.replace(spec, x0=spec.x0 + 0.0)  # a writable array: kept read-only
+    assert not other.x0.flags.writeable and other != spec  # specs compare by identity
+
+
+def test_flights_of_one_spec_in_the_air_at_once_do_not_share_the_controller():
+    spec = sl.scenario_spec("circle", duration=2.0)
+    whole = sl.fly(spec)
+    pieces = sl.windows(spec, 600)
+    first = next(pieces)
+    sl.fly(spec)  # the same spec, its controller, flown between two windows
+    rest = list(pieces)
+    for f in FIELDS:
+        np.testing.assert_array_equal(
+            np.concatenate([getattr(p, f) for p in [first, *rest]]), getattr(whole, f),
+            err_msg=f)
+
+
+def test_specs_sharing_a_controller_still_fly_as_lanes(monkeypatch):
+    import slungload.sim.engine as engine
+
+    batches = []
+    real = engine.fly_lanes
+
+    def counted(flights, *args, **kwargs):
+        batches.append(len(flights))
+        return real(flights, *args, **kwargs)
+
+    monkeypatch.setattr(engine, "fly_lanes", counted)
+    ctrl = sl.ModelBasedController(sl.Params.sadr2014())
+    specs = [sl.flight_spec(controller=ctrl, reference=sl.trajectories.Circle(radius=r),
+                            duration=0.5) for r in np.linspace(0.5, 1.5, 2 * MIN_LANES)]
+    rows = sl.fly(specs, metrics=True)
+    assert batches == [2 * MIN_LANES] and all(r["completed"] for r in rows)
+
+
+def test_a_warning_of_the_builders_names_the_callers_line():
+    wind = sl.environment.ConstantWind([2.0, 0.0, 0.0])
+    with pytest.warns(sl.validation.InputWarning) as got:
+        sl.flight_spec(controller="mba", duration=0.1, disturbances=[wind])
+    with pytest.warns(sl.validation.InputWarning) as again:
+        sl.simulate(controller="mba", duration=0.1, disturbances=[wind])
+    assert [w.filename for w in [*got, *again]] == [__file__, __file__]
+
+
+def test_a_results_info_is_its_own():
+    spec = sl.scenario_spec("hover", duration=0.2)
+    first = sl.fly(spec)
+    first.info["params"]["m"] = -1.0
+    assert spec.info["params"]["m"] > 0.0 and sl.fly(spec).info["params"]["m"] > 0.0

@@ -14,14 +14,15 @@ The engine alone decides how the specs fly:
 - the runs of one reference on one control grid share its packed samples, read-only.
 
 However it flies, each flight's result is the one it gives flown alone, float for float
-(``tests/test_lanes.py``). A spec's controller is reset at the start of its flight; two
-specs that share one controller object are never in the air at once (its memory is
-the object's): a spec whose controller is already waiting to fly has those waiting
-flown first.
+(``tests/test_lanes.py``). A spec's controller is reset at the start of its flight, and a
+compiled controller's memory is the flight's own
+(:meth:`~slungload.sim.flight.Flight.from_spec`), so specs that share a controller
+object fly together as well.
 """
 
 from __future__ import annotations
 
+import copy
 from collections.abc import Iterable, Iterator
 
 from slungload.results import SimResult
@@ -109,20 +110,13 @@ def fly_each(specs: Iterable[FlightSpec | Exception], *, metrics: bool = False,
         every spec once, in the order they are flown.
     """
     groups: dict[tuple, list] = {}
-    waiting: set[int] = set()  # the controllers of the flights waiting (their ids)
     packed: dict[int, tuple] = {}
     for i, spec in enumerate(specs):
         if isinstance(spec, Exception):
             yield i, spec
             continue
         try:
-            _checked(spec)
-            if id(spec.controller) in waiting:  # its memory is one of theirs: they go first
-                for group in groups.values():
-                    yield from _fly_batch(group, metrics)
-                groups.clear()
-                waiting.clear()
-            flight = Flight.from_spec(spec)
+            flight = Flight.from_spec(_checked(spec))
             if not lane_ready(flight):
                 yield i, _flown(flight, spec, metrics)
                 continue
@@ -147,16 +141,12 @@ def fly_each(specs: Iterable[FlightSpec | Exception], *, metrics: bool = False,
             continue
         key = (lane_key(flight), flight.form[0])
         groups.setdefault(key, []).append((i, flight, inputs, spec))
-        waiting.add(id(spec.controller))
         if len(groups[key]) == LANES:
-            group = groups.pop(key)
-            waiting.difference_update(id(b[3].controller) for b in group)
-            yield from _fly_batch(group, metrics)
+            yield from _fly_batch(groups.pop(key), metrics)
         elif sum(len(g) for g in groups.values()) > PENDING:  # too many kinds waiting
             for group in groups.values():
                 yield from _fly_batch(group, metrics)
             groups.clear()
-            waiting.clear()
     for group in groups.values():
         yield from _fly_batch(group, metrics)
 
@@ -185,8 +175,13 @@ def windows(spec: FlightSpec, size: int = WINDOW) -> Iterator[SimResult]:
         disturbance that gives bad samples.
     """
     for piece in Flight.from_spec(_checked(spec)).windows(size):
-        piece.info.update(spec.info)
+        piece.info.update(_info(spec))
         yield piece
+
+
+def _info(spec: FlightSpec) -> dict:
+    """A result's own copy of the spec's info (its nested tables too)."""
+    return copy.deepcopy(dict(spec.info))
 
 
 def _alone(spec: FlightSpec, metrics: bool, raise_: bool = False
@@ -195,7 +190,7 @@ def _alone(spec: FlightSpec, metrics: bool, raise_: bool = False
     flight = Flight.from_spec(_checked(spec))
     if raise_:
         res = flight.run()
-        res.info.update(spec.info)
+        res.info.update(_info(spec))
         return res.metrics() if metrics else res
     return _flown(flight, spec, metrics)
 
@@ -204,7 +199,7 @@ def _flown(flight: Flight, spec: FlightSpec, metrics: bool) -> SimResult | dict 
     """The flight flown alone, with its spec's info (or its metrics), or what it raised."""
     try:
         res = flight.run()
-        res.info.update(spec.info)
+        res.info.update(_info(spec))
         return res.metrics() if metrics else res
     except Exception as exc:  # what the flight raised, given back in its place
         return exc
@@ -225,7 +220,7 @@ def _fly_batch(batch: list, metrics: bool,
     for n, (i, flight, _, spec) in enumerate(batch):
         if n < len(results):
             if not metrics:
-                results[n].info.update(spec.info)
+                results[n].info.update(_info(spec))
             yield i, results[n]
         elif failed is not None and flight.flown_once:  # (the batch failed after it flew)
             yield i, failed

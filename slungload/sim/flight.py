@@ -1,19 +1,21 @@
 """A prepared run, flown whole or window after window.
 
-:func:`slungload.sim.simulate.prepare_flight` checks a run's inputs and gives a
-:class:`Flight`; :func:`~slungload.simulate` flies it whole (:meth:`Flight.run`, one
-window of all the instants ``0 .. n_steps``). A long run is flown window after window
-(:meth:`Flight.windows`): each window's reference, input rows and winch rows are
-sampled for its own instants only, and its samples come back as a
+:meth:`Flight.from_spec` makes the :class:`Flight` of a checked
+:class:`~slungload.sim.spec.FlightSpec`; :func:`~slungload.simulate` flies it whole
+(:meth:`Flight.run`, one window of all the instants ``0 .. n_steps``). A long run is
+flown window after window (:meth:`Flight.windows`): each window's reference, input rows
+and winch rows are sampled for its own instants only, and its samples come back as a
 :class:`~slungload.SimResult` of their own, so that memory stays flat however long the
 run; the state, the controller's memory and the cable's record are carried from one
-window to the next (:mod:`slungload.sim.loop`). The windows' samples, put end to end, are
-the whole run's float for float (a test holds them to it); the metrics of a run flown in
-windows are accumulated window by window (:class:`slungload.metrics.MetricsAccumulator`).
+window to the next (:mod:`slungload.sim.loop`). The windows' samples, put end to end,
+are the whole run's float for float (a test holds them to it); the metrics of a run
+flown in windows are accumulated window by window
+(:class:`slungload.metrics.MetricsAccumulator`).
 """
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 
@@ -104,7 +106,7 @@ def _initial_sample(outs: tuple, y0: np.ndarray) -> int:
 @dataclass
 class Flight:
     """A run whose inputs are checked, ready to fly (made by
-    :func:`~slungload.sim.simulate.prepare_flight`; the fields are its pieces, SI units).
+    :meth:`from_spec`; the fields are its pieces, SI units).
 
     Parameters
     ----------
@@ -182,6 +184,11 @@ class Flight:
     def from_spec(cls, spec: FlightSpec) -> Flight:
         """The flight of a spec, ready to fly once; its controller reset for it.
 
+        A compiled controller's memory and gains are copied for the flight, so that
+        flights of one spec, or of specs that share a controller, never share them; a
+        controller run from Python is called as it is (two flights of one such
+        controller in the air at once share its memory).
+
         Parameters
         ----------
         spec : FlightSpec
@@ -194,8 +201,13 @@ class Flight:
         ctrl = spec.controller
         ctrl.set_control_period(spec.dt)
         ctrl.reset()
+        form = compiled_form(ctrl)
+        if form is not None:  # the flight's own memory and gains: flights never share them
+            code, comp = form
+            form = code, dataclasses.replace(comp, gains=comp.gains.copy(),
+                                             state=comp.state.copy())
         winch = spec.winch
-        return cls(model=spec.model, controller=ctrl, form=compiled_form(ctrl),
+        return cls(model=spec.model, controller=ctrl, form=form,
                    reference=spec.reference, dt=spec.dt, n_steps=spec.n_steps,
                    substeps=spec.substeps, every=spec.every, lim=spec.lim, cable=spec.cable,
                    cable_code=spec.cable_code, restitution=spec.restitution,
@@ -259,7 +271,7 @@ class Flight:
         check_memory(f"duration = {self.duration:g} s",
                      _bytes_needed(self.n_steps, n_out, self.model.layout.size) + rows_bytes,
                      "shorten the duration, lengthen dt, keep fewer samples (record_every) "
-                     "or fly it window after window (slungload.sim.prepare_flight)")
+                     "or fly it window after window (slungload.windows)")
 
     def windows(self, size: int = WINDOW) -> Iterator[SimResult]:
         """Fly the run window after window.
@@ -289,7 +301,7 @@ class Flight:
         """
         size = check.integer("size", size, 1)
         if self.flown_once:
-            raise RuntimeError("this flight was already flown: prepare another")
+            raise RuntimeError("this flight was already flown: make another from its spec")
         if size <= self.n_steps:  # the whole reference checked before the first window
             for k in range(0, self.n_steps + 1, size):
                 t = np.arange(k, min(k + size, self.n_steps + 1)) * self.dt

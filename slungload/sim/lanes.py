@@ -643,7 +643,7 @@ def fly_lanes(flights: list[Flight], inputs: list[tuple] | None = None,
     first = flights[0]
     kind = first.form[0] if first.form is not None else -1
     if any(f.flown_once for f in flights):
-        raise RuntimeError("flights: a flight is flown once; prepare another")
+        raise RuntimeError("flights: a flight is flown once; make another (Flight.from_spec)")
     for f in flights:
         if not lane_ready(f) or lane_key(f) != lane_key(first) or f.form[0] != kind:
             raise ValueError("flights: a batch takes runs that lane_ready() accepts, "

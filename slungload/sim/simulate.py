@@ -53,7 +53,7 @@ __all__ = ["simulate", "prepare_flight", "initial_state"]
 
 def _prepare(model: Model | Params | None, controller: Controller | object,
              reference: Trajectory | None, duration: float, **options: Any) -> Flight:
-    """:func:`prepare_flight`, on :func:`simulate`'s arguments."""
+    """The flight of :func:`simulate`'s arguments (:func:`prepare_flight`'s)."""
     return Flight.from_spec(flight_spec(model, controller, reference, duration, **options))
 
 
@@ -135,11 +135,12 @@ def simulate(
     ------
     ValueError
         On bad input, naming it, or when the run's arrays would not fit in the memory
-        available (then fly it window after window: :func:`prepare_flight`).
+        available (then fly it window after window: :func:`slungload.windows`).
 
     See Also
     --------
-    prepare_flight : the same run, to fly window after window in flat memory.
+    flight_spec : the same run described, to fly with :func:`slungload.fly`, or window
+        after window in flat memory with :func:`slungload.windows`.
     """
     return fly(flight_spec(model, controller, reference, duration, x0=x0, dt=dt,
                            substeps=substeps, singularity_margin_deg=singularity_margin_deg,

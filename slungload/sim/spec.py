@@ -15,7 +15,9 @@ argument and what is allowed, so that a spec that exists can be flown.
 
 from __future__ import annotations
 
+import copy
 import math
+import sys
 import types
 import warnings
 from collections.abc import Mapping, Sequence
@@ -67,9 +69,14 @@ def initial_state(params: Params, position: np.ndarray, yaw: float = 0.0) -> np.
     return y
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class FlightSpec:
     """One flight, checked and frozen (made by :func:`flight_spec`; SI units).
+
+    Made otherwise (``dataclasses.replace(spec, ...)``, the constructor), a spec checks
+    its invariants itself (types, shapes, ranges) and refuses one that breaks them with
+    a ``ValueError``; its ``x0`` is kept as a read-only copy and its ``info`` as a
+    read-only copy of its own. Specs compare by identity.
 
     Parameters
     ----------
@@ -82,7 +89,8 @@ class FlightSpec:
     reference : Trajectory
         The desired path.
     duration : float
-        Simulated time (s), ``n_steps dt`` (rounded to whole control periods).
+        Simulated time (s) as given; the flight covers ``n_steps`` control periods, the
+        duration rounded to whole periods.
     x0 : ndarray
         The initial state, in the model's layout (read-only).
     dt : float
@@ -120,6 +128,13 @@ class FlightSpec:
     winch: Winch | None = None
     info: Mapping = field(default_factory=lambda: types.MappingProxyType({}))
 
+    def __post_init__(self) -> None:
+        _invariants(self)
+        # (the frozen dataclass's own fields, normalised once: the standard idiom)
+        if self.x0.flags.writeable or self.x0.dtype != np.float64:
+            object.__setattr__(self, "x0", _frozen(self.x0))
+        object.__setattr__(self, "info", types.MappingProxyType(copy.deepcopy(dict(self.info))))
+
     @property
     def n_steps(self) -> int:
         """Control periods of the flight; instants ``0 .. n_steps``."""
@@ -146,6 +161,49 @@ class FlightSpec:
         return model_code(self.model)
 
 
+def _invariants(spec: FlightSpec) -> None:
+    """Refuse a spec whose fields break what :func:`flight_spec` guarantees."""
+    def bad(name: str, what: str) -> ValueError:
+        return ValueError(f"FlightSpec.{name}: {what}")
+
+    for name, kind in (("model", Model), ("controller", Controller),
+                       ("reference", Trajectory)):
+        if not isinstance(getattr(spec, name), kind):
+            raise bad(name, f"expected a {kind.__name__}, got "
+                            f"{type(getattr(spec, name)).__name__}")
+    for name in ("duration", "dt"):
+        value = getattr(spec, name)
+        if not (check.is_number(value) and math.isfinite(value) and value > 0.0):
+            raise bad(name, f"{check.show(value)}; must be a finite number > 0 (s)")
+    if spec.n_steps < 1:
+        raise bad("duration", f"{spec.duration!r} s covers no control period of "
+                              f"dt = {spec.dt!r} s")
+    for name, top in (("substeps", MAX_SUBSTEPS), ("record_every", None)):
+        value = getattr(spec, name)
+        if (not isinstance(value, int | np.integer) or isinstance(value, bool) or value < 1
+                or (top is not None and value > top)):
+            raise bad(name, f"{check.show(value)}; must be an integer >= 1"
+                            + (f" and <= {top}" if top is not None else ""))
+    if not 0.0 < spec.singularity_margin_deg < 90.0:
+        raise bad("singularity_margin_deg", f"{check.show(spec.singularity_margin_deg)}; "
+                                            "must be in (0, 90) deg")
+    if spec.cable not in CABLE_MODELS:
+        raise bad("cable", f"{check.show(spec.cable)}; allowed are "
+                           + ", ".join(map(repr, CABLE_MODELS)))
+    if not 0.0 <= spec.restitution <= 1.0:
+        raise bad("restitution", f"{check.show(spec.restitution)}; must be in [0, 1]")
+    n = spec.model.layout.size
+    if np.shape(spec.x0) != (n,):
+        raise bad("x0", f"shape {np.shape(spec.x0)}; the model {spec.model.name!r} has {n} "
+                        "states")
+    if not isinstance(spec.disturbances, tuple) or not all(
+            isinstance(x, Disturbance) for x in spec.disturbances):
+        raise bad("disturbances", "must be a tuple of Disturbance")
+    if isinstance(spec.model, WinchModel) != isinstance(spec.winch, Winch):
+        raise bad("winch", "a Winch with a 9-DOF model (the cable length free), None "
+                           "with any other")
+
+
 def _items(disturbances: object) -> tuple[Disturbance, ...]:
     """The disturbances as a tuple (empty for None), checked."""
     if disturbances is None:
@@ -169,6 +227,15 @@ def _as_model(model: object) -> Model:
         "model: expected a model (NewtonEulerModel, LagrangeModel, ...) or a Params "
         f"(Newton-Euler), got {type(model).__name__}"
     )
+
+
+def _callers_level() -> int:
+    """The ``stacklevel`` of a warning given here that names the first caller outside the
+    package (the user's line, however many builders of the package called in between)."""
+    frame, level = sys._getframe(1), 1
+    while frame is not None and frame.f_globals.get("__name__", "").startswith("slungload"):
+        frame, level = frame.f_back, level + 1
+    return level
 
 
 def _frozen(a: np.ndarray) -> np.ndarray:
@@ -270,11 +337,8 @@ record_every, disturbances, cable, restitution, winch
         reference = Hover(position=pos0, duration=duration)
     if not isinstance(reference, Trajectory):
         raise ValueError(f"reference: expected a Trajectory, got {type(reference).__name__}")
-    if x0 is None:
-        start = reference.evaluate(np.zeros(1))
-        y0 = initial_state(mdl.params, start.pos[0], start.yaw[0])
-    else:
-        y0 = x0
+    start = reference.evaluate(np.zeros(1))  # (a reference that cannot be sampled: here)
+    y0 = initial_state(mdl.params, start.pos[0], start.yaw[0]) if x0 is None else x0
     if winch_run and y0.size == N_STATE:
         # a taut-cable start for the 9-DOF model: r and its rate after q and q_dot
         r0 = mdl.params.cable_length if winch is None else winch.initial_length(
@@ -293,10 +357,11 @@ record_every, disturbances, cable, restitution, winch
     items = _items(disturbances)
     still = still_load_warning(items, mdl.params.load_drag_coefficient)
     if still is not None:
-        warnings.warn(still, check.InputWarning, stacklevel=3)
+        warnings.warn(still, check.InputWarning, stacklevel=_callers_level())
+    ctrl.set_control_period(dt)  # (a controller that cannot fly at this period: here)
     return FlightSpec(model=mdl, controller=ctrl, reference=reference,
                       duration=duration,
                       x0=_frozen(y0), dt=dt, substeps=substeps,
                       singularity_margin_deg=margin, record_every=every,
                       disturbances=items, cable=cable, restitution=restitution, winch=winch,
-                      info=types.MappingProxyType(dict(info or {})))
+                      info=dict(info or {}))

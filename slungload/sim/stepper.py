@@ -39,31 +39,28 @@ class Stepper:
     ----------
     flights : sequence of FlightSpec (or of Flight)
         The flights (:func:`slungload.flight_spec`), each with a
-        :class:`~slungload.control.open_loop.ConstantCommand` of its own as its controller
-        (the command it holds until the first :meth:`step`), all with the same control
-        period.
+        :class:`~slungload.control.open_loop.ConstantCommand` as its controller (the
+        command it holds until the first :meth:`step`; each flight holds its own), all
+        with the same control period.
 
     Raises
     ------
     ValueError
-        For no flight, a flight whose controller is not a constant command or is another
-        flight's, a flight flown already, or flights of different control periods.
+        For no flight, a flight whose controller is not a constant command, a flight
+        flown already, or flights of different control periods.
     """
 
     def __init__(self, flights: Sequence[FlightSpec | Flight]) -> None:
         flights = [Flight.from_spec(f) if isinstance(f, FlightSpec) else f for f in flights]
         if not flights:
             raise ValueError("flights: at least one flight is needed")
-        if len({id(f.controller) for f in flights}) < len(flights):
-            raise ValueError("flights: each needs a ConstantCommand of its own (the stepper "
-                             "sets each flight's command in its controller)")
         for i, f in enumerate(flights):
             if not isinstance(f.controller, ConstantCommand) or f.form is None:
                 raise ValueError(f"flights[{i}]: its controller must be a ConstantCommand "
                                  "(the command the stepper sets each step), got "
                                  f"{f.controller.name!r}")
             if f.flown_once:
-                raise ValueError(f"flights[{i}]: flown already; prepare another")
+                raise ValueError(f"flights[{i}]: flown already; give its spec instead")
             if f.dt != flights[0].dt:
                 raise ValueError(f"flights[{i}]: dt = {f.dt:g} s, the others "
                                  f"{flights[0].dt:g} s; one control period for all")
