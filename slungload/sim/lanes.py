@@ -385,9 +385,9 @@ def _advance(B: np.ndarray, t: float, metrics: bool) -> None:
     """A period begins: the samples waiting since instant t (s) taken if metrics
     (:func:`_take`), then every lane's state and MBA memory saved as the period's start,
     its largest angle reset."""
+    if metrics:  # (called with the caller's array, as _run_lanes calls it: one compile)
+        _take_stage(B, t)
     B = borrowed(B)
-    if metrics:
-        _take(B, t)
     for i in range(_L):
         for j in range(N_STATE):
             B[(_YS + j) * _L + i] = B[(_Y + j) * _L + i]
