@@ -85,3 +85,12 @@ def test_every_flight_calls_the_compiled_loop_under_the_notice(monkeypatch):
     sl.simulate(p, "mba", sl.trajectories.Circle(), 0.05)  # compiled controller
     sl.simulate(p, [p.hover_thrust, 0.0, 0.0, 0.0], sl.trajectories.Circle(), 0.05)
     assert entered == ["the simulator", "the simulator"]
+
+
+def test_each_kind_of_compile_announces_its_own_last_length(monkeypatch, tmp_path):
+    monkeypatch.setattr(compiling._jit, "cache_folder", lambda: tmp_path / "numba-x")
+    (tmp_path / "compile-seconds-the-simulator-s-lanes.txt").write_text("114.0\n")
+    (tmp_path / "compile-seconds.txt").write_text("21.0\n")
+    assert "took 114 s" in compiling._message("the simulator's lanes")
+    assert "took 21 s" in compiling._message("the simulator")
+    assert "about half a minute" in compiling._message("a kind never timed")

@@ -12,14 +12,16 @@ this machine took, if one was timed.
 
 It listens to numba's ``numba:compile`` events only while the engine's call runs
 (``numba.core.event.install_listener``): nothing is registered with numba otherwise. The
-length of each compile that was announced is kept in the cache folder
-(``compile-seconds.txt``), for the next announcement.
+length of each compile that was announced is kept in the cache folder, one file per kind
+of compile (``compile-seconds.txt`` for a single flight's, ``compile-seconds-the-
+simulator-s-lanes.txt`` for the lanes'), for the next announcement of the same kind.
 """
 
 from __future__ import annotations
 
 import contextlib
 import logging
+import re
 import threading
 import time
 from collections.abc import Iterator
@@ -36,19 +38,26 @@ AFTER = 1.0
 LOGGER = logging.getLogger("slungload")
 
 _SAID = threading.Event()  # once per process
-_FILE = "compile-seconds.txt"
 
 
-def _last_seconds() -> float | None:
-    """How long the last announced compile took on this machine (s), if known."""
+def _file(what: str) -> str:
+    """The file that keeps how long the last announced compile of ``what`` took (one per
+    kind of compile: the lanes' and a single flight's differ several times over)."""
+    if what == "the simulator":
+        return "compile-seconds.txt"
+    return "compile-seconds-" + re.sub(r"[^a-z0-9]+", "-", what.lower()).strip("-") + ".txt"
+
+
+def _last_seconds(what: str) -> float | None:
+    """How long the last announced compile of ``what`` took on this machine (s), if known."""
     try:
-        return float((_jit.cache_folder().parent / _FILE).read_text(encoding="utf-8"))
+        return float((_jit.cache_folder().parent / _file(what)).read_text(encoding="utf-8"))
     except (OSError, ValueError):
         return None
 
 
 def _message(what: str) -> str:
-    last = _last_seconds()
+    last = _last_seconds(what)
     how_long = (f"the last compile here took {last:.0f} s" if last is not None
                 else "about half a minute on a small machine")
     return (f"slungload: compiling {what} for this version of the code (once: later runs "
@@ -91,8 +100,8 @@ class _Listener(event.Listener):
                 self._spoke = False
                 seconds = time.perf_counter() - self._t0
                 with contextlib.suppress(OSError):
-                    (_jit.cache_folder().parent / _FILE).write_text(f"{seconds:.1f}\n",
-                                                                     encoding="utf-8")
+                    (_jit.cache_folder().parent / _file(self._what)).write_text(
+                        f"{seconds:.1f}\n", encoding="utf-8")
 
 
 @contextlib.contextmanager
