@@ -76,7 +76,7 @@ def fly(specs: FlightSpec | Iterable[FlightSpec], *, metrics: bool = False,
     True
     """
     if isinstance(specs, FlightSpec):
-        return _alone(specs, metrics, raise_=True)
+        return _result(Flight.from_spec(specs), specs, metrics)
     items = list(specs)
     out: list = [None] * len(items)
     for i, res in fly_each(items, metrics=metrics):
@@ -184,23 +184,17 @@ def _info(spec: FlightSpec) -> dict:
     return copy.deepcopy(dict(spec.info))
 
 
-def _alone(spec: FlightSpec, metrics: bool, raise_: bool = False
-           ) -> SimResult | dict | Exception:
-    """One spec flown alone, whole."""
-    flight = Flight.from_spec(_checked(spec))
-    if raise_:
-        res = flight.run()
-        res.info.update(_info(spec))
-        return res.metrics() if metrics else res
-    return _flown(flight, spec, metrics)
+def _result(flight: Flight, spec: FlightSpec, metrics: bool) -> SimResult | dict:
+    """The flight flown alone, whole, with its spec's info (or its metrics)."""
+    res = flight.run()
+    res.info.update(_info(spec))
+    return res.metrics() if metrics else res
 
 
 def _flown(flight: Flight, spec: FlightSpec, metrics: bool) -> SimResult | dict | Exception:
-    """The flight flown alone, with its spec's info (or its metrics), or what it raised."""
+    """:func:`_result`, or what it raised."""
     try:
-        res = flight.run()
-        res.info.update(_info(spec))
-        return res.metrics() if metrics else res
+        return _result(flight, spec, metrics)
     except Exception as exc:  # what the flight raised, given back in its place
         return exc
 

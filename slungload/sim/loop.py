@@ -43,13 +43,13 @@ from numba.extending import overload
 from slungload._jit import njit
 from slungload.environment.base import row_at
 from slungload.events import EV_LENGTH, EV_NONFINITE, EV_SLACK, EVENT_NONE
-from slungload.models.registry import MODELS
+from slungload.models.registry import model_class
 from slungload.models.slack import LOAD_X, N_FREE, leave_sphere, taut_load
-from slungload.models.state import ALPHA, N_Q, N_Q_WINCH, N_STATE, R, StateLayout
+from slungload.models.state import ALPHA, N_Q, N_Q_WINCH, N_STATE, R
 from slungload.models.winch import I_WINCH_FORCE, winch_load
 from slungload.models.winch_servo import MIN_LENGTH, W_MODE, W_NONE, winch_force
 from slungload.params import I_R
-from slungload.sim._dispatch import controller_update
+from slungload.sim._dispatch import MODEL_NAMES, controller_update
 from slungload.sim.borrow import borrowed
 from slungload.sim.hybrid import (
     CABLE_HYBRID,
@@ -181,8 +181,9 @@ def _winch_servo(model: int, t: float, y: np.ndarray, Uc: np.ndarray, d: tuple,
 
 @overload(_winch_servo, prefer_literal=True)
 def _winch_servo_compiled(model, t, y, Uc, d, p, Ua, wrow, wset, scratch):
-    if (isinstance(model, types.IntegerLiteral) and 0 <= model.literal_value < len(MODELS)
-            and _layout_of(model.literal_value).size == N_STATE):
+    if (isinstance(model, types.IntegerLiteral)
+            and 0 <= model.literal_value < len(MODEL_NAMES)
+            and model_class(MODEL_NAMES[model.literal_value]).layout.size == N_STATE):
         return lambda model, t, y, Uc, d, p, Ua, wrow, wset, scratch: None
 
     def servo(model, t, y, Uc, d, p, Ua, wrow, wset, scratch):
@@ -191,11 +192,6 @@ def _winch_servo_compiled(model, t, y, Uc, d, p, Ua, wrow, wset, scratch):
             p[I_WINCH_FORCE] = winch_force(t, y, (Ua[0], Ua[1], Ua[2], Ua[3]), d, p, wrow,
                                            wset, scratch)
     return servo
-
-
-def _layout_of(code: int) -> StateLayout:
-    """The state layout of the model registered with this code."""
-    return list(MODELS.values())[code].layout
 
 
 @njit(cache=True, error_model="numpy")

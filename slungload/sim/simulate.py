@@ -51,12 +51,6 @@ from slungload.trajectories import Trajectory
 __all__ = ["simulate", "prepare_flight", "initial_state"]
 
 
-def _prepare(model: Model | Params | None, controller: Controller | object,
-             reference: Trajectory | None, duration: float, **options: Any) -> Flight:
-    """The flight of :func:`simulate`'s arguments (:func:`prepare_flight`'s)."""
-    return Flight.from_spec(flight_spec(model, controller, reference, duration, **options))
-
-
 def simulate(
     model: Model | Params | None = None,
     controller: Controller | object = None,
@@ -148,7 +142,7 @@ def simulate(
                            cable=cable, restitution=restitution, winch=winch))
 
 
-_SIMULATE = inspect.signature(simulate)  # (made once: a study binds at every run)
+_SIMULATE = inspect.signature(simulate)
 
 
 def prepare_flight(*args: Any, **kwargs: Any) -> Flight:
@@ -188,8 +182,5 @@ def prepare_flight(*args: Any, **kwargs: Any) -> Flight:
                   "build the flight with slungload.flight_spec(...) and fly it with "
                   "slungload.fly(spec), or window after window with "
                   "slungload.windows(spec, size)", DeprecationWarning, stacklevel=2)
-    bound = _SIMULATE.bind(*args, **kwargs)
-    bound.apply_defaults()
-    named = dict(bound.arguments)
-    return _prepare(named.pop("model"), named.pop("controller"), named.pop("reference"),
-                    named.pop("duration"), **named)
+    _SIMULATE.bind(*args, **kwargs)  # simulate's own TypeError for what it does not take
+    return Flight.from_spec(flight_spec(*args, **kwargs))
